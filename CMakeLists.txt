@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+project(neutral_curve CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NEUTRAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NEUTRAL_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+
+find_package(NOX REQUIRED)          # Trilinos: NOX, LOCA, Sacado, Teuchos (trilinos-all-dev)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(LAPACK REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)   # Debian builds Trilinos with Open MPI
+
+set(NEUTRAL_WARNINGS -Wall -Wextra -Wpedantic)
+
+# The engine: knows nothing of any particular physics.
+file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER ENGINE_SOURCES EXCLUDE REGEX "src/app/")
+add_library(neutral_engine STATIC ${ENGINE_SOURCES})
+target_include_directories(neutral_engine PUBLIC include)
+target_include_directories(neutral_engine SYSTEM PUBLIC ${NOX_INCLUDE_DIRS})
+target_link_libraries(neutral_engine PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+  trilinos_localapack trilinos_loca trilinos_noxlapack trilinos_nox trilinos_teuchoscore
+  trilinos_teuchosparameterlist MPI::MPI_CXX ${LAPACK_LIBRARIES})
+target_compile_options(neutral_engine PRIVATE ${NEUTRAL_WARNINGS})
+
+# Problems register themselves at static-initialisation time: an OBJECT library keeps every
+# registration in the final link.
+file(GLOB_RECURSE PROBLEM_SOURCES CONFIGURE_DEPENDS problems/*.cpp)
+add_library(neutral_problems OBJECT ${PROBLEM_SOURCES})
+target_include_directories(neutral_problems PUBLIC problems)
+target_link_libraries(neutral_problems PUBLIC neutral_engine)
+target_compile_options(neutral_problems PRIVATE ${NEUTRAL_WARNINGS})
+
+add_executable(neutral_curve src/app/neutral_curve.cpp)
+target_link_libraries(neutral_curve PRIVATE neutral_problems neutral_engine CLI11::CLI11)
+target_compile_options(neutral_curve PRIVATE ${NEUTRAL_WARNINGS})
+target_compile_definitions(neutral_curve PRIVATE NEUTRAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+if(NEUTRAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NEUTRAL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,82 @@
+#pragma once
+// The steady, X-independent base state of a PdeProblem on a Grid, as the nonlinear system
+// F(x; p) = 0. Unknowns x = [base field 0 at nodes 0..N, base field 1 ..., base unknown
+// parameters]; rows: the problem's base_rows at interior nodes, its wall rows at the walls,
+// then one integral constraint per base unknown parameter. The Jacobian and dF/dp come from
+// automatic differentiation of the problem's residual: nothing is differentiated by hand.
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "neutral/core/problem.hpp"
+#include "neutral/discretization/grid.hpp"
+
+namespace nc {
+
+// A nonlinear system F(x; p) = 0 with named parameters, as the continuation layer sees it.
+class ParametrizedSystem {
+ public:
+  virtual ~ParametrizedSystem() = default;
+  virtual int size() const = 0;
+  virtual std::vector<std::string> parameter_names() const = 0;
+  // p holds every parameter; returns false if F cannot be evaluated there (out of domain).
+  virtual bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const = 0;
+  virtual bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const = 0;
+};
+
+class BaseSystem : public ParametrizedSystem {
+ public:
+  BaseSystem(const PdeProblem& problem, Grid grid);
+
+  int size() const override { return n_base_ * grid_.n_nodes() + n_scalar_; }
+  std::vector<std::string> parameter_names() const override;
+  bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override;
+  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override;
+  // Jacobian and the derivative of F with respect to every parameter (columns in parameter order).
+  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J, Eigen::MatrixXd* dfdp) const;
+
+  // Newton's starting point from the problem's guess; writes the guessed unknown parameters into p.
+  Eigen::VectorXd guess(std::vector<double>& p) const;
+  // The parameter vector with the base unknowns taken from x.
+  std::vector<double> with_unknowns(const Eigen::VectorXd& x, const std::vector<double>& p) const;
+  // Full-state jets at every node (value, d/dY, d2/dY2; X-derivatives zero): q[i][f].
+  std::vector<std::vector<Jet<double>>> full_state(const Eigen::VectorXd& x, const std::vector<double>& p) const;
+
+  const Grid& grid() const { return grid_; }
+  const PdeProblem& problem() const { return problem_; }
+  int n_base_fields() const { return n_base_; }
+  int scalar_offset() const { return n_base_ * grid_.n_nodes(); }
+  const std::vector<BaseConstraint>& constraints() const { return constraints_; }
+
+ private:
+  template <class S>
+  void node_residual(int i, const S* p, const Jet<S>* b, S* out) const;
+
+  const PdeProblem& problem_;
+  Grid grid_;
+  int n_base_, n_scalar_;
+  std::vector<int> rows_;
+  std::vector<bool> wall_row_;
+  std::vector<BaseConstraint> constraints_;
+};
+
+struct NewtonOptions {
+  double tolerance = 1e-10;           // on the max-norm of F
+  double roundoff_tolerance = 1e-7;   // F below this and a negligible full step also count as converged
+  int max_iterations = 30;
+};
+
+struct NewtonResult {
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0;                  // last max-norm of F
+  std::vector<double> residual_history; // max-norm of F before each step and at the end
+  std::string message;
+};
+
+// Damped Newton on F(x; p) = 0 from x; the solution is left in x.
+NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, const std::vector<double>& p,
+                          const NewtonOptions& options = {});
+
+}  // namespace nc

@@ -1,0 +1,115 @@
+#pragma once
+// The contract between a physical problem (problems/<name>/) and the engine.
+//
+// A problem is a system of n_fields PDEs in (tau, X, Y) on the channel Y in [-1/2, 1/2],
+// written once as a residual templated on the scalar type:
+//
+//     r_f(q, dq/dtau; p) = 0,   f = 0 .. n_fields-1,
+//
+// with q a Jet (value and X, Y derivatives to second order) per field and p the parameter
+// vector. Row f belongs to field f. At each wall a declared subset of the rows is replaced by
+// boundary conditions; the other rows keep the PDE up to the wall.
+//
+// The steady, X-independent base state solves a subset of the rows (base_rows) for a smaller
+// set of base fields, mapped to the full state by base_to_full. Some parameters (for example
+// the granular pressure scale A) are unknowns of the base state, each fixed by an integral
+// constraint  integral(constraint_integrand(q) dY) = p[target].
+//
+// The engine differentiates these functions by automatic differentiation (Sacado); a problem
+// never writes a Jacobian.
+#include <string>
+#include <vector>
+
+#include <Sacado.hpp>
+
+#include "neutral/core/jet.hpp"
+
+namespace nc {
+
+using Fad = Sacado::Fad::DFad<double>;
+
+enum class Parity { Even, Odd };
+
+struct FieldInfo {
+  std::string name;
+  Parity symmetric_parity;  // parity under Y -> -Y in the symmetric class (S); opposite in A
+};
+
+// A parameter as a user sets it: its YAML path, default, allowed range and help line.
+struct ParamInfo {
+  std::string name;        // name in the residual's parameter vector (the paper's symbol)
+  std::string yaml_path;   // e.g. "material.e_p"; empty for a base-state unknown
+  double default_value;
+  double min, max;
+  bool min_inclusive, max_inclusive;
+  std::string help;
+};
+
+struct BaseConstraint {
+  int unknown_param;  // index of the parameter this constraint determines
+  int target_param;   // index of the parameter the integral must equal
+};
+
+class PdeProblem {
+ public:
+  virtual ~PdeProblem() = default;
+  virtual std::string name() const = 0;
+  virtual std::string citation() const = 0;
+  virtual std::vector<FieldInfo> fields() const = 0;
+  virtual std::vector<ParamInfo> parameters() const = 0;
+
+  // Interior residual, all rows.
+  virtual void interior(const double* p, const Jet<double>* q, const double* q_t, double* r) const = 0;
+  virtual void interior(const Fad* p, const Jet<Fad>* q, const Fad* q_t, Fad* r) const = 0;
+  // Wall residual at side = -1 (Y = -1/2) or +1 (Y = +1/2); rows not in wall_rows() are ignored.
+  virtual std::vector<int> wall_rows() const = 0;
+  virtual void wall(int side, const double* p, const Jet<double>* q, double* r) const = 0;
+  virtual void wall(int side, const Fad* p, const Jet<Fad>* q, Fad* r) const = 0;
+
+  // Base state.
+  virtual std::vector<std::string> base_fields() const = 0;
+  virtual std::vector<int> base_rows() const = 0;
+  virtual void base_to_full(const double* p, const Jet<double>* b, Jet<double>* q) const = 0;
+  virtual void base_to_full(const Fad* p, const Jet<Fad>* b, Jet<Fad>* q) const = 0;
+  virtual std::vector<BaseConstraint> base_constraints() const = 0;
+  virtual double constraint_integrand(int k, const double* p, const Jet<double>* q) const = 0;
+  virtual Fad constraint_integrand(int k, const Fad* p, const Jet<Fad>* q) const = 0;
+  // A starting guess for Newton: base fields at Y, and the base unknown parameters written into p.
+  virtual void base_guess(double* p, double Y, double* b) const = 0;
+  // Named scalar results of a solved base state (e.g. mean velocity, flux); given nodal full
+  // fields q[f][i] and quadrature weights.
+  virtual std::vector<std::pair<std::string, double>> base_summary(
+      const double* p, const std::vector<std::vector<double>>& q, const std::vector<double>& weights) const = 0;
+  // Full fields written to profile files, in order.
+  virtual std::vector<int> profile_fields() const = 0;
+  // Columns of a base-state sweep table: parameter names or base_summary names.
+  virtual std::vector<std::string> sweep_columns() const = 0;
+  // Rules joining several parameters (beyond each one's range). Returns the name of the
+  // parameter to blame and the rule broken, or an empty name when p is admissible.
+  virtual std::pair<std::string, std::string> check_parameters(const double* /*p*/) const { return {}; }
+
+  int n_fields() const { return static_cast<int>(fields().size()); }
+  int n_params() const { return static_cast<int>(parameters().size()); }
+  int param_index(const std::string& name) const;
+};
+
+// Implements the virtual double/Fad pairs of PdeProblem from one set of member templates in
+// Derived: interior_t, wall_t, base_to_full_t, constraint_integrand_t. The residual is written
+// once.
+template <class Derived>
+class ProblemModel : public PdeProblem {
+ public:
+  void interior(const double* p, const Jet<double>* q, const double* q_t, double* r) const override { self().interior_t(p, q, q_t, r); }
+  void interior(const Fad* p, const Jet<Fad>* q, const Fad* q_t, Fad* r) const override { self().interior_t(p, q, q_t, r); }
+  void wall(int side, const double* p, const Jet<double>* q, double* r) const override { self().wall_t(side, p, q, r); }
+  void wall(int side, const Fad* p, const Jet<Fad>* q, Fad* r) const override { self().wall_t(side, p, q, r); }
+  void base_to_full(const double* p, const Jet<double>* b, Jet<double>* q) const override { self().base_to_full_t(p, b, q); }
+  void base_to_full(const Fad* p, const Jet<Fad>* b, Jet<Fad>* q) const override { self().base_to_full_t(p, b, q); }
+  double constraint_integrand(int k, const double* p, const Jet<double>* q) const override { return self().constraint_integrand_t(k, p, q); }
+  Fad constraint_integrand(int k, const Fad* p, const Jet<Fad>* q) const override { return self().constraint_integrand_t(k, p, q); }
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
+}  // namespace nc

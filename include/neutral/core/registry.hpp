@@ -1,0 +1,19 @@
+#pragma once
+// Problems register themselves under the name a scene's `problem:` key uses.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "neutral/core/problem.hpp"
+
+namespace nc {
+
+using ProblemFactory = std::function<std::unique_ptr<PdeProblem>()>;
+
+// Returns nullptr for an unknown name.
+std::unique_ptr<PdeProblem> make_problem(const std::string& name);
+std::vector<std::string> problem_names();
+bool register_problem(const std::string& name, ProblemFactory factory);
+
+}  // namespace nc

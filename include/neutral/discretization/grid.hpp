@@ -1,0 +1,38 @@
+#pragma once
+// Collocation grids on Y in [-1/2, 1/2] with differentiation matrices and quadrature weights.
+//
+//  - chebyshev: Gauss-Lobatto points Y_j = -cos(pi j / N)/2, j = 0..N; D1 from the barycentric
+//    formula, D2 = D1^2; Clenshaw-Curtis weights. Error falls exponentially in N.
+//  - fd: N+1 equally spaced points; D1, D2 by Fornberg's weights on stencils of order+1 points
+//    (order+2 for D2 where the stencil is one-sided), so both are O(h^order); composite
+//    Simpson weights (O(h^4); N must be even).
+// Nodes are in increasing Y; node 0 is the wall Y = -1/2, node N the wall Y = +1/2. The node
+// set is symmetric: Y_{N-j} = -Y_j.
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace nc {
+
+enum class Method { Chebyshev, FiniteDifference };
+
+struct Grid {
+  Method method = Method::Chebyshev;
+  int N = 0;          // number of intervals; N+1 nodes
+  int fd_order = 0;   // finite-difference order (fd only)
+  Eigen::VectorXd y;  // nodes
+  Eigen::MatrixXd D1, D2;
+  Eigen::VectorXd w;  // quadrature weights, sum = 1
+
+  int n_nodes() const { return N + 1; }
+  std::string describe() const;
+};
+
+Grid make_chebyshev_grid(int N);
+Grid make_fd_grid(int N, int order);
+
+// Fornberg's finite-difference weights: c(j, m) is the weight of node x[j] in the m-th
+// derivative at z, for m = 0..max_order.
+Eigen::MatrixXd fornberg_weights(double z, const Eigen::VectorXd& x, int max_order);
+
+}  // namespace nc

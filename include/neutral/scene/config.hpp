@@ -1,0 +1,61 @@
+#pragma once
+// Scene files: YAML read with yaml-cpp, overridden by --set KEY=VALUE, checked against a
+// schema in which every key is declared once with its type, default, range and help line.
+// Any breach (unknown key, wrong type, value out of range, malformed file) is one ConfigError
+// naming the file, line and column (or the --set argument) and the rule broken.
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace nc {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class KeyType { Number, Integer, String, Bool };
+
+struct KeySpec {
+  std::string path;            // dotted, e.g. "wall.e_w"
+  KeyType type = KeyType::Number;
+  bool list_allowed = false;   // a list of values is accepted (the scene runs each)
+  bool list_only = false;      // must be a list
+  double min = -HUGE_VAL, max = HUGE_VAL;
+  bool min_inclusive = true, max_inclusive = true;
+  std::vector<std::string> choices;  // for strings
+  std::string default_text;          // empty: required
+  std::string help;
+  std::string rule() const;          // "0 <= e_w <= 1", "one of chebyshev, fd", ...
+};
+
+// A parsed scene: the YAML tree after --set, and where each overridden path came from.
+struct SceneFile {
+  std::string path;
+  YAML::Node root;
+  std::map<std::string, std::string> overridden;  // dotted path -> "--set PATH=VALUE"
+
+  // "FILE:LINE:COL" of the node at `path` (or of its nearest ancestor), or the --set argument.
+  std::string where(const std::string& path) const;
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const;
+
+  // Typed reads of validated keys; nullopt when absent.
+  std::optional<YAML::Node> find(const std::string& path) const;
+  double number(const std::string& path, double fallback) const;
+  int integer(const std::string& path, int fallback) const;
+  std::string string(const std::string& path, const std::string& fallback) const;
+  bool boolean(const std::string& path, bool fallback) const;
+  std::vector<double> numbers(const std::string& path, const std::vector<double>& fallback) const;
+};
+
+// Reads the file and applies the overrides ("a.b.c=value", value in YAML syntax).
+SceneFile load_scene_file(const std::string& path, const std::vector<std::string>& overrides);
+
+// Checks every key in the tree against the schema: declared, typed, in range.
+void validate(const SceneFile& file, const std::vector<KeySpec>& schema);
+
+}  // namespace nc

@@ -1,0 +1,64 @@
+#pragma once
+// A scene asks for one kind of result. Each kind declares the keys it adds to the common
+// schema and computes only what its output needs.
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "neutral/core/problem.hpp"
+#include "neutral/discretization/grid.hpp"
+#include "neutral/scene/config.hpp"
+#include "neutral/scene/output.hpp"
+
+namespace nc {
+
+// One parameter point of a scene: the full parameter vector, and the parameters that were
+// given as lists (so differ between cases) with their values here.
+struct Case {
+  std::vector<double> p;
+  std::vector<std::pair<std::string, double>> varying;
+  std::string label() const;  // "e_w = 0.5"
+};
+
+struct GridSpec {
+  Method method = Method::Chebyshev;
+  int N = 48;
+  int fd_order = 4;
+  Grid make() const;
+};
+
+struct SceneInput {
+  SceneFile file;
+  std::string kind;
+  std::unique_ptr<PdeProblem> problem;
+  std::vector<Case> cases;       // the Cartesian product of every listed parameter
+  std::vector<std::string> varying_names;
+  GridSpec grid;
+  bool plot = true;
+};
+
+struct SceneKind {
+  std::string name;
+  std::string summary;                      // one line for --help
+  std::function<std::vector<KeySpec>()> keys;  // keys beyond the common ones
+  // Checks beyond the schema (cross-key rules); throws ConfigError via file.fail.
+  std::function<void(const SceneInput&)> check;
+  // Computes and writes; returns the process exit status. Throws SolveError on a failed solve.
+  std::function<int(const SceneInput&, const OutputDir&, std::ostream&)> run;
+};
+
+const std::vector<SceneKind>& scene_kinds();
+const SceneKind* find_scene_kind(const std::string& name);
+
+// Keys every scene has: scene, problem, the problem's parameters, discretization, output.
+std::vector<KeySpec> common_keys(const PdeProblem& problem);
+
+// Reads, validates and expands a scene file; throws ConfigError naming file:line:col.
+SceneInput read_scene(const std::string& path, const std::vector<std::string>& overrides);
+
+// The annotated schema, for --help and docs/scenes.md.
+std::string describe_schema();
+
+}  // namespace nc

@@ -1,0 +1,150 @@
+#pragma once
+// Rapid granular flow down a vertical channel: Wang, Jackson & Sundaresan (1997),
+// "Instabilities of fully developed rapid flow of a granular material in a channel",
+// J. Fluid Mech. 342, 179-197.  Derivation of every term: docs/equations.md.
+//
+// Fields q = (u, v, nu, T): dimensionless velocities u* = u/(g Delta)^1/2 (along the channel,
+// downward, X) and v* (across, Y); solids fraction nu; grain temperature T* = rho_p T / N.
+// Coordinates (X, Y) = (x, y)/Delta, Y in [-1/2, 1/2]; time tau = t (g/Delta)^1/2.
+//
+// Parameters (eq. 14): A = (g Delta rho_p / N)^1/2, C = d/Delta = 1/width; material e_p,
+// phi' (specularity), alpha, nu_m; wall e_w; eta = (1 + e_p)/2.
+//
+// Interior rows, in the order of the fields:
+//   u  : x-momentum (11)       v  : y-momentum (12)
+//   nu : continuity (10)       T  : pseudo-thermal energy (13)
+// Wall rows: u takes (15)/(17), T takes (16)/(18), v = 0; nu keeps continuity.
+// Base state (19)-(21): u0(Y), nu0(Y), T0 = 1/f1(nu0) (eq. 20 integrated: sigma_yy = N), and A
+// fixed by (22a): integral nu0 dY = nubar.
+#include "neutral/core/problem.hpp"
+
+namespace nc::granular {
+
+// Index of each parameter in the residual's parameter vector.
+enum Param { kA = 0, kWidth, kNubar, kEp, kPhi, kAlpha, kNuM, kEw, kNumParams };
+enum Field { kU = 0, kV, kNu, kT, kNumFields };
+
+// The dimensionless functions of table 1 at one point, as jets in (X, Y).
+template <class S>
+struct Closures {
+  Jet<S> g0, f1, f2, f3, f4, f5, f6, f7, f8;
+};
+
+template <class S>
+Closures<S> closures(const S* p, const Jet<S>& nu) {
+  const S eta = (S(1) + p[kEp]) / S(2);
+  const S nu_m = p[kNuM];
+  const double rpi = std::sqrt(M_PI);
+  Closures<S> c;
+  const Jet<S> r = pow(nu / nu_m, 1.0 / 3.0);
+  c.g0 = 1.0 / (1.0 - r);
+  // d g0 / d nu = g0^2 (1/3) (nu/nu_m)^(-2/3) / nu_m, used in f4's d/dnu [nu^2 g0].
+  const Jet<S> dg0 = sq(c.g0) * (r / (3.0 * nu));
+  const Jet<S> nu2g0_prime = 2.0 * nu * c.g0 + sq(nu) * dg0;
+  c.f1 = nu * (1.0 + 4.0 * eta * nu * c.g0);
+  c.f2 = (S(5.0 * rpi) * (S(2) + p[kAlpha]) / (S(288) * eta * (S(2) - eta))) *
+             (1.0 / c.g0 + S(1.6) * eta * nu) * (1.0 + S(1.6) * eta * (S(3) * eta - S(2)) * nu * c.g0) +
+         (S(8) * eta * (S(2) + p[kAlpha]) / S(15 * rpi)) * sq(nu) * c.g0;
+  const S k3 = S(25 * rpi) / (S(16) * eta * (S(41) - S(33) * eta));
+  c.f3 = k3 * ((1.0 / c.g0 + S(2.4) * eta * nu) * (1.0 + S(2.4) * eta * eta * (S(4) * eta - S(3)) * nu * c.g0) +
+               (S(64.0 / (25.0 * M_PI)) * (S(41) - S(33) * eta) * eta * eta) * sq(nu) * c.g0);
+  c.f4 = k3 * (1.0 / (nu * c.g0) + S(2.4) * eta) * (S(2.4) * eta * (S(2) * eta - S(1)) * (eta - S(1))) * nu2g0_prime;
+  c.f5 = (S(48 / rpi) * eta * (S(1) - eta)) * sq(nu) * c.g0;
+  c.f6 = (S(M_PI * std::sqrt(3.0) / 4.0) / nu_m) * nu * c.g0 / c.f3;
+  c.f7 = (S(M_PI / (2.0 * std::sqrt(3.0))) / nu_m) * nu * c.g0 / c.f3;
+  c.f8 = (S(M_PI / (2.0 * std::sqrt(3.0))) / nu_m) * nu * c.g0 / c.f2;
+  return c;
+}
+
+class GranularChannel : public ProblemModel<GranularChannel> {
+ public:
+  std::string name() const override { return "granular_channel"; }
+  std::string citation() const override {
+    return "Wang, Jackson & Sundaresan (1997), J. Fluid Mech. 342, 179-197";
+  }
+  std::vector<FieldInfo> fields() const override;
+  std::vector<ParamInfo> parameters() const override;
+  std::vector<int> wall_rows() const override { return {kU, kV, kT}; }
+  std::vector<std::string> base_fields() const override { return {"u", "nu"}; }
+  std::vector<int> base_rows() const override { return {kU, kT}; }
+  std::vector<BaseConstraint> base_constraints() const override { return {{kA, kNubar}}; }
+  void base_guess(double* p, double Y, double* b) const override;
+  std::vector<std::pair<std::string, double>> base_summary(
+      const double* p, const std::vector<std::vector<double>>& q, const std::vector<double>& w) const override;
+  std::vector<int> profile_fields() const override { return {kU, kNu, kT}; }
+  std::vector<std::string> sweep_columns() const override { return {"width", "nubar", "A", "ubar", "flux"}; }
+  std::pair<std::string, std::string> check_parameters(const double* p) const override {
+    if (p[kNubar] >= p[kNuM]) return {"nubar", "nubar < nu_m (the mean solids fraction must stay below random close packing)"};
+    return {};
+  }
+
+  // Residual of (10)-(13): r = right side - left side, so that B = -d r / d q_tau.
+  template <class S>
+  void interior_t(const S* p, const Jet<S>* q, const S* q_t, S* r) const {
+    const Jet<S>& u = q[kU];
+    const Jet<S>& v = q[kV];
+    const Jet<S>& nu = q[kNu];
+    const Jet<S>& T = q[kT];
+    const S A = p[kA];
+    const S C = S(1) / p[kWidth];
+    const S eta = (S(1) + p[kEp]) / S(2);
+    const Closures<S> c = closures(p, nu);
+    const Jet<S> sT = sqrt(T);
+    const Jet<S> uX = dX(u), uY = dY(u), vX = dX(v), vY = dY(v);
+    const Jet<S> div = uX + vY;
+    const Jet<S> shear = uY + vX;
+    const Jet<S> mu = A * C * c.f2 * sT;                                      // shear viscosity
+    const Jet<S> lam = (A * C * eta * S(8.0 / (3.0 * std::sqrt(M_PI)))) * sq(nu) * c.g0 * sT;  // eta mu_b
+    const Jet<S> P = c.f1 * T;                                                // pressure
+    const Jet<S> rho_in = A * A * nu;                                         // inertia factor
+
+    // (10) continuity
+    r[kNu] = -(q_t[kNu] + dX(nu * u) + dY(nu * v)).v;
+    // (11) x-momentum
+    r[kU] = (-rho_in * (u * uX + v * uY) - rho_in * q_t[kU] + rho_in - dX(P) + dY(mu * shear) +
+             dX(2.0 * mu * ((2.0 / 3.0) * uX - (1.0 / 3.0) * vY)) + dX(lam * div)).v;
+    // (12) y-momentum
+    r[kV] = (-rho_in * (u * vX + v * vY) - rho_in * q_t[kV] - dY(P) + dX(mu * shear) +
+             dY(2.0 * mu * ((2.0 / 3.0) * vY - (1.0 / 3.0) * uX)) + dY(lam * div)).v;
+    // (13) pseudo-thermal energy
+    const Jet<S> T32 = T * sT;
+    const Jet<S> heat_capacity = (S(1.5) * A / C) * nu;
+    const Jet<S> TX = dX(T), TY = dY(T);
+    r[kT] = (-heat_capacity * (u * TX + v * TY) - heat_capacity * q_t[kT] +
+             dX(c.f3 * sT * TX + c.f4 * T32 * dX(nu)) + dY(c.f3 * sT * TY + c.f4 * T32 * dY(nu)) -
+             c.f5 * T32 / (C * C) +
+             (A / C) * (-(P * div) + mu * (sq(shear) + (4.0 / 3.0) * (sq(uX) - uX * vY + sq(vY)))) +
+             (A / C) * lam * sq(div)).v;
+  }
+
+  // Wall conditions (15)-(18); side = -1 at Y = -1/2, +1 at Y = +1/2.
+  template <class S>
+  void wall_t(int side, const S* p, const Jet<S>* q, S* r) const {
+    const Jet<S>& u = q[kU];
+    const Jet<S>& nu = q[kNu];
+    const Jet<S>& T = q[kT];
+    const S C = S(1) / p[kWidth];
+    const Closures<S> c = closures(p, nu);
+    const S s = S(side);
+    r[kU] = (dY(u) + s * p[kPhi] * c.f8 * u / C).v;                                   // (15), (17)
+    r[kV] = q[kV].v;                                                                  // no flux through the wall
+    r[kT] = (dY(T) + T * c.f4 / c.f3 * dY(nu) +
+             s * ((S(1) - p[kEw] * p[kEw]) * c.f6 * T / C - p[kPhi] * p[kA] * p[kA] * c.f7 * sq(u) / C)).v;  // (16), (18)
+    r[kNu] = S(0);
+  }
+
+  // Base state: u = u0, v = 0, nu = nu0, T = 1/f1(nu0)  (eq. 20 integrated).
+  template <class S>
+  void base_to_full_t(const S* p, const Jet<S>* b, Jet<S>* q) const {
+    q[kU] = b[0];
+    q[kV] = Jet<S>(S(0));
+    q[kNu] = b[1];
+    q[kT] = 1.0 / closures(p, b[1]).f1;
+  }
+
+  // (22a): integral of nu dY = nubar.
+  template <class S>
+  S constraint_integrand_t(int /*k*/, const S* /*p*/, const Jet<S>* q) const { return q[kNu].v; }
+};
+
+}  // namespace nc::granular

@@ -1,0 +1,94 @@
+#include "neutral/base/base_state.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "neutral/continuation/arclength.hpp"
+
+namespace nc {
+namespace {
+
+std::string describe(const BaseSystem& s, const std::vector<double>& p) {
+  std::ostringstream o;
+  const auto info = s.problem().parameters();
+  for (size_t k = 0; k < info.size(); ++k)
+    if (!info[k].yaml_path.empty()) o << (o.tellp() ? ", " : "") << info[k].name << " = " << p[k];
+  o << ", " << s.grid().describe();
+  return o.str();
+}
+
+BaseState finish(const BaseSystem& system, Eigen::VectorXd x, const std::vector<double>& p, const NewtonResult& r) {
+  BaseState st;
+  st.x = std::move(x);
+  st.p = system.with_unknowns(st.x, p);
+  st.newton = r;
+  st.residual = r.residual;
+  return st;
+}
+
+}  // namespace
+
+BaseState solve_base_state_from(const BaseSystem& system, const std::vector<double>& p, const BaseState& warm) {
+  Eigen::VectorXd x = warm.x;
+  const NewtonResult r = solve_newton(system, x, p);
+  if (!r.converged)
+    throw SolveError("base state: Newton failed (" + r.message + ") at " + describe(system, p) +
+                     ", last residual " + std::to_string(r.residual));
+  return finish(system, x, p, r);
+}
+
+BaseState solve_base_state(const BaseSystem& system, const std::vector<double>& p) {
+  std::vector<double> pg = p;
+  Eigen::VectorXd x = system.guess(pg);
+  NewtonResult r = solve_newton(system, x, p);
+  if (r.converged) return finish(system, x, p, r);
+
+  // Homotopy from the problem's defaults, one differing parameter at a time.
+  const auto info = system.problem().parameters();
+  std::vector<double> q(info.size());
+  for (size_t k = 0; k < info.size(); ++k) q[k] = info[k].default_value;
+  Eigen::VectorXd y = system.guess(q);
+  NewtonResult r0 = solve_newton(system, y, q);
+  if (!r0.converged)
+    throw SolveError("base state: Newton failed from the guess (" + r.message + ", last residual " +
+                     std::to_string(r.residual) + ") and at the defaults, at " + describe(system, p));
+  for (size_t k = 0; k < info.size(); ++k) {
+    if (info[k].yaml_path.empty() || q[k] == p[k]) continue;
+    ArclengthOptions o;
+    o.parameter = info[k].name;
+    o.start = q[k];
+    o.stop = p[k];
+    o.initial_step = 0.1 * std::abs(p[k] - q[k]);
+    o.max_step = 0.25 * std::abs(p[k] - q[k]);
+    o.min_step = 1e-8 * std::max(1.0, std::abs(p[k]));
+    o.tolerance = 1e-8;
+    const ArclengthResult c = continue_arclength(system, y, q, o);
+    if (!c.finished)
+      throw SolveError("base state: Newton from the guess failed (" + r.message + ") and " + c.message + ", at " +
+                       describe(system, p));
+    y = c.points.back().x;
+    q[k] = p[k];
+  }
+  r = solve_newton(system, y, p);
+  if (!r.converged)
+    throw SolveError("base state: Newton failed after continuation (" + r.message + ") at " + describe(system, p) +
+                     ", last residual " + std::to_string(r.residual));
+  return finish(system, y, p, r);
+}
+
+std::vector<std::vector<double>> nodal_fields(const BaseSystem& system, const BaseState& state) {
+  const auto jets = system.full_state(state.x, state.p);
+  const int nf = system.problem().n_fields();
+  std::vector<std::vector<double>> q(nf, std::vector<double>(jets.size()));
+  for (size_t i = 0; i < jets.size(); ++i)
+    for (int f = 0; f < nf; ++f) q[f][i] = jets[i][f].v;
+  return q;
+}
+
+std::vector<std::pair<std::string, double>> summarize(const BaseSystem& system, const BaseState& state) {
+  const auto q = nodal_fields(system, state);
+  const std::vector<double> w(system.grid().w.data(), system.grid().w.data() + system.grid().w.size());
+  return system.problem().base_summary(state.p.data(), q, w);
+}
+
+}  // namespace nc

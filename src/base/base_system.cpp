@@ -1,0 +1,208 @@
+#include "neutral/base/base_system.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace nc {
+
+BaseSystem::BaseSystem(const PdeProblem& problem, Grid grid)
+    : problem_(problem),
+      grid_(std::move(grid)),
+      n_base_(static_cast<int>(problem.base_fields().size())),
+      n_scalar_(static_cast<int>(problem.base_constraints().size())),
+      rows_(problem.base_rows()),
+      wall_row_(problem.n_fields(), false),
+      constraints_(problem.base_constraints()) {
+  for (int r : problem.wall_rows()) wall_row_[r] = true;
+}
+
+std::vector<std::string> BaseSystem::parameter_names() const {
+  std::vector<std::string> names;
+  for (const auto& info : problem_.parameters()) names.push_back(info.name);
+  return names;
+}
+
+std::vector<double> BaseSystem::with_unknowns(const Eigen::VectorXd& x, const std::vector<double>& p) const {
+  std::vector<double> q = p;
+  for (int j = 0; j < n_scalar_; ++j) q[constraints_[j].unknown_param] = x(scalar_offset() + j);
+  return q;
+}
+
+// Base rows at node i: the PDE inside, the declared wall conditions at the two walls.
+template <class S>
+void BaseSystem::node_residual(int i, const S* p, const Jet<S>* b, S* out) const {
+  const int nf = problem_.n_fields();
+  std::vector<Jet<S>> q(nf);
+  problem_.base_to_full(p, b, q.data());
+  std::vector<S> r(nf), rw(nf);
+  const std::vector<S> q_t(nf, S(0));
+  problem_.interior(p, q.data(), q_t.data(), r.data());
+  const bool at_wall = (i == 0 || i == grid_.N);
+  if (at_wall) problem_.wall(i == 0 ? -1 : +1, p, q.data(), rw.data());
+  for (int k = 0; k < n_base_; ++k) out[k] = (at_wall && wall_row_[rows_[k]]) ? rw[rows_[k]] : r[rows_[k]];
+}
+
+bool BaseSystem::residual(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::VectorXd& f) const {
+  const int n = grid_.n_nodes();
+  const std::vector<double> p = with_unknowns(x, p0);
+  f.setZero(size());
+  std::vector<Eigen::VectorXd> d1(n_base_), d2(n_base_);
+  for (int k = 0; k < n_base_; ++k) {
+    d1[k] = grid_.D1 * x.segment(k * n, n);
+    d2[k] = grid_.D2 * x.segment(k * n, n);
+  }
+  std::vector<Jet<double>> b(n_base_), q(problem_.n_fields());
+  std::vector<double> out(n_base_);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n_base_; ++k) b[k] = Jet<double>(x(k * n + i), 0, d1[k](i), 0, 0, d2[k](i));
+    node_residual(i, p.data(), b.data(), out.data());
+    for (int k = 0; k < n_base_; ++k) f(k * n + i) = out[k];
+    problem_.base_to_full(p.data(), b.data(), q.data());
+    for (int j = 0; j < n_scalar_; ++j) f(scalar_offset() + j) += grid_.w(i) * problem_.constraint_integrand(j, p.data(), q.data());
+  }
+  for (int j = 0; j < n_scalar_; ++j) f(scalar_offset() + j) -= p[constraints_[j].target_param];
+  return f.allFinite();
+}
+
+bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd& J) const {
+  return jacobian(x, p0, J, nullptr);
+}
+
+bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd& J,
+                          Eigen::MatrixXd* dfdp) const {
+  const int n = grid_.n_nodes();
+  const int np = problem_.n_params();
+  const int nd = 3 * n_base_ + np;  // per node: (value, d/dY, d2/dY2) of each base field, then parameters
+  const std::vector<double> p = with_unknowns(x, p0);
+  J.setZero(size(), size());
+  if (dfdp) dfdp->setZero(size(), np);
+  std::vector<Eigen::VectorXd> d1(n_base_), d2(n_base_);
+  for (int k = 0; k < n_base_; ++k) {
+    d1[k] = grid_.D1 * x.segment(k * n, n);
+    d2[k] = grid_.D2 * x.segment(k * n, n);
+  }
+  std::vector<Fad> pf(np);
+  for (int m = 0; m < np; ++m) pf[m] = Fad(nd, 3 * n_base_ + m, p[m]);
+  std::vector<Jet<Fad>> b(n_base_), q(problem_.n_fields());
+  std::vector<Fad> out(n_base_);
+  auto scatter = [&](int row, int i, const Fad& r) {
+    for (int k = 0; k < n_base_; ++k) {
+      const double cv = r.dx(3 * k), cy = r.dx(3 * k + 1), cyy = r.dx(3 * k + 2);
+      J.block(row, k * n, 1, n) += cy * grid_.D1.row(i) + cyy * grid_.D2.row(i);
+      J(row, k * n + i) += cv;
+    }
+    for (int j = 0; j < n_scalar_; ++j) J(row, scalar_offset() + j) += r.dx(3 * n_base_ + constraints_[j].unknown_param);
+    if (dfdp)
+      for (int m = 0; m < np; ++m) {
+        bool unknown = false;
+        for (const auto& c : constraints_) unknown = unknown || c.unknown_param == m;
+        if (!unknown) (*dfdp)(row, m) += r.dx(3 * n_base_ + m);
+      }
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n_base_; ++k)
+      b[k] = Jet<Fad>(Fad(nd, 3 * k, x(k * n + i)), Fad(0.0), Fad(nd, 3 * k + 1, d1[k](i)), Fad(0.0), Fad(0.0),
+                      Fad(nd, 3 * k + 2, d2[k](i)));
+    node_residual(i, pf.data(), b.data(), out.data());
+    for (int k = 0; k < n_base_; ++k) scatter(k * n + i, i, out[k]);
+    problem_.base_to_full(pf.data(), b.data(), q.data());
+    for (int j = 0; j < n_scalar_; ++j) {
+      Fad g = grid_.w(i) * problem_.constraint_integrand(j, pf.data(), q.data());
+      scatter(scalar_offset() + j, i, g);
+    }
+  }
+  if (dfdp)
+    for (int j = 0; j < n_scalar_; ++j) (*dfdp)(scalar_offset() + j, constraints_[j].target_param) -= 1.0;
+  return J.allFinite();
+}
+
+Eigen::VectorXd BaseSystem::guess(std::vector<double>& p) const {
+  const int n = grid_.n_nodes();
+  Eigen::VectorXd x(size());
+  std::vector<double> b(n_base_);
+  for (int i = 0; i < n; ++i) {
+    problem_.base_guess(p.data(), grid_.y(i), b.data());
+    for (int k = 0; k < n_base_; ++k) x(k * n + i) = b[k];
+  }
+  for (int j = 0; j < n_scalar_; ++j) x(scalar_offset() + j) = p[constraints_[j].unknown_param];
+  return x;
+}
+
+std::vector<std::vector<Jet<double>>> BaseSystem::full_state(const Eigen::VectorXd& x, const std::vector<double>& p0) const {
+  const int n = grid_.n_nodes();
+  const std::vector<double> p = with_unknowns(x, p0);
+  std::vector<std::vector<Jet<double>>> out(n, std::vector<Jet<double>>(problem_.n_fields()));
+  std::vector<Jet<double>> b(n_base_);
+  std::vector<Eigen::VectorXd> d1(n_base_), d2(n_base_);
+  for (int k = 0; k < n_base_; ++k) {
+    d1[k] = grid_.D1 * x.segment(k * n, n);
+    d2[k] = grid_.D2 * x.segment(k * n, n);
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n_base_; ++k) b[k] = Jet<double>(x(k * n + i), 0, d1[k](i), 0, 0, d2[k](i));
+    problem_.base_to_full(p.data(), b.data(), out[i].data());
+  }
+  return out;
+}
+
+NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, const std::vector<double>& p,
+                          const NewtonOptions& options) {
+  NewtonResult res;
+  Eigen::VectorXd f, trial_f;
+  Eigen::MatrixXd J;
+  if (!system.residual(x, p, f)) {
+    res.message = "residual not finite at the starting point";
+    res.residual = HUGE_VAL;
+    return res;
+  }
+  double norm = f.lpNorm<Eigen::Infinity>();
+  res.residual_history.push_back(norm);
+  for (int it = 0; it < options.max_iterations; ++it) {
+    if (norm < options.tolerance) {
+      res.converged = true;
+      break;
+    }
+    if (!system.jacobian(x, p, J)) {
+      res.message = "Jacobian not finite";
+      break;
+    }
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+    const Eigen::VectorXd dx = lu.solve(-f);
+    // Backtrack until the residual decreases (or the step leaves the domain no longer).
+    double t = 1.0;
+    bool accepted = false;
+    for (int ls = 0; ls < 30; ++ls, t *= 0.5) {
+      Eigen::VectorXd trial = x + t * dx;
+      if (system.residual(trial, p, trial_f) && trial_f.lpNorm<Eigen::Infinity>() < (1.0 - 1e-4 * t) * norm) {
+        x = trial;
+        f = trial_f;
+        accepted = true;
+        break;
+      }
+    }
+    res.iterations = it + 1;
+    if (!accepted) {
+      // No decrease is possible once F is at round-off: that is convergence, not failure.
+      if (norm < options.roundoff_tolerance) res.converged = true;
+      else res.message = "line search failed";
+      break;
+    }
+    norm = f.lpNorm<Eigen::Infinity>();
+    res.residual_history.push_back(norm);
+    if (t == 1.0 && norm < options.roundoff_tolerance &&
+        dx.lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>())) {
+      res.converged = true;
+      break;
+    }
+  }
+  res.residual = norm;
+  if (norm < options.tolerance) res.converged = true;
+  if (!res.converged && res.message.empty()) {
+    std::ostringstream m;
+    m << "no convergence in " << options.max_iterations << " iterations";
+    res.message = m.str();
+  }
+  return res;
+}
+
+}  // namespace nc

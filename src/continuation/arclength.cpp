@@ -1,0 +1,113 @@
+#include "neutral/continuation/arclength.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <LOCA.H>
+#include <LOCA_LAPACK.H>
+
+namespace nc {
+namespace {
+
+// LOCA's view of a ParametrizedSystem: parameters travel by name in a LOCA::ParameterVector.
+class LocaInterface : public LOCA::LAPACK::Interface {
+ public:
+  LocaInterface(const ParametrizedSystem& system, const Eigen::VectorXd& x0, const std::vector<double>& p,
+                ArclengthResult& result)
+      : system_(system), names_(system.parameter_names()), p_(p), x0_(static_cast<int>(x0.size())), result_(result) {
+    for (int i = 0; i < x0.size(); ++i) x0_(i) = x0(i);
+    for (size_t k = 0; k < names_.size(); ++k) params_.addParameter(names_[k], p_[k]);
+  }
+  const NOX::LAPACK::Vector& getInitialGuess() override { return x0_; }
+  bool computeF(NOX::LAPACK::Vector& f, const NOX::LAPACK::Vector& x) override {
+    Eigen::VectorXd fx;
+    const bool ok = system_.residual(to_eigen(x), p_, fx);
+    for (int i = 0; i < fx.size(); ++i) f(i) = fx(i);
+    result_.last_residual = ok ? fx.norm() : HUGE_VAL;
+    return ok;
+  }
+  bool computeJacobian(NOX::LAPACK::Matrix<double>& J, const NOX::LAPACK::Vector& x) override {
+    Eigen::MatrixXd Jx;
+    const bool ok = system_.jacobian(to_eigen(x), p_, Jx);
+    for (int i = 0; i < Jx.rows(); ++i)
+      for (int j = 0; j < Jx.cols(); ++j) J(i, j) = Jx(i, j);
+    return ok;
+  }
+  void setParams(const LOCA::ParameterVector& pv) override {
+    for (size_t k = 0; k < names_.size(); ++k) p_[k] = pv.getValue(names_[k]);
+  }
+  void printSolution(const NOX::LAPACK::Vector& x, const double value) override {
+    result_.points.push_back({value, to_eigen(x)});
+  }
+  const LOCA::ParameterVector& params() const { return params_; }
+
+ private:
+  static Eigen::VectorXd to_eigen(const NOX::LAPACK::Vector& v) {
+    Eigen::VectorXd e(v.length());
+    for (int i = 0; i < v.length(); ++i) e(i) = v(i);
+    return e;
+  }
+  const ParametrizedSystem& system_;
+  std::vector<std::string> names_;
+  std::vector<double> p_;
+  LOCA::ParameterVector params_;
+  NOX::LAPACK::Vector x0_;
+  ArclengthResult& result_;
+};
+
+}  // namespace
+
+ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen::VectorXd& x0,
+                                   const std::vector<double>& p, const ArclengthOptions& o) {
+  ArclengthResult result;
+  const auto names = system.parameter_names();
+  bool known = false;
+  for (const auto& n : names) known = known || n == o.parameter;
+  if (!known) throw std::invalid_argument("no parameter named " + o.parameter);
+  const double dir = o.stop >= o.start ? 1.0 : -1.0;
+
+  auto pl = Teuchos::rcp(new Teuchos::ParameterList);
+  auto& loca = pl->sublist("LOCA");
+  auto& st = loca.sublist("Stepper");
+  st.set("Continuation Method", "Arc Length");
+  st.set("Continuation Parameter", o.parameter);
+  st.set("Initial Value", o.start);
+  st.set("Max Value", std::max(o.start, o.stop));
+  st.set("Min Value", std::min(o.start, o.stop));
+  st.set("Max Steps", o.max_steps);
+  st.set("Max Nonlinear Iterations", 12);
+  st.set("Hit Continuation Bound", true);
+  auto& ss = loca.sublist("Step Size");
+  ss.set("Initial Step Size", dir * o.initial_step);
+  ss.set("Max Step Size", o.max_step);
+  ss.set("Min Step Size", o.min_step);
+  ss.set("Aggressiveness", 0.5);
+  loca.sublist("Utilities").set("Output Information", 0);
+  auto& nl = pl->sublist("NOX");
+  nl.sublist("Printing").set("Output Information", 0);
+  nl.set("Nonlinear Solver", "Line Search Based");
+
+  auto gd = LOCA::createGlobalData(pl);
+  auto iface = Teuchos::rcp(new LocaInterface(system, x0, p, result));
+  auto grp = Teuchos::rcp(new LOCA::LAPACK::Group(gd, *iface));
+  grp->setParams(iface->params());
+  auto normf = Teuchos::rcp(new NOX::StatusTest::NormF(o.tolerance));
+  auto maxit = Teuchos::rcp(new NOX::StatusTest::MaxIters(12));
+  auto combo = Teuchos::rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::OR, normf, maxit));
+  LOCA::Stepper stepper(gd, grp, combo, pl);
+  const auto status = stepper.run();
+  result.finished = (status == LOCA::Abstract::Iterator::Finished) && !result.points.empty() &&
+                    std::abs(result.points.back().value - o.stop) <= 1e-9 * std::max(1.0, std::abs(o.stop));
+  if (!result.finished) {
+    std::ostringstream m;
+    m << "continuation in " << o.parameter << " stopped at " << o.parameter << " = "
+      << (result.points.empty() ? o.start : result.points.back().value) << " after " << result.points.size()
+      << " accepted steps (target " << o.stop << "), last residual " << result.last_residual;
+    result.message = m.str();
+  }
+  LOCA::destroyGlobalData(gd);
+  return result;
+}
+
+}  // namespace nc

@@ -1,0 +1,119 @@
+#include "neutral/discretization/grid.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace nc {
+
+std::string Grid::describe() const {
+  if (method == Method::Chebyshev) return "chebyshev N=" + std::to_string(N);
+  return "fd order " + std::to_string(fd_order) + " N=" + std::to_string(N);
+}
+
+Grid make_chebyshev_grid(int N) {
+  if (N < 4) throw std::invalid_argument("chebyshev grid needs N >= 4");
+  Grid g;
+  g.method = Method::Chebyshev;
+  g.N = N;
+  const int n = N + 1;
+  g.y.resize(n);
+  Eigen::VectorXd bw(n);
+  for (int j = 0; j < n; ++j) {
+    g.y(j) = -0.5 * std::cos(M_PI * j / N);
+    bw(j) = ((j % 2) ? -1.0 : 1.0) * ((j == 0 || j == N) ? 0.5 : 1.0);
+  }
+  // Exact symmetry of the node set, so that parity splits are exact.
+  for (int j = 0; j <= N / 2; ++j) g.y(N - j) = -g.y(j);
+  if (N % 2 == 0) g.y(N / 2) = 0.0;
+  g.D1.setZero(n, n);
+  for (int i = 0; i < n; ++i) {
+    double diag = 0;
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      g.D1(i, j) = (bw(j) / bw(i)) / (g.y(i) - g.y(j));
+      diag -= g.D1(i, j);
+    }
+    g.D1(i, i) = diag;
+  }
+  g.D2 = g.D1 * g.D1;
+  // Clenshaw-Curtis weights on [-1, 1], scaled to [-1/2, 1/2].
+  g.w.setZero(n);
+  for (int j = 0; j < n; ++j) {
+    const double theta = M_PI * j / N;
+    double s = 0;
+    const int kmax = N / 2;
+    for (int k = 1; k <= kmax; ++k) {
+      const double b = (k == N / 2 && N % 2 == 0) ? 1.0 : 2.0;
+      s += b * std::cos(2.0 * k * theta) / (4.0 * k * k - 1.0);
+    }
+    const double c = (j == 0 || j == N) ? 1.0 : 2.0;
+    g.w(j) = 0.5 * c / N * (1.0 - s);
+  }
+  return g;
+}
+
+Eigen::MatrixXd fornberg_weights(double z, const Eigen::VectorXd& x, int m) {
+  const int n = static_cast<int>(x.size());
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, m + 1);
+  double c1 = 1.0, c4 = x(0) - z;
+  c(0, 0) = 1.0;
+  for (int i = 1; i < n; ++i) {
+    const int mn = std::min(i, m);
+    double c2 = 1.0;
+    const double c5 = c4;
+    c4 = x(i) - z;
+    for (int j = 0; j < i; ++j) {
+      const double c3 = x(i) - x(j);
+      c2 *= c3;
+      if (j == i - 1) {
+        for (int k = mn; k >= 1; --k) c(i, k) = c1 * (k * c(i - 1, k - 1) - c5 * c(i - 1, k)) / c2;
+        c(i, 0) = -c1 * c5 * c(i - 1, 0) / c2;
+      }
+      for (int k = mn; k >= 1; --k) c(j, k) = (c4 * c(j, k) - k * c(j, k - 1)) / c3;
+      c(j, 0) = c4 * c(j, 0) / c3;
+    }
+    c1 = c2;
+  }
+  return c;
+}
+
+namespace {
+// Fills row i of D with the derivative of order `deriv` on a stencil of `width` points,
+// centred where possible and shifted inside the grid near the walls.
+void fill_row(Eigen::MatrixXd& D, const Eigen::VectorXd& y, int i, int width, int deriv) {
+  const int n = static_cast<int>(y.size());
+  int start = i - width / 2;
+  start = std::max(0, std::min(start, n - width));
+  const Eigen::VectorXd xs = y.segment(start, width);
+  const Eigen::MatrixXd c = fornberg_weights(y(i), xs, deriv);
+  for (int j = 0; j < width; ++j) D(i, start + j) = c(j, deriv);
+}
+}  // namespace
+
+Grid make_fd_grid(int N, int order) {
+  if (order < 2 || order % 2) throw std::invalid_argument("fd order must be even and >= 2");
+  if (N < order + 2) throw std::invalid_argument("fd grid needs N >= order + 2");
+  if (N % 2) throw std::invalid_argument("fd grid needs an even N (Simpson weights)");
+  Grid g;
+  g.method = Method::FiniteDifference;
+  g.N = N;
+  g.fd_order = order;
+  const int n = N + 1;
+  g.y.resize(n);
+  for (int j = 0; j < n; ++j) g.y(j) = -0.5 + static_cast<double>(j) / N;
+  for (int j = 0; j <= N / 2; ++j) g.y(N - j) = -g.y(j);
+  g.y(N / 2) = 0.0;
+  g.D1.setZero(n, n);
+  g.D2.setZero(n, n);
+  for (int i = 0; i < n; ++i) {
+    fill_row(g.D1, g.y, i, order + 1, 1);
+    const bool centred = (i - order / 2 >= 0) && (i + order / 2 <= N);
+    fill_row(g.D2, g.y, i, centred ? order + 1 : order + 2, 2);
+  }
+  const double h = 1.0 / N;
+  g.w.resize(n);
+  for (int j = 0; j < n; ++j) g.w(j) = h / 3.0 * ((j == 0 || j == N) ? 1.0 : (j % 2 ? 4.0 : 2.0));
+  return g;
+}
+
+}  // namespace nc

@@ -1,0 +1,106 @@
+// Scene base_state: the fully developed profiles at one or more parameter points
+// (figures 2-4 of Wang, Jackson & Sundaresan 1997).
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinds.hpp"
+#include "neutral/base/base_state.hpp"
+
+namespace nc {
+namespace {
+
+std::string case_title(const SceneInput& in, const Case& c) {
+  std::ostringstream o;
+  const auto params = in.problem->parameters();
+  for (size_t k = 0; k < params.size(); ++k) {
+    if (params[k].yaml_path.rfind("state.", 0) != 0) continue;
+    o << (o.tellp() ? ", " : "") << params[k].name << " = " << c.p[k];
+  }
+  return o.str();
+}
+
+// Columns of varying parameters, then Y, then the problem's profile fields.
+std::string profile_header(const SceneInput& in) {
+  std::string h;
+  for (const auto& n : in.varying_names) h += n + ",";
+  h += "Y";
+  const auto fields = in.problem->fields();
+  for (int f : in.problem->profile_fields()) h += "," + fields[f].name;
+  return h + "\n";
+}
+
+std::string profile_plot(const SceneInput& in) {
+  const auto fields = in.problem->fields();
+  const auto pf = in.problem->profile_fields();
+  const int lead = static_cast<int>(in.varying_names.size());
+  std::ostringstream g;
+  g << "set terminal pngcairo noenhanced size " << 420 * pf.size() << ",420 font 'Sans,10'\nset output OUT\n"
+    << "set datafile separator ','\nset key top left\nset grid\n"
+    << "set multiplot layout 1," << pf.size() << " title '" << in.problem->name() << ": " << case_title(in, in.cases[0])
+    << "'\n";
+  const char* dash[] = {"1", "3", "2", "4", "5"};
+  for (size_t j = 0; j < pf.size(); ++j) {
+    g << "set xlabel 'Y'\nset ylabel '" << fields[pf[j]].name << "'\nplot ";
+    for (size_t c = 0; c < in.cases.size(); ++c) {
+      std::string cond = "1";
+      for (int v = 0; v < lead; ++v) cond += " && abs($" + std::to_string(v + 1) + " - (" + std::to_string(in.cases[c].varying[v].second) + ")) < 1e-12";
+      g << (c ? ", " : "") << "'profile.csv' every ::1 using ($" << lead + 1 << "):((" << cond << ") ? $"
+        << lead + 2 + static_cast<int>(j) << " : NaN) with lines lw 2 dt " << dash[c % 5] << " lc rgb 'black' title '"
+        << (in.cases[c].varying.empty() ? fields[pf[j]].name : in.cases[c].label()) << "'";
+    }
+    g << "\n";
+  }
+  g << "unset multiplot\n";
+  return g.str();
+}
+
+int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const BaseSystem system(*in.problem, in.grid.make());
+  const auto params = in.problem->parameters();
+  std::ostringstream csv;
+  csv << std::setprecision(10) << profile_header(in);
+  nlohmann::json cases = nlohmann::json::array();
+  for (const auto& c : in.cases) {
+    const BaseState st = solve_base_state(system, c.p);
+    const auto q = nodal_fields(system, st);
+    for (int i = 0; i < system.grid().n_nodes(); ++i) {
+      for (const auto& v : c.varying) csv << num(v.second) << ",";
+      csv << num(system.grid().y(i));
+      for (int f : in.problem->profile_fields()) csv << "," << num(q[f][i]);
+      csv << "\n";
+    }
+    nlohmann::json j;
+    for (size_t k = 0; k < params.size(); ++k) j[params[k].name] = st.p[k];
+    for (const auto& [name, value] : summarize(system, st)) j[name] = value;
+    j["N"] = system.grid().N;
+    j["method"] = in.grid.method == Method::Chebyshev ? "chebyshev" : "fd";
+    j["residual"] = st.residual;
+    j["newton_iterations"] = st.newton.iterations;
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it->is_number_float() && !std::isfinite(it->get<double>())) throw SolveError("non-finite " + it.key());
+    cases.push_back(j);
+    log << (c.varying.empty() ? std::string("base state") : c.label()) << ":";
+    for (const auto& [name, value] : summarize(system, st)) log << " " << name << " = " << std::setprecision(6) << value;
+    log << "  (" << system.grid().describe() << ", residual " << std::setprecision(2) << st.residual << ")\n";
+  }
+  nlohmann::json summary = cases.size() == 1 ? cases[0] : nlohmann::json::object();
+  summary["scene"] = "base_state";
+  summary["problem"] = in.problem->name();
+  summary["cases"] = cases;
+  out.write("profile.csv", csv.str());
+  out.write("summary.json", summary.dump(2) + "\n");
+  if (in.plot) out.plot("profile.png", profile_plot(in));
+  return 0;
+}
+
+}  // namespace
+
+SceneKind base_state_scene() {
+  return {"base_state", "fully developed profiles (profile.csv, summary.json, profile.png); figures 2-4",
+          [] { return std::vector<KeySpec>{}; }, nullptr, run_base_state};
+}
+
+}  // namespace nc

@@ -1,0 +1,190 @@
+// Scene base_sweep: the base state followed by pseudo-arclength continuation (LOCA) in one
+// parameter, for each case of the scene (figure 5 of Wang, Jackson & Sundaresan 1997: mean
+// velocity and flux against nubar for several widths).
+#include <algorithm>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinds.hpp"
+#include "neutral/base/base_state.hpp"
+#include "neutral/continuation/arclength.hpp"
+
+namespace nc {
+namespace {
+
+std::vector<KeySpec> sweep_keys() {
+  KeySpec par{"sweep.parameter", KeyType::String};
+  par.choices = {"nubar", "width", "e_p", "e_w", "phi", "alpha"};
+  par.default_text = "nubar";
+  par.help = "the parameter to continue in";
+  KeySpec from{"sweep.from", KeyType::Number};
+  from.help = "start value of the continuation parameter";
+  KeySpec to{"sweep.to", KeyType::Number};
+  to.help = "end value of the continuation parameter";
+  KeySpec step{"sweep.max_step", KeyType::Number};
+  step.min = 0;
+  step.min_inclusive = false;
+  step.default_text = "(to - from)/40";
+  step.help = "largest continuation step (LOCA 'Max Step Size')";
+  return {par, from, to, step};
+}
+
+// Where along the sampled curve `col` peaks: the vertex of the parabola through the largest
+// sample and its neighbours (the curve is smooth; the steps are small).
+std::pair<double, double> peak(const std::vector<std::vector<double>>& rows, int xcol, int col) {
+  size_t m = 0;
+  for (size_t i = 1; i < rows.size(); ++i)
+    if (rows[i][col] > rows[m][col]) m = i;
+  if (m == 0 || m + 1 >= rows.size()) return {rows[m][xcol], rows[m][col]};
+  const double x0 = rows[m - 1][xcol], x1 = rows[m][xcol], x2 = rows[m + 1][xcol];
+  const double y0 = rows[m - 1][col], y1 = rows[m][col], y2 = rows[m + 1][col];
+  const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1), a = (d12 - d01) / (x2 - x0);
+  if (a >= 0) return {x1, y1};
+  const double xv = 0.5 * (x0 + x1) - d01 / (2 * a);
+  const double yv = y0 + d01 * (xv - x0) + a * (xv - x0) * (xv - x1);
+  return {xv, yv};
+}
+
+int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const BaseSystem system(*in.problem, in.grid.make());
+  const auto params = in.problem->parameters();
+  const std::string par = in.file.string("sweep.parameter", "nubar");
+  const int ip = in.problem->param_index(par);
+  const double from = in.file.number("sweep.from", 0), to = in.file.number("sweep.to", 0);
+  const double max_step = in.file.number("sweep.max_step", std::abs(to - from) / 40);
+
+  // Columns: the problem's sweep columns, then the continued and varying parameters not among them.
+  std::vector<std::string> cols = in.problem->sweep_columns();
+  for (const auto& n : in.varying_names)
+    if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);
+  if (std::find(cols.begin(), cols.end(), par) == cols.end()) cols.push_back(par);
+
+  std::ostringstream csv;
+  for (size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
+  csv << "\n";
+  nlohmann::json cases = nlohmann::json::array();
+  std::vector<std::vector<std::vector<double>>> all_rows;
+  for (const auto& c : in.cases) {
+    std::vector<double> p = c.p;
+    p[ip] = from;
+    const BaseState start = solve_base_state(system, p);
+    ArclengthOptions o;
+    o.parameter = par;
+    o.start = from;
+    o.stop = to;
+    o.initial_step = max_step / 4;
+    o.max_step = max_step;
+    o.min_step = 1e-6 * max_step;
+    o.tolerance = 1e-8;
+    const ArclengthResult r = continue_arclength(system, start.x, start.p, o);
+    if (!r.finished) throw SolveError("base_sweep at " + c.label() + ": " + r.message);
+    std::vector<std::vector<double>> rows;
+    for (const auto& pt : r.points) {
+      BaseState st;
+      st.x = pt.x;
+      st.p = p;
+      st.p[ip] = pt.value;
+      st.p = system.with_unknowns(st.x, st.p);
+      const auto s = summarize(system, st);
+      std::vector<double> row;
+      for (const auto& col : cols) {
+        double v = 0;
+        bool found = false;
+        for (const auto& [name, value] : s)
+          if (name == col) v = value, found = true;
+        if (!found) v = st.p[in.problem->param_index(col)];
+        row.push_back(v);
+      }
+      rows.push_back(row);
+    }
+    for (const auto& row : rows) {
+      for (size_t i = 0; i < row.size(); ++i) csv << (i ? "," : "") << num(row[i]);
+      csv << "\n";
+    }
+    nlohmann::json j;
+    for (const auto& v : c.varying) j[v.first] = v.second;
+    j["points"] = rows.size();
+    const int xcol = static_cast<int>(std::find(cols.begin(), cols.end(), par) - cols.begin());
+    log << (c.varying.empty() ? std::string("sweep") : c.label()) << ": " << rows.size() << " continuation steps in "
+        << par << " from " << from << " to " << to;
+    for (const std::string name : {"ubar", "flux"}) {
+      const auto it = std::find(cols.begin(), cols.end(), name);
+      if (it == cols.end()) continue;
+      const auto [xm, ym] = peak(rows, xcol, static_cast<int>(it - cols.begin()));
+      j[name + "_max"] = ym;
+      j[name + "_argmax_" + par] = xm;
+      log << "; max " << name << " = " << std::setprecision(5) << ym << " at " << par << " = " << xm;
+    }
+    log << "\n";
+    cases.push_back(j);
+    all_rows.push_back(rows);
+  }
+  out.write("sweep.csv", csv.str());
+  nlohmann::json summary;
+  summary["scene"] = "base_sweep";
+  summary["parameter"] = par;
+  summary["N"] = system.grid().N;
+  summary["cases"] = cases;
+  out.write("summary.json", summary.dump(2) + "\n");
+
+  if (in.plot) {
+    // One panel per summary column after the continued parameter (figure 5: ubar and flux).
+    std::vector<int> ycols;
+    for (const std::string name : {"ubar", "flux"}) {
+      const auto it = std::find(cols.begin(), cols.end(), name);
+      if (it != cols.end()) ycols.push_back(static_cast<int>(it - cols.begin()));
+    }
+    const int xcol = static_cast<int>(std::find(cols.begin(), cols.end(), par) - cols.begin());
+    std::ostringstream g;
+    g << "set terminal pngcairo noenhanced size " << 480 * ycols.size() << ",420 font 'Sans,10'\nset output OUT\n"
+      << "set datafile separator ','\nset key top left\nset grid\nset multiplot layout 1," << ycols.size()
+      << " title 'base state continued in " << par << " (LOCA arclength)'\n";
+    for (int yc : ycols) {
+      g << "set xlabel '" << par << "'\nset ylabel '" << cols[yc] << "'\nplot ";
+      size_t offset = 1;
+      for (size_t c = 0; c < in.cases.size(); ++c) {
+        g << (c ? ", " : "") << "'sweep.csv' every ::" << offset << "::" << offset + all_rows[c].size() - 1
+          << " using " << xcol + 1 << ":" << yc + 1 << " with lines lw 2 title '"
+          << (in.cases[c].varying.empty() ? cols[yc] : in.cases[c].label()) << "'";
+        offset += all_rows[c].size();
+      }
+      g << "\n";
+    }
+    g << "unset multiplot\n";
+    out.plot("sweep.png", g.str());
+  }
+  return 0;
+}
+
+void check_sweep(const SceneInput& in) {
+  const std::string par = in.file.string("sweep.parameter", "nubar");
+  const auto params = in.problem->parameters();
+  const int ip = in.problem->param_index(par);
+  const auto& info = params[ip];
+  for (const std::string key : {"sweep.from", "sweep.to"}) {
+    const double v = in.file.number(key, 0);
+    const bool low = info.min_inclusive ? v < info.min : v <= info.min;
+    const bool high = info.max_inclusive ? v > info.max : v >= info.max;
+    if (low || high) in.file.fail(key, "'" + key + "' = " + num(v) + " is outside the range of " + par + " (" + info.help + ")");
+    for (const auto& c : in.cases) {
+      std::vector<double> p = c.p;
+      p[ip] = v;
+      const auto [name, rule] = in.problem->check_parameters(p.data());
+      if (!name.empty()) in.file.fail(key, "'" + key + "' breaks the rule " + rule);
+    }
+  }
+  if (in.file.number("sweep.from", 0) == in.file.number("sweep.to", 0))
+    in.file.fail("sweep.to", "'sweep.to' must differ from 'sweep.from'");
+}
+
+}  // namespace
+
+SceneKind base_sweep_scene() {
+  return {"base_sweep", "base state continued in one parameter by LOCA (sweep.csv, summary.json, sweep.png); figure 5",
+          sweep_keys, check_sweep, run_base_sweep};
+}
+
+}  // namespace nc

@@ -1,0 +1,8 @@
+#pragma once
+// The scene kinds the tool offers, one file each.
+#include "neutral/scene/scene.hpp"
+
+namespace nc {
+SceneKind base_state_scene();
+SceneKind base_sweep_scene();
+}  // namespace nc

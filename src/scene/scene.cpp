@@ -1,0 +1,166 @@
+#include "neutral/scene/scene.hpp"
+
+#include <sstream>
+
+#include "kinds.hpp"
+#include "neutral/core/registry.hpp"
+
+namespace nc {
+
+std::string Case::label() const {
+  std::ostringstream o;
+  for (size_t i = 0; i < varying.size(); ++i) o << (i ? ", " : "") << varying[i].first << " = " << varying[i].second;
+  return o.str();
+}
+
+Grid GridSpec::make() const {
+  return method == Method::Chebyshev ? make_chebyshev_grid(N) : make_fd_grid(N, fd_order);
+}
+
+const std::vector<SceneKind>& scene_kinds() {
+  static const std::vector<SceneKind> kinds = {base_state_scene(), base_sweep_scene()};
+  return kinds;
+}
+
+const SceneKind* find_scene_kind(const std::string& name) {
+  for (const auto& k : scene_kinds())
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+std::vector<KeySpec> common_keys(const PdeProblem& problem) {
+  std::vector<KeySpec> keys;
+  KeySpec scene{"scene", KeyType::String};
+  for (const auto& k : scene_kinds()) scene.choices.push_back(k.name);
+  scene.help = "the kind of result to compute";
+  keys.push_back(scene);
+  KeySpec prob{"problem", KeyType::String};
+  prob.choices = problem_names();
+  prob.default_text = "granular_channel";
+  prob.help = "the registered problem to solve";
+  keys.push_back(prob);
+  for (const auto& p : problem.parameters()) {
+    if (p.yaml_path.empty()) continue;
+    KeySpec k{p.yaml_path, KeyType::Number};
+    k.list_allowed = true;
+    k.min = p.min;
+    k.max = p.max;
+    k.min_inclusive = p.min_inclusive;
+    k.max_inclusive = p.max_inclusive;
+    std::ostringstream d;
+    d << p.default_value;
+    k.default_text = d.str();
+    k.help = p.help + "; a list runs each value";
+    keys.push_back(k);
+  }
+  KeySpec method{"discretization.method", KeyType::String};
+  method.choices = {"chebyshev", "fd"};
+  method.default_text = "chebyshev";
+  method.help = "Chebyshev collocation (spectral) or finite differences";
+  keys.push_back(method);
+  KeySpec N{"discretization.N", KeyType::Integer};
+  N.min = 8;
+  N.max = 2000;
+  N.default_text = "48";
+  N.help = "number of grid intervals across the channel (even; N+1 nodes)";
+  keys.push_back(N);
+  KeySpec order{"discretization.fd_order", KeyType::Integer};
+  order.min = 2;
+  order.max = 8;
+  order.default_text = "4";
+  order.help = "order of the finite differences (even), method fd only";
+  keys.push_back(order);
+  KeySpec plot{"output.plot", KeyType::Bool};
+  plot.default_text = "true";
+  plot.help = "draw the result with gnuplot (PNG)";
+  keys.push_back(plot);
+  return keys;
+}
+
+SceneInput read_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  SceneInput in;
+  in.file = load_scene_file(path, overrides);
+  const SceneFile& f = in.file;
+  // scene and problem first: the rest of the schema depends on them.
+  auto scene_node = f.find("scene");
+  if (!scene_node) f.fail("", "missing required key 'scene' (one of the kinds listed by neutral_curve --help)");
+  if (!scene_node->IsScalar()) f.fail("scene", "'scene' must be the name of a scene kind");
+  in.kind = scene_node->as<std::string>();
+  const SceneKind* kind = find_scene_kind(in.kind);
+  if (!kind) {
+    std::string names;
+    for (const auto& k : scene_kinds()) names += (names.empty() ? "" : ", ") + k.name;
+    f.fail("scene", "unknown scene kind '" + in.kind + "' (one of " + names + ")");
+  }
+  const std::string problem_name = f.find("problem") && f.find("problem")->IsScalar() ? f.string("problem", "") : "granular_channel";
+  in.problem = make_problem(problem_name);
+  if (!in.problem) f.fail("problem", "unknown problem '" + problem_name + "'");
+  std::vector<KeySpec> schema = common_keys(*in.problem);
+  for (auto& k : kind->keys()) schema.push_back(k);
+  validate(f, schema);
+
+  in.grid.method = f.string("discretization.method", "chebyshev") == "fd" ? Method::FiniteDifference : Method::Chebyshev;
+  in.grid.N = f.integer("discretization.N", 48);
+  in.grid.fd_order = f.integer("discretization.fd_order", 4);
+  if (in.grid.N % 2) f.fail("discretization.N", "'discretization.N' must be even (a node on the centreline, symmetric grids)");
+  if (in.grid.fd_order % 2) f.fail("discretization.fd_order", "'discretization.fd_order' must be even");
+  if (in.grid.method == Method::FiniteDifference && in.grid.N < in.grid.fd_order + 2)
+    f.fail("discretization.N", "'discretization.N' must be at least fd_order + 2 for finite differences");
+  in.plot = f.boolean("output.plot", true);
+
+  // Cases: the Cartesian product of every parameter given as a list.
+  const auto params = in.problem->parameters();
+  std::vector<double> base(params.size());
+  std::vector<std::pair<int, std::vector<double>>> lists;
+  for (size_t k = 0; k < params.size(); ++k) {
+    base[k] = params[k].default_value;
+    if (params[k].yaml_path.empty()) continue;
+    const auto values = f.numbers(params[k].yaml_path, {params[k].default_value});
+    base[k] = values.front();
+    if (values.size() > 1) {
+      lists.push_back({static_cast<int>(k), values});
+      in.varying_names.push_back(params[k].name);
+    }
+  }
+  in.cases.push_back({base, {}});
+  for (const auto& [k, values] : lists) {
+    std::vector<Case> next;
+    for (const auto& c : in.cases)
+      for (double v : values) {
+        Case d = c;
+        d.p[k] = v;
+        d.varying.push_back({params[k].name, v});
+        next.push_back(d);
+      }
+    in.cases = next;
+  }
+  for (const auto& c : in.cases) {
+    const auto [name, rule] = in.problem->check_parameters(c.p.data());
+    if (!name.empty()) {
+      std::string yaml_path = name;
+      for (const auto& p : params)
+        if (p.name == name) yaml_path = p.yaml_path;
+      f.fail(yaml_path, "'" + yaml_path + "' breaks the rule " + rule + (c.varying.empty() ? "" : " at " + c.label()));
+    }
+  }
+  if (kind->check) kind->check(in);
+  return in;
+}
+
+std::string describe_schema() {
+  std::ostringstream o;
+  auto problem = make_problem("granular_channel");
+  o << "Keys of every scene (problem granular_channel):\n";
+  for (const auto& k : common_keys(*problem))
+    o << "  " << k.path << " = " << (k.default_text.empty() ? "(required)" : k.default_text) << "  [" << k.rule()
+      << "]  " << k.help << "\n";
+  for (const auto& kind : scene_kinds()) {
+    o << "\nscene: " << kind.name << " - " << kind.summary << "\n";
+    for (const auto& k : kind.keys())
+      o << "  " << k.path << " = " << (k.default_text.empty() ? "(required)" : k.default_text) << "  [" << k.rule()
+        << "]  " << k.help << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace nc
