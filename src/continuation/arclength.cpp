@@ -23,16 +23,18 @@ class LocaInterface : public LOCA::LAPACK::Interface {
   bool computeF(NOX::LAPACK::Vector& f, const NOX::LAPACK::Vector& x) override {
     Eigen::VectorXd fx;
     const bool ok = system_.residual(to_eigen(x), p_, fx);
-    for (int i = 0; i < fx.size(); ++i) f(i) = fx(i);
+    // Outside the domain (a predictor step beyond nu_m, say) F is reported as huge rather than
+    // as an error: Newton then fails and LOCA cuts the step, instead of aborting the run.
+    for (int i = 0; i < fx.size(); ++i) f(i) = ok ? fx(i) : 1e30;
     result_.last_residual = ok ? fx.norm() : HUGE_VAL;
-    return ok;
+    return true;
   }
   bool computeJacobian(NOX::LAPACK::Matrix<double>& J, const NOX::LAPACK::Vector& x) override {
     Eigen::MatrixXd Jx;
     const bool ok = system_.jacobian(to_eigen(x), p_, Jx);
     for (int i = 0; i < Jx.rows(); ++i)
-      for (int j = 0; j < Jx.cols(); ++j) J(i, j) = Jx(i, j);
-    return ok;
+      for (int j = 0; j < Jx.cols(); ++j) J(i, j) = ok ? Jx(i, j) : (i == j ? 1.0 : 0.0);
+    return true;
   }
   void setParams(const LOCA::ParameterVector& pv) override {
     for (size_t k = 0; k < names_.size(); ++k) p_[k] = pv.getValue(names_[k]);
@@ -92,16 +94,27 @@ ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen
   auto iface = Teuchos::rcp(new LocaInterface(system, x0, p, result));
   auto grp = Teuchos::rcp(new LOCA::LAPACK::Group(gd, *iface));
   grp->setParams(iface->params());
+  // Converged: F at the tolerance, or F small and the Newton update at round-off (wide channels
+  // have residual rows of size width^2, whose round-off floor lies above a fixed tolerance).
   auto normf = Teuchos::rcp(new NOX::StatusTest::NormF(o.tolerance));
+  auto normf_loose = Teuchos::rcp(new NOX::StatusTest::NormF(1e4 * o.tolerance));
+  auto update = Teuchos::rcp(new NOX::StatusTest::NormUpdate(1e-10));
+  auto roundoff = Teuchos::rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::AND, normf_loose, update));
   auto maxit = Teuchos::rcp(new NOX::StatusTest::MaxIters(12));
-  auto combo = Teuchos::rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::OR, normf, maxit));
+  auto combo = Teuchos::rcp(new NOX::StatusTest::Combo(NOX::StatusTest::Combo::OR, normf, roundoff));
+  combo->addStatusTest(maxit);
   LOCA::Stepper stepper(gd, grp, combo, pl);
-  const auto status = stepper.run();
+  LOCA::Abstract::Iterator::IteratorStatus status = LOCA::Abstract::Iterator::Failed;
+  try {
+    status = stepper.run();
+  } catch (const std::exception& e) {
+    result.message = std::string("LOCA: ") + e.what();
+  }
   result.finished = (status == LOCA::Abstract::Iterator::Finished) && !result.points.empty() &&
                     std::abs(result.points.back().value - o.stop) <= 1e-9 * std::max(1.0, std::abs(o.stop));
   if (!result.finished) {
     std::ostringstream m;
-    m << "continuation in " << o.parameter << " stopped at " << o.parameter << " = "
+    m << result.message << (result.message.empty() ? "" : "; ") << "continuation in " << o.parameter << " stopped at " << o.parameter << " = "
       << (result.points.empty() ? o.start : result.points.back().value) << " after " << result.points.size()
       << " accepted steps (target " << o.stop << "), last residual " << result.last_residual;
     result.message = m.str();

@@ -90,6 +90,25 @@ void fill_row(Eigen::MatrixXd& D, const Eigen::VectorXd& y, int i, int width, in
 }
 }  // namespace
 
+double interpolate(const Grid& g, const Eigen::VectorXd& f, double y) {
+  const int n = g.n_nodes();
+  if (g.method == Method::Chebyshev) {
+    double num = 0, den = 0;
+    for (int j = 0; j < n; ++j) {
+      if (y == g.y(j)) return f(j);
+      const double w = ((j % 2) ? -1.0 : 1.0) * ((j == 0 || j == g.N) ? 0.5 : 1.0) / (y - g.y(j));
+      num += w * f(j);
+      den += w;
+    }
+    return num / den;
+  }
+  const int width = g.fd_order + 1;
+  int start = static_cast<int>(std::floor((y + 0.5) * g.N)) - width / 2 + 1;
+  start = std::max(0, std::min(start, n - width));
+  const Eigen::MatrixXd c = fornberg_weights(y, g.y.segment(start, width), 0);
+  return c.col(0).dot(f.segment(start, width));
+}
+
 Grid make_fd_grid(int N, int order) {
   if (order < 2 || order % 2) throw std::invalid_argument("fd order must be even and >= 2");
   if (N < order + 2) throw std::invalid_argument("fd grid needs N >= order + 2");

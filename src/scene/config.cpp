@@ -72,8 +72,10 @@ std::string SceneFile::where(const std::string& path) const {
   for (const auto& part : split_path(path)) {
     const YAML::Node& cnode = node;
     if (!cnode.IsMap() || !cnode[part]) break;
+    // An empty value has no position of its own: point at its key.
+    for (auto it = cnode.begin(); it != cnode.end(); ++it)
+      if (it->first.as<std::string>() == part) mark = it->second.IsNull() ? it->first.Mark() : it->second.Mark();
     node.reset(cnode[part]);
-    mark = node.Mark();
   }
   if (mark.line < 0) return this->path;
   return mark_text(this->path, mark);
@@ -148,6 +150,7 @@ SceneFile load_scene_file(const std::string& path, const std::vector<std::string
 namespace {
 
 void check_scalar(const SceneFile& f, const std::string& path, const YAML::Node& n, const KeySpec& spec) {
+  if (n.IsNull()) f.fail(path, "'" + path + "' has no value (" + spec.rule() + ")");
   if (!n.IsScalar()) f.fail(path, "'" + path + "' must be a single value: " + spec.rule());
   switch (spec.type) {
     case KeyType::String: {

@@ -31,6 +31,10 @@ struct Grid {
 Grid make_chebyshev_grid(int N);
 Grid make_fd_grid(int N, int order);
 
+// The value at y of the grid function f: barycentric interpolation (chebyshev) or the local
+// polynomial of the fd stencil (fd).
+double interpolate(const Grid& grid, const Eigen::VectorXd& f, double y);
+
 // Fornberg's finite-difference weights: c(j, m) is the weight of node x[j] in the m-th
 // derivative at z, for m = 0..max_order.
 Eigen::MatrixXd fornberg_weights(double z, const Eigen::VectorXd& x, int max_order);

@@ -21,6 +21,7 @@ class ConfigError : public std::runtime_error {
 enum class KeyType { Number, Integer, String, Bool };
 
 struct KeySpec {
+  KeySpec(std::string path_, KeyType type_) : path(std::move(path_)), type(type_) {}
   std::string path;            // dotted, e.g. "wall.e_w"
   KeyType type = KeyType::Number;
   bool list_allowed = false;   // a list of values is accepted (the scene runs each)

@@ -1,0 +1,11 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(neutral_tests ${TEST_SOURCES})
+target_link_libraries(neutral_tests PRIVATE neutral_problems neutral_engine GTest::gtest_main)
+target_include_directories(neutral_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(neutral_tests PRIVATE
+  NEUTRAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" NEUTRAL_BINARY="$<TARGET_FILE:neutral_curve>")
+add_dependencies(neutral_tests neutral_curve)
+gtest_discover_tests(neutral_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,107 @@
+// Bad input: one clear error naming file, line and column and the rule broken; exit status 2;
+// nothing written.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "neutral/scene/scene.hpp"
+
+namespace fs = std::filesystem;
+using namespace nc;
+
+namespace {
+
+std::string write_scene(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "neutral_bad_input";
+  fs::create_directories(dir);
+  const fs::path p = dir / (name + ".yaml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kGood =
+    "scene: base_state\n"
+    "material: {e_p: 0.95, phi: 0.6}\n"
+    "wall:\n"
+    "  e_w: 0.5\n"
+    "state: {nubar: 0.15, width: 33.3}\n"
+    "discretization: {N: 24}\n";
+
+// Replaces `from` in the good scene by `to` and expects read_scene to fail with a message
+// containing each of `expected`.
+void expect_error(const std::string& name, const std::string& from, const std::string& to,
+                  const std::vector<std::string>& expected) {
+  std::string text = kGood;
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const std::string path = write_scene(name, text);
+  try {
+    read_scene(path, {});
+    FAIL() << name << ": no error";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const auto& s : expected) EXPECT_NE(msg.find(s), std::string::npos) << name << ": '" << s << "' not in: " << msg;
+  }
+}
+
+}  // namespace
+
+TEST(BadInput, GoodSceneReads) {
+  const SceneInput in = read_scene(write_scene("good", kGood), {});
+  EXPECT_EQ(in.cases.size(), 1u);
+}
+
+TEST(BadInput, UnknownKey) {
+  expect_error("unknown", "phi: 0.6}", "phi: 0.6, colour: red}", {"unknown.yaml:2:", "unknown key 'material.colour'"});
+}
+TEST(BadInput, MissingValue) { expect_error("missing", "e_w: 0.5", "e_w:", {"missing.yaml:4:", "'wall.e_w' has no value", "0 <= e_w <= 1"}); }
+TEST(BadInput, MistypedValue) { expect_error("mistyped", "nubar: 0.15", "nubar: lots", {"mistyped.yaml:5:", "'state.nubar' = lots is not a number"}); }
+TEST(BadInput, RestitutionOutOfRange) {
+  expect_error("ep", "e_p: 0.95", "e_p: 1.2", {"ep.yaml:2:", "0 <= e_p <= 1"});
+  expect_error("ew", "e_w: 0.5", "e_w: -0.1", {"ew.yaml:4:", "0 <= e_w <= 1"});
+}
+TEST(BadInput, NegativeSpecularity) { expect_error("phi", "phi: 0.6", "phi: -0.2", {"phi.yaml:2:", "0 < phi <= 1"}); }
+TEST(BadInput, NubarOutsideZeroToNuM) {
+  expect_error("nubar0", "nubar: 0.15", "nubar: 0", {"nubar0.yaml:5:", "0 < nubar"});
+  expect_error("nubar1", "nubar: 0.15", "nubar: 0.66", {"nubar1.yaml:5:", "nubar < nu_m"});
+}
+TEST(BadInput, NonPositiveWidth) { expect_error("width", "width: 33.3", "width: 0", {"width.yaml:5:", "width > 0"}); }
+TEST(BadInput, TooFewNodes) {
+  expect_error("n", "N: 24", "N: 4", {"n.yaml:6:", "8 <= N <= 2000"});
+  expect_error("nodd", "N: 24", "N: 25", {"nodd.yaml:6:", "must be even"});
+}
+TEST(BadInput, MalformedYaml) { expect_error("malformed", "wall:\n  e_w: 0.5", "wall: [e_w: 0.5", {"malformed.yaml:", "malformed YAML"}); }
+TEST(BadInput, ListWhereOneValueBelongs) { expect_error("list", "N: 24", "N: [24, 32]", {"list.yaml:6:", "takes one value"}); }
+TEST(BadInput, SetOverrideIsCheckedToo) {
+  try {
+    read_scene(write_scene("good", kGood), {"wall.e_w=1.5"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set wall.e_w=1.5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 <= e_w <= 1"), std::string::npos) << e.what();
+  }
+}
+
+// End to end: the executable exits 2, prints one error line, and creates no output.
+TEST(BadInput, ExecutableExitsTwoAndWritesNothing) {
+  std::string text = kGood;
+  text.replace(text.find("e_p: 0.95"), 9, "e_p: 7");
+  const std::string path = write_scene("exit2", text);
+  const fs::path out = fs::temp_directory_path() / "neutral_bad_input_out";
+  fs::remove_all(out);
+  const fs::path err = fs::temp_directory_path() / "neutral_bad_input.err";
+  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + path + " --out " + out.string() + " 2> " + err.string();
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_FALSE(fs::exists(out));
+  std::ifstream in(err);
+  std::string line, all;
+  int lines = 0;
+  while (std::getline(in, line)) all += line, ++lines;
+  EXPECT_EQ(lines, 1) << all;
+  EXPECT_NE(all.find("exit2.yaml:2:"), std::string::npos) << all;
+}
