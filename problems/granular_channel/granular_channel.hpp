@@ -65,6 +65,9 @@ class GranularChannel : public ProblemModel<GranularChannel> {
   std::vector<FieldInfo> fields() const override;
   std::vector<ParamInfo> parameters() const override;
   std::vector<int> wall_rows() const override { return {kU, kV, kT}; }
+  // v = 0 at the wall replaces y-momentum (variant 0, continuity kept up to the wall) or
+  // continuity (variant 1, y-momentum kept).
+  std::vector<std::vector<int>> wall_row_variants() const override { return {{kU, kV, kT}, {kU, kNu, kT}}; }
   std::vector<std::string> base_fields() const override { return {"u", "nu"}; }
   std::vector<int> base_rows() const override { return {kU, kT}; }
   std::vector<BaseConstraint> base_constraints() const override { return {{kA, kNubar}}; }

@@ -63,6 +63,11 @@ class PdeProblem {
   virtual void interior(const Fad* p, const Jet<Fad>* q, const Fad* q_t, Fad* r) const = 0;
   // Wall residual at side = -1 (Y = -1/2) or +1 (Y = +1/2); rows not in wall_rows() are ignored.
   virtual std::vector<int> wall_rows() const = 0;
+  // Where the wall conditions sit in the stability problem. Variant 0 puts the condition of
+  // wall row r in row r. A further variant maps wall_rows()[k] to the row given: it keeps a
+  // different PDE row at the wall. The physical spectrum does not depend on that choice; a
+  // mode that does is spurious (DispersionRelation compares them).
+  virtual std::vector<std::vector<int>> wall_row_variants() const { return {wall_rows()}; }
   virtual void wall(int side, const double* p, const Jet<double>* q, double* r) const = 0;
   virtual void wall(int side, const Fad* p, const Jet<Fad>* q, Fad* r) const = 0;
 

@@ -1,0 +1,56 @@
+#pragma once
+// DispersionRelation: the physical eigenvalues Omega(K) of one parameter point, by symmetry
+// class. It owns the rejection of spurious modes: the spectrum is computed on two grids, N and
+// N2 (about 1.5 N), and with each of the problem's wall-row variants at N; an eigenvalue is
+// kept only if every other computation has one within match_tolerance * |Omega| + 1e-10.
+// Modes that move with N or with the wall-row choice are discretisation artefacts
+// (unresolved or spurious wall modes); the physical ones converge and do not depend on it.
+#include <vector>
+
+#include "neutral/base/base_state.hpp"
+#include "neutral/stability/pencil.hpp"
+#include "neutral/stability/spectrum.hpp"
+
+namespace nc {
+
+struct Mode {
+  cd omega;
+  Symmetry symmetry;
+  double K;
+  Eigen::VectorXcd q;     // right eigenvector on the whole grid (fine grid N), if asked
+  Eigen::VectorXcd left;  // left eigenvector in the class (fine grid N), if asked
+  double growth() const { return omega.real(); }
+  double frequency() const { return omega.imag(); }
+  double speed() const { return -omega.imag() / K; }
+};
+
+class DispersionRelation {
+ public:
+  // base and check are the same parameter point solved on the grids N and N2.
+  DispersionRelation(const BaseSystem& base, const BaseState& state, const BaseSystem& check, const BaseState& check_state,
+                     double match_tolerance = 1e-4);
+
+  // The n least stable physical modes of a class at K, by decreasing growth.
+  std::vector<Mode> modes(double K, Symmetry s, int n, bool vectors = false) const;
+  // Every finite eigenvalue on the main grid, unfiltered (for diagnostics and tests).
+  std::vector<Eigenpair> raw(double K, Symmetry s, bool vectors = false) const;
+  // dOmega/dK of an eigenpair of class s at K from its left and right eigenvectors:
+  // psi^H L_K phi / psi^H B phi.
+  cd d_omega_dK(double K, Symmetry s, const Eigenpair& e) const;
+
+  const BaseSystem& base() const { return base_; }
+  const BaseState& state() const { return state_; }
+  const ClassPencil& pencil(Symmetry s) const { return s == Symmetry::Symmetric ? sym_ : anti_; }
+
+ private:
+  const BaseSystem& base_;
+  BaseState state_;
+  ClassPencil sym_, anti_;
+  std::vector<ClassPencil> sym_checks_, anti_checks_;
+  double tol_;
+};
+
+// The even N2 used for the spurious-mode check of grid N: round(1.5 N) made even.
+int check_resolution(int N);
+
+}  // namespace nc

@@ -1,0 +1,54 @@
+#pragma once
+// The linear stability operator of a base state: for perturbations q(Y) exp(Omega tau + i K X),
+//
+//     L(K) q = Omega B q,      L(K) = L0 + K L1 + K^2 L2,
+//
+// taken by automatic differentiation of the problem's nonlinear residual (the same residual
+// the base state solves), so the two can never disagree. x-derivatives enter at most twice
+// and the base state does not depend on X, hence the quadratic dependence on K: the three
+// matrices are assembled once per base state and dL/dK = L1 + 2 K L2 is exact. Wall rows
+// carry the linearised wall conditions and have zero rows in B.
+//
+// Unknowns are field-major: index f * (N+1) + i for field f at node i; row f * (N+1) + i is
+// the equation of field f's row at node i.
+#include <complex>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "neutral/base/base_state.hpp"
+
+namespace nc {
+
+using cd = std::complex<double>;
+
+struct Pencil {
+  Eigen::MatrixXcd L0, L1, L2;
+  Eigen::MatrixXd B;
+  Eigen::MatrixXcd L(double K) const { return L0 + K * L1 + (K * K) * L2; }
+  Eigen::MatrixXcd dL(double K) const { return L1 + (2.0 * K) * L2; }
+  int size() const { return static_cast<int>(B.rows()); }
+};
+
+// variant: which of the problem's wall_row_variants() places the wall conditions.
+Pencil linearize(const BaseSystem& system, const BaseState& state, int variant = 0);
+
+// Symmetry classes under Y -> -Y: Symmetric (fields with their declared parity, e.g. the
+// symmetric density waves of granular flow: u, nu, T even, v odd) and Antisymmetric (all
+// parities flipped).
+enum class Symmetry { Symmetric, Antisymmetric };
+char symmetry_code(Symmetry s);  // 'S' or 'A'
+
+// The restriction of the pencil to one symmetry class on the half grid Y >= 0: unknowns and
+// rows at nodes N/2..N, except the centreline node of fields odd in that class (zero there).
+// expand maps half-grid unknowns to the whole grid.
+struct ClassPencil {
+  Symmetry symmetry;
+  Pencil pencil;
+  Eigen::MatrixXd expand;   // (n_fields (N+1)) x (reduced size)
+  Eigen::MatrixXd restrict_rows;  // reduced rows x full rows (a selection)
+};
+
+ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int N, Symmetry s);
+
+}  // namespace nc

@@ -1,0 +1,44 @@
+#include "neutral/stability/spectrum.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+extern "C" void zggev_(const char* jobvl, const char* jobvr, const int* n, std::complex<double>* a, const int* lda,
+                       std::complex<double>* b, const int* ldb, std::complex<double>* alpha, std::complex<double>* beta,
+                       std::complex<double>* vl, const int* ldvl, std::complex<double>* vr, const int* ldvr,
+                       std::complex<double>* work, const int* lwork, double* rwork, int* info, size_t, size_t);
+
+namespace nc {
+
+std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen::MatrixXcd& B0, bool right, bool left) {
+  const int n = static_cast<int>(A0.rows());
+  Eigen::MatrixXcd A = A0, B = B0;
+  Eigen::VectorXcd alpha(n), beta(n);
+  Eigen::MatrixXcd VL(left ? n : 1, left ? n : 1), VR(right ? n : 1, right ? n : 1);
+  const char jl = left ? 'V' : 'N', jr = right ? 'V' : 'N';
+  const int ldvl = static_cast<int>(VL.rows()), ldvr = static_cast<int>(VR.rows());
+  int info = 0, lwork = -1;
+  std::complex<double> wq;
+  Eigen::VectorXd rwork(8 * n);
+  zggev_(&jl, &jr, &n, A.data(), &n, B.data(), &n, alpha.data(), beta.data(), VL.data(), &ldvl, VR.data(), &ldvr, &wq,
+         &lwork, rwork.data(), &info, 1, 1);
+  lwork = static_cast<int>(wq.real());
+  Eigen::VectorXcd work(lwork);
+  zggev_(&jl, &jr, &n, A.data(), &n, B.data(), &n, alpha.data(), beta.data(), VL.data(), &ldvl, VR.data(), &ldvr,
+         work.data(), &lwork, rwork.data(), &info, 1, 1);
+  if (info != 0) throw std::runtime_error("zggev failed, info = " + std::to_string(info));
+  std::vector<Eigenpair> out;
+  for (int k = 0; k < n; ++k) {
+    // beta = 0 up to round-off: an infinite eigenvalue of the singular B (a wall row).
+    if (std::abs(beta(k)) <= 1e-11 * std::abs(alpha(k))) continue;
+    Eigenpair e;
+    e.omega = alpha(k) / beta(k);
+    if (right) e.right = VR.col(k);
+    if (left) e.left = VL.col(k);
+    out.push_back(std::move(e));
+  }
+  std::sort(out.begin(), out.end(), [](const Eigenpair& a, const Eigenpair& b) { return a.omega.real() > b.omega.real(); });
+  return out;
+}
+
+}  // namespace nc
