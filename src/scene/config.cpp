@@ -46,6 +46,7 @@ std::string KeySpec::rule() const {
       return o.str();
     }
     case KeyType::Bool: return name + " is true or false";
+    case KeyType::Table: return name + " is a list of entries";
     default: break;
   }
   const std::string kind = type == KeyType::Integer ? "an integer" : "a number";
@@ -83,6 +84,10 @@ std::string SceneFile::where(const std::string& path) const {
 
 void SceneFile::fail(const std::string& path, const std::string& message) const {
   throw ConfigError(where(path) + ": error: " + message);
+}
+
+void SceneFile::fail_at(const YAML::Node& node, const std::string& message) const {
+  throw ConfigError(mark_text(this->path, node.Mark()) + ": error: " + message);
 }
 
 std::optional<YAML::Node> SceneFile::find(const std::string& path) const {
@@ -187,7 +192,9 @@ void walk(const SceneFile& f, const YAML::Node& node, const std::string& prefix,
       if (s.path == path) spec = &s;
       if (s.path.rfind(path + ".", 0) == 0) is_group = true;
     }
-    if (spec) {
+    if (spec && spec->type == KeyType::Table) {
+      if (!value.IsSequence() || value.size() == 0) f.fail(path, "'" + path + "' must be a non-empty list of entries: " + spec->help);
+    } else if (spec) {
       if (value.IsSequence()) {
         if (!spec->list_allowed && !spec->list_only) f.fail(path, "'" + path + "' takes one value, not a list: " + spec->rule());
         if (value.size() == 0) f.fail(path, "'" + path + "' is an empty list");

@@ -5,4 +5,6 @@
 namespace nc {
 SceneKind base_state_scene();
 SceneKind base_sweep_scene();
+SceneKind dispersion_scene();
+SceneKind eigenfunction_scene();
 }  // namespace nc

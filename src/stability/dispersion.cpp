@@ -26,6 +26,31 @@ DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& 
   }
 }
 
+namespace {
+// Whether the pencil has an eigenvalue within tol |sigma| + 1e-10 of sigma: shift-invert
+// iteration from sigma converges to the eigenvalue nearest sigma (one LU, a few solves), which
+// is then compared. Cheaper than a second full QZ, with the same criterion.
+bool has_eigenvalue_near(const Pencil& P, double K, cd sigma, double tol) {
+  const Eigen::MatrixXcd B = P.B.cast<cd>();
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(P.L(K) - sigma * B);
+  Eigen::VectorXcd x = Eigen::VectorXcd::Ones(B.rows());
+  cd lambda = sigma;
+  for (int it = 0; it < 6; ++it) {
+    const Eigen::VectorXcd y = lu.solve(B * x);
+    const cd mu = x.dot(y) / x.squaredNorm();  // approximates 1/(lambda - sigma)
+    if (std::abs(mu) == 0.0 || !std::isfinite(std::abs(mu))) return false;
+    const cd next = sigma + 1.0 / mu;
+    x = y / y.norm();
+    if (std::abs(next - lambda) <= 1e-3 * tol * std::abs(sigma) + 1e-13) {
+      lambda = next;
+      break;
+    }
+    lambda = next;
+  }
+  return std::abs(lambda - sigma) <= tol * std::abs(sigma) + 1e-10;
+}
+}  // namespace
+
 std::vector<Eigenpair> DispersionRelation::raw(double K, Symmetry s, bool vectors) const {
   const ClassPencil& c = pencil(s);
   return generalized_eigen(c.pencil.L(K), c.pencil.B.cast<cd>(), vectors, vectors);
@@ -40,17 +65,11 @@ cd DispersionRelation::d_omega_dK(double K, Symmetry s, const Eigenpair& e) cons
 
 std::vector<Mode> DispersionRelation::modes(double K, Symmetry s, int n, bool vectors) const {
   const auto fine = raw(K, s, vectors);
-  std::vector<std::vector<Eigenpair>> checks;
-  for (const ClassPencil& cc : s == Symmetry::Symmetric ? sym_checks_ : anti_checks_)
-    checks.push_back(generalized_eigen(cc.pencil.L(K), cc.pencil.B.cast<cd>(), false, false));
+  const auto& checks = s == Symmetry::Symmetric ? sym_checks_ : anti_checks_;
   std::vector<Mode> out;
   for (const auto& e : fine) {
     bool kept = true;
-    for (const auto& check : checks) {
-      bool matched = false;
-      for (const auto& c : check) matched = matched || std::abs(c.omega - e.omega) <= tol_ * std::abs(e.omega) + 1e-10;
-      kept = kept && matched;
-    }
+    for (const ClassPencil& cc : checks) kept = kept && has_eigenvalue_near(cc.pencil, K, e.omega, tol_);
     if (!kept) continue;
     Mode m;
     m.omega = e.omega;

@@ -18,7 +18,8 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class KeyType { Number, Integer, String, Bool };
+// Table: a list of maps, checked by the scene that declares it (SceneFile::fail_at for marks).
+enum class KeyType { Number, Integer, String, Bool, Table };
 
 struct KeySpec {
   KeySpec(std::string path_, KeyType type_) : path(std::move(path_)), type(type_) {}
@@ -43,6 +44,8 @@ struct SceneFile {
   // "FILE:LINE:COL" of the node at `path` (or of its nearest ancestor), or the --set argument.
   std::string where(const std::string& path) const;
   [[noreturn]] void fail(const std::string& path, const std::string& message) const;
+  // An error at a node found by the caller (inside a Table); `label` names it in the message.
+  [[noreturn]] void fail_at(const YAML::Node& node, const std::string& message) const;
 
   // Typed reads of validated keys; nullopt when absent.
   std::optional<YAML::Node> find(const std::string& path) const;

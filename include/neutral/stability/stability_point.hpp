@@ -1,0 +1,38 @@
+#pragma once
+// Everything the stability of one parameter point needs: the base state solved on the main
+// grid and on the check grid (about 1.5 N, same method), and their dispersion relation.
+#include <memory>
+
+#include "neutral/stability/dispersion.hpp"
+
+namespace nc {
+
+// The grid of about 1.5 N points with the same method, for the spurious-mode check.
+Grid check_grid(const Grid& g);
+
+class StabilityPoint {
+ public:
+  StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p);
+  const DispersionRelation& dispersion() const { return *relation_; }
+  const BaseSystem& system() const { return fine_; }
+  const BaseState& state() const { return fine_state_; }
+
+ private:
+  BaseSystem fine_, check_;
+  BaseState fine_state_, check_state_;
+  std::unique_ptr<DispersionRelation> relation_;
+};
+
+// The least stable physical mode at K over both symmetry classes (or one, if given).
+Mode least_stable(const DispersionRelation& d, double K, const Symmetry* only = nullptr, bool vectors = false);
+
+struct Maximum {
+  Mode mode;            // at the refined K
+  int evaluations = 0;
+};
+
+// Maximises the growth of the least stable mode of class s over K in [a, c], given a
+// bracketing b with growth(b) >= growth(a), growth(c): golden-section search to |dK| < tol.
+Maximum maximise_growth(const DispersionRelation& d, Symmetry s, double a, double b, double c, double tol = 1e-7);
+
+}  // namespace nc

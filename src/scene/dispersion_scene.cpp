@@ -1,0 +1,140 @@
+// Scene dispersion: growth rate and phase speed of the least stable modes of each symmetry
+// class against the wavenumber K, and the dominant mode refined in K (figures 7, 9 and 11 of
+// Wang, Jackson & Sundaresan 1997).
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinds.hpp"
+#include "neutral/stability/stability_point.hpp"
+
+namespace nc {
+namespace {
+
+std::vector<KeySpec> dispersion_keys() {
+  KeySpec kmin{"dispersion.K_min", KeyType::Number};
+  kmin.min = 0;
+  kmin.min_inclusive = false;
+  kmin.default_text = "0.05";
+  kmin.help = "smallest wavenumber K (K = 0 is the trivial mass mode)";
+  KeySpec kmax{"dispersion.K_max", KeyType::Number};
+  kmax.min = 0;
+  kmax.min_inclusive = false;
+  kmax.default_text = "5";
+  kmax.help = "largest wavenumber K";
+  KeySpec nk{"dispersion.n_K", KeyType::Integer};
+  nk.min = 3;
+  nk.max = 10000;
+  nk.default_text = "100";
+  nk.help = "number of equally spaced K from K_min to K_max";
+  KeySpec modes{"dispersion.modes", KeyType::Integer};
+  modes.min = 1;
+  modes.max = 50;
+  modes.default_text = "3";
+  modes.help = "least stable modes written per class and K";
+  return {kmin, kmax, nk, modes};
+}
+
+void check_dispersion(const SceneInput& in) {
+  if (in.file.number("dispersion.K_max", 5) <= in.file.number("dispersion.K_min", 0.05))
+    in.file.fail("dispersion.K_max", "'dispersion.K_max' must exceed 'dispersion.K_min'");
+}
+
+int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const double kmin = in.file.number("dispersion.K_min", 0.05), kmax = in.file.number("dispersion.K_max", 5);
+  const int nk = in.file.integer("dispersion.n_K", 100), nmodes = in.file.integer("dispersion.modes", 3);
+  std::ostringstream csv;
+  for (const auto& n : in.varying_names) csv << n << ",";
+  csv << "K,symmetry,rank,growth,frequency,speed\n";
+  nlohmann::json dominant = nlohmann::json::array();
+  for (const auto& c : in.cases) {
+    const StabilityPoint point(*in.problem, in.grid.make(), c.p);
+    const DispersionRelation& d = point.dispersion();
+    std::vector<double> Ks(nk);
+    double best = -HUGE_VAL;
+    int best_k = 0;
+    Symmetry best_s = Symmetry::Symmetric;
+    for (int k = 0; k < nk; ++k) {
+      Ks[k] = kmin + (kmax - kmin) * k / (nk - 1);
+      for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
+        const auto modes = d.modes(Ks[k], s, nmodes);
+        for (size_t r = 0; r < modes.size(); ++r) {
+          for (const auto& v : c.varying) csv << num(v.second) << ",";
+          csv << num(Ks[k]) << "," << symmetry_code(s) << "," << r << "," << num(modes[r].growth()) << ","
+              << num(modes[r].frequency()) << "," << num(modes[r].speed()) << "\n";
+        }
+        if (!modes.empty() && modes[0].growth() > best) {
+          best = modes[0].growth();
+          best_k = k;
+          best_s = s;
+        }
+      }
+    }
+    if (best_k == 0 || best_k == nk - 1)
+      throw SolveError("dispersion at " + (c.varying.empty() ? std::string("this point") : c.label()) +
+                       ": the largest growth lies at the edge of the K range searched (K = " + num(Ks[best_k]) +
+                       "); widen dispersion.K_min/K_max");
+    const Maximum m = maximise_growth(d, best_s, Ks[best_k - 1], Ks[best_k], Ks[best_k + 1]);
+    nlohmann::json j;
+    for (const auto& v : c.varying) j[v.first] = v.second;
+    j["K"] = m.mode.K;
+    j["growth"] = m.mode.growth();
+    j["frequency"] = m.mode.frequency();
+    j["speed"] = m.mode.speed();
+    j["symmetry"] = std::string(1, symmetry_code(m.mode.symmetry));
+    j["N"] = in.grid.N;
+    j["N_check"] = check_resolution(in.grid.N);
+    dominant.push_back(j);
+    log << (c.varying.empty() ? std::string("dominant mode") : c.label()) << ": K = " << std::setprecision(5) << m.mode.K
+        << ", growth = " << m.mode.growth() << ", speed = " << m.mode.speed() << ", class "
+        << symmetry_code(m.mode.symmetry) << "\n";
+  }
+  nlohmann::json summary = dominant.size() == 1 ? dominant[0] : nlohmann::json::object();
+  summary["cases"] = dominant;
+  out.write("dispersion.csv", csv.str());
+  out.write("dominant.json", summary.dump(2) + "\n");
+  if (in.plot) {
+    const int lead = static_cast<int>(in.varying_names.size());
+    std::ostringstream g;
+    g << "set terminal pngcairo noenhanced size 1000,420 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
+      << "set key outside bottom center horizontal\nset grid\nset xlabel 'K'\n"
+      << "set multiplot layout 1,2 title 'least stable mode of each class (S: symmetric, A: antisymmetric density waves)'\n";
+    const char* dash[] = {"1", "3", "2", "4"};
+    for (int panel = 0; panel < 2; ++panel) {
+      // Speeds of strongly damped modes diverge like 1/K as K -> 0; keep the scale of the dominant mode.
+      double top = 0;
+      for (const auto& j : dominant) top = std::max(top, std::abs(j["speed"].get<double>()));
+      if (panel) g << "set yrange [" << -top << ":" << 2.5 * top << "]\n";
+      g << "set ylabel '" << (panel ? "speed -Im(Omega)/K" : "growth Re(Omega)") << "'\n"
+        << (panel ? "" : "set arrow from graph 0, first 0 to graph 1, first 0 nohead dt 2\n") << "plot ";
+      int n = 0;
+      for (size_t ci = 0; ci < in.cases.size(); ++ci)
+        for (const char* s : {"S", "A"}) {
+          std::string cond = "strcol(" + std::to_string(lead + 2) + ") eq '" + s + "' && $" + std::to_string(lead + 3) + " == 0";
+          for (int v = 0; v < lead; ++v)
+            cond += " && abs($" + std::to_string(v + 1) + " - (" + num(in.cases[ci].varying[v].second) + ")) < 1e-12";
+          g << (n++ ? ", " : "") << "'dispersion.csv' every ::1 using " << lead + 1 << ":((" << cond << ") ? $"
+            << lead + (panel ? 6 : 4) << " : NaN) with points pt 7 ps 0.4 lc rgb '" << (s[0] == 'S' ? "black" : "red")
+            << "' dt " << dash[ci % 4] << " title '" << s << (in.cases[ci].varying.empty() ? "" : " " + in.cases[ci].label())
+            << "'";
+        }
+      g << "\nunset arrow\n";
+    }
+    g << "unset multiplot\n";
+    out.plot("dispersion.png", g.str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+SceneKind dispersion_scene() {
+  return {"dispersion",
+          "growth and speed of the least stable modes against K, dominant mode refined (dispersion.csv, dominant.json, "
+          "dispersion.png); figures 7, 9, 11",
+          dispersion_keys, check_dispersion, run_dispersion};
+}
+
+}  // namespace nc
