@@ -53,9 +53,7 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
     const StabilityPoint point(*in.problem, in.grid.make(), c.p);
     const DispersionRelation& d = point.dispersion();
     std::vector<double> Ks(nk);
-    double best = -HUGE_VAL;
-    int best_k = 0;
-    Symmetry best_s = Symmetry::Symmetric;
+    std::vector<std::pair<double, Symmetry>> best(nk, {-HUGE_VAL, Symmetry::Symmetric});
     for (int k = 0; k < nk; ++k) {
       Ks[k] = kmin + (kmax - kmin) * k / (nk - 1);
       for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
@@ -65,18 +63,16 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
           csv << num(Ks[k]) << "," << symmetry_code(s) << "," << r << "," << num(modes[r].growth()) << ","
               << num(modes[r].frequency()) << "," << num(modes[r].speed()) << "\n";
         }
-        if (!modes.empty() && modes[0].growth() > best) {
-          best = modes[0].growth();
-          best_k = k;
-          best_s = s;
-        }
+        if (!modes.empty() && modes[0].growth() > best[k].first) best[k] = {modes[0].growth(), s};
       }
     }
-    if (best_k == 0 || best_k == nk - 1)
-      throw SolveError("dispersion at " + (c.varying.empty() ? std::string("this point") : c.label()) +
-                       ": the largest growth lies at the edge of the K range searched (K = " + num(Ks[best_k]) +
-                       "); widen dispersion.K_min/K_max");
-    const Maximum m = maximise_growth(d, best_s, Ks[best_k - 1], Ks[best_k], Ks[best_k + 1]);
+    Maximum m;
+    try {
+      m = refine_dominant(d, Ks, best);
+    } catch (const std::runtime_error& e) {
+      throw SolveError("dispersion at " + (c.varying.empty() ? std::string("this point") : c.label()) + ": " + e.what() +
+                       " (dispersion.K_min, dispersion.K_max)");
+    }
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
     j["K"] = m.mode.K;

@@ -68,4 +68,32 @@ Maximum maximise_growth(const DispersionRelation& d, Symmetry s, double a, doubl
   return out;
 }
 
+Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& Ks,
+                        const std::vector<std::pair<double, Symmetry>>& best) {
+  if (Ks.size() < 3) throw std::runtime_error("a K range needs at least 3 points");
+  size_t k = 0;
+  for (size_t i = 1; i < best.size(); ++i)
+    if (best[i].first > best[k].first) k = i;
+  const Symmetry s = best[k].second;
+  if (k > 0 && k + 1 < Ks.size()) return maximise_growth(d, s, Ks[k - 1], Ks[k], Ks[k + 1]);
+  // At an end: probe between the end and its neighbour, closer to the end each time.
+  const double end = Ks[k], inner = Ks[k == 0 ? 1 : k - 1];
+  for (int j = 1; j <= 6; ++j) {
+    const double probe = end + (inner - end) * std::pow(0.5, j);
+    if (least_stable(d, probe, &s).growth() > best[k].first)
+      return k == 0 ? maximise_growth(d, s, end, probe, inner) : maximise_growth(d, s, inner, probe, end);
+  }
+  throw std::runtime_error("the largest growth lies at the edge of the K range searched (K = " + std::to_string(end) +
+                           "); widen the range");
+}
+
+Maximum dominant_mode(const DispersionRelation& d, const std::vector<double>& Ks) {
+  std::vector<std::pair<double, Symmetry>> best;
+  for (double K : Ks) {
+    const Mode m = least_stable(d, K);
+    best.push_back({m.growth(), m.symmetry});
+  }
+  return refine_dominant(d, Ks, best);
+}
+
 }  // namespace nc

@@ -12,6 +12,7 @@
 
 #include "base_fixture.hpp"
 #include "neutral/scene/scene.hpp"
+#include "neutral/stability/stability_point.hpp"
 
 namespace fs = std::filesystem;
 using namespace nc;
@@ -26,11 +27,17 @@ std::string first_line(const fs::path& p) {
 }
 
 // Runs a scene through the executable; returns the output directory.
+// Reduced size: base scenes at N = 32; stability scenes keep their N (point C needs 64 for its
+// antisymmetric mode to pass the 1.5 N check) and scan fewer wavenumbers.
 fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   const fs::path out = fs::temp_directory_path() / ("neutral_scene_" + stem);
   fs::remove_all(out);
-  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/" + stem +
-                          ".yaml --out " + out.string() + " --set discretization.N=32 " + extra + " > " +
+  const std::string yaml = std::string(NEUTRAL_SOURCE_DIR) + "/yaml/" + stem + ".yaml";
+  const std::string kind = read_scene(yaml, {}).kind;
+  const std::string reduce = kind == "dispersion" ? "--set dispersion.n_K=12 "
+                             : kind == "eigenfunction" ? "--set eigenfunction.n_X=21 --set eigenfunction.n_Y=21 "
+                                                        : "--set discretization.N=32 ";
+  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml + " --out " + out.string() + " " + reduce + extra + " > " +
                           (out.string() + ".log") + " 2>&1";
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 0) << cmd;
@@ -40,6 +47,8 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
 const std::map<std::string, std::vector<std::string>> kFiles = {
     {"base_state", {"profile.csv", "summary.json", "profile.png"}},
     {"base_sweep", {"sweep.csv", "summary.json", "sweep.png"}},
+    {"dispersion", {"dispersion.csv", "dominant.json", "dispersion.png"}},
+    {"eigenfunction", {"eigenfunction.csv", "modes.json", "eigenfunction.png"}},
 };
 
 }  // namespace
@@ -48,14 +57,14 @@ TEST(Scenes, EveryYamlRunsAndWritesItsFiles) {
   int n = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(NEUTRAL_SOURCE_DIR) / "yaml")) {
     if (entry.path().extension() != ".yaml") continue;
-    const SceneInput in = read_scene(entry.path().string(), {"discretization.N=32"});
+    const SceneInput in = read_scene(entry.path().string(), {});
     const std::string stem = entry.path().stem().string();
     const fs::path out = run_scene(stem);
     ASSERT_TRUE(kFiles.count(in.kind)) << "no expectation for scene kind " << in.kind;
     for (const auto& f : kFiles.at(in.kind)) EXPECT_TRUE(fs::exists(out / f)) << stem << ": " << f;
     ++n;
   }
-  EXPECT_GE(n, 4);
+  EXPECT_GE(n, 8);
 }
 
 // figure2.yaml: profile.csv has a leading e_w column (two wall conditions), then Y,u,nu,T; the
@@ -83,4 +92,29 @@ TEST(Scenes, BaseStateOutputsMatchTheLibrary) {
 TEST(Scenes, SweepHeader) {
   const fs::path out = run_scene("figure5");
   EXPECT_EQ(first_line(out / "sweep.csv"), "width,nubar,A,ubar,flux");
+}
+
+// figure7.yaml: the dispersion table's header and the dominant mode's keys; the refined K lies
+// inside the scanned range and matches the stability layer called directly.
+TEST(Scenes, DispersionOutputs) {
+  const fs::path out = run_scene("figure7", "--set wall.e_w=0.5");
+  EXPECT_EQ(first_line(out / "dispersion.csv"), "K,symmetry,rank,growth,frequency,speed");
+  nlohmann::json j;
+  std::ifstream(out / "dominant.json") >> j;
+  for (const char* key : {"K", "growth", "frequency", "speed", "symmetry"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["symmetry"], "S");
+  // The scene's refined optimum is the stability layer's, called directly at the scene's N.
+  granular::GranularChannel problem;
+  const StabilityPoint pt(problem, make_chebyshev_grid(64), nc::testing::granular_params(0.15, 33.3, 0.5));
+  std::vector<double> Ks;
+  for (int k = 0; k < 12; ++k) Ks.push_back(0.05 + (4 - 0.05) * k / 11);
+  const Maximum m = dominant_mode(pt.dispersion(), Ks);
+  EXPECT_NEAR(j["K"].get<double>(), m.mode.K, 1e-6);
+  EXPECT_NEAR(j["growth"].get<double>(), m.mode.growth(), 1e-9);
+  EXPECT_NEAR(j["speed"].get<double>(), -j["frequency"].get<double>() / j["K"].get<double>(), 1e-12);
+}
+
+TEST(Scenes, EigenfunctionHeader) {
+  const fs::path out = run_scene("figure14");
+  EXPECT_EQ(first_line(out / "eigenfunction.csv"), "panel,X,Y,nu");
 }

@@ -35,4 +35,15 @@ struct Maximum {
 // bracketing b with growth(b) >= growth(a), growth(c): golden-section search to |dK| < tol.
 Maximum maximise_growth(const DispersionRelation& d, Symmetry s, double a, double b, double c, double tol = 1e-7);
 
+// The dominant mode over K and both classes: the largest growth on the grid Ks, refined by
+// maximise_growth between its neighbours. A largest growth at an end of Ks is probed inside
+// the first (last) interval, halving towards the end: an interior maximum found there is
+// refined; if the end itself stays highest, the maximum is not bracketed and
+// std::runtime_error asks for a wider range.
+Maximum dominant_mode(const DispersionRelation& d, const std::vector<double>& Ks);
+
+// The same from a scan already made: best[k] = (growth, class) of the least stable mode at Ks[k].
+Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& Ks,
+                        const std::vector<std::pair<double, Symmetry>>& best);
+
 }  // namespace nc
