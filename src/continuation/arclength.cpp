@@ -14,8 +14,9 @@ namespace {
 class LocaInterface : public LOCA::LAPACK::Interface {
  public:
   LocaInterface(const ParametrizedSystem& system, const Eigen::VectorXd& x0, const std::vector<double>& p,
-                ArclengthResult& result)
-      : system_(system), names_(system.parameter_names()), p_(p), x0_(static_cast<int>(x0.size())), result_(result) {
+                ArclengthResult& result, std::function<void(double, const Eigen::VectorXd&)> on_accept)
+      : system_(system), names_(system.parameter_names()), p_(p), x0_(static_cast<int>(x0.size())), result_(result),
+        on_accept_(std::move(on_accept)) {
     for (int i = 0; i < x0.size(); ++i) x0_(i) = x0(i);
     for (size_t k = 0; k < names_.size(); ++k) params_.addParameter(names_[k], p_[k]);
   }
@@ -41,6 +42,7 @@ class LocaInterface : public LOCA::LAPACK::Interface {
   }
   void printSolution(const NOX::LAPACK::Vector& x, const double value) override {
     result_.points.push_back({value, to_eigen(x)});
+    if (on_accept_) on_accept_(value, result_.points.back().x);
   }
   const LOCA::ParameterVector& params() const { return params_; }
 
@@ -56,6 +58,7 @@ class LocaInterface : public LOCA::LAPACK::Interface {
   LOCA::ParameterVector params_;
   NOX::LAPACK::Vector x0_;
   ArclengthResult& result_;
+  std::function<void(double, const Eigen::VectorXd&)> on_accept_;
 };
 
 }  // namespace
@@ -91,7 +94,7 @@ ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen
   nl.set("Nonlinear Solver", "Line Search Based");
 
   auto gd = LOCA::createGlobalData(pl);
-  auto iface = Teuchos::rcp(new LocaInterface(system, x0, p, result));
+  auto iface = Teuchos::rcp(new LocaInterface(system, x0, p, result, o.on_accept));
   auto grp = Teuchos::rcp(new LOCA::LAPACK::Group(gd, *iface));
   grp->setParams(iface->params());
   // Converged: F at the tolerance, or F small and the Newton update at round-off (wide channels

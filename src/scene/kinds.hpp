@@ -7,4 +7,5 @@ SceneKind base_state_scene();
 SceneKind base_sweep_scene();
 SceneKind dispersion_scene();
 SceneKind eigenfunction_scene();
+SceneKind neutral_curve_scene();
 }  // namespace nc

@@ -1,5 +1,7 @@
 #include "neutral/stability/pencil.hpp"
 
+#include <type_traits>
+
 namespace nc {
 
 char symmetry_code(Symmetry s) { return s == Symmetry::Symmetric ? 'S' : 'A'; }
@@ -78,11 +80,25 @@ ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int
     if (i != mid) c.expand(f * n + (N - i), k) = sign[f];
     c.restrict_rows(k, f * n + i) = 1.0;
   }
-  const Eigen::MatrixXcd Ec = c.expand.cast<cd>(), Rc = c.restrict_rows.cast<cd>();
-  c.pencil.L0 = Rc * full.L0 * Ec;
-  c.pencil.L1 = Rc * full.L1 * Ec;
-  c.pencil.L2 = Rc * full.L2 * Ec;
-  c.pencil.B = c.restrict_rows * full.B * c.expand;
+  // Gather instead of multiplying by the selection and expansion matrices: row k is full row
+  // (f, i); column l adds full column (f', j) and, off the centreline, sign * column (f', N - j).
+  auto gather = [&](const auto& M) {
+    using Matrix = std::decay_t<decltype(M)>;
+    Matrix R(m, m);
+    for (int l = 0; l < m; ++l) {
+      const auto [f, j] = keep[l];
+      const int col = f * n + j, mirror = f * n + (N - j);
+      for (int k = 0; k < m; ++k) {
+        const int row = keep[k].first * n + keep[k].second;
+        R(k, l) = (j == mid) ? M(row, col) : M(row, col) + sign[f] * M(row, mirror);
+      }
+    }
+    return R;
+  };
+  c.pencil.L0 = gather(full.L0);
+  c.pencil.L1 = gather(full.L1);
+  c.pencil.L2 = gather(full.L2);
+  c.pencil.B = gather(full.B);
   return c;
 }
 

@@ -2,6 +2,7 @@
 // Pseudo-arclength continuation of any ParametrizedSystem in one named parameter, by Trilinos
 // LOCA's Stepper ("Arc Length" method) on a dense LOCA::LAPACK::Group. Step-size control and
 // the passage of folds are LOCA's. Every accepted step is returned.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,9 @@ struct ArclengthOptions {
   double min_step = 1e-6;
   int max_steps = 500;
   double tolerance = 1e-10;  // Newton tolerance at each step (2-norm of F)
-  // Optional hard bounds on the parameter other than the two ends (e.g. keep nubar < nu_m).
+  // Called after every accepted step with the parameter value and the solution (e.g. to
+  // refresh the border vectors of a bordered system).
+  std::function<void(double, const Eigen::VectorXd&)> on_accept;
 };
 
 struct ContinuationPoint {

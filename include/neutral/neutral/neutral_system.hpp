@@ -1,0 +1,73 @@
+#pragma once
+// The neutral point of one eigenvalue branch as a minimally augmented (bordered) system.
+//
+// With M(Omega) = L(K) - Omega B in one symmetry class and border vectors b, c,
+//
+//     [ M    b ] [phi]   [0]        [ M^H  c ] [psi]   [0]
+//     [ c^H  0 ] [ g ] = [1],       [ b^H  0 ] [ h ] = [1],
+//
+// g(Omega, K, mu) vanishes exactly where Omega is an eigenvalue; both systems share one LU.
+// dg/ds = -psi^H (dM/ds) phi, and the eigenvalue's sensitivity dOmega/dK = psi^H L_K phi /
+// psi^H B phi. Unknowns z = (omega, K, mu), Omega = i omega, mu one parameter (e.g. the
+// width); equations
+//
+//     F(z) = ( Re g, Im g, Re dOmega/dK ) = 0        (neutral, and K optimal).
+//
+// The base state is solved inside each evaluation, warm-started from the last one. g_omega and
+// g_K are exact (adjoint); g_mu and the third row are central differences of the same
+// evaluations (the base state at mu +- h by warm Newton).
+#include <map>
+#include <vector>
+
+#include "neutral/stability/stability_point.hpp"
+
+namespace nc {
+
+struct NeutralEvaluation {
+  Eigen::Vector3d F;
+  cd g, omega_K;
+  Eigen::VectorXcd phi, psi;  // in the class, on the half grid
+};
+
+struct NeutralPoint {
+  double omega = 0, K = 0, mu = 0;
+  Symmetry symmetry = Symmetry::Symmetric;
+  std::vector<double> p;            // parameters at the point (mu included)
+  std::vector<double> residuals;    // max-norm of F at each Newton iterate
+  bool converged = false;
+  std::string message;
+  double speed() const { return -omega / K; }
+};
+
+class NeutralSystem {
+ public:
+  NeutralSystem(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index, Symmetry s);
+
+  void set_parameter(int index, double value);   // another fixed parameter (e.g. nubar)
+  const std::vector<double>& parameters() const { return p_; }
+  // Borders from a mode's right and left eigenvectors (class, half grid).
+  void set_borders(const Eigen::VectorXcd& right, const Eigen::VectorXcd& left);
+
+  NeutralEvaluation evaluate(const Eigen::Vector3d& z);
+  Eigen::Matrix3d jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at);
+  // Newton from z0; on success the borders are updated to the converged eigenvectors.
+  NeutralPoint solve(Eigen::Vector3d z0, double tol = 1e-10, int max_iterations = 25);
+
+  Symmetry symmetry() const { return s_; }
+  int mu_index() const { return mu_; }
+  const BaseSystem& system() const { return system_; }
+
+ private:
+  const BaseState& base_at(double mu);
+  const PdeProblem& problem_;
+  BaseSystem system_;
+  std::vector<double> p_;
+  int mu_;
+  Symmetry s_;
+  Eigen::VectorXcd b_, c_;
+  BaseState warm_;
+  bool have_warm_ = false;
+  std::map<double, std::pair<BaseState, ClassPencil>> cache_;  // by mu, for the current p_
+};
+
+}  // namespace nc

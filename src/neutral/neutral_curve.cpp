@@ -1,0 +1,248 @@
+#include "neutral/neutral/neutral_curve.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "neutral/continuation/arclength.hpp"
+#include "neutral/neutral/brute_force.hpp"
+
+namespace nc {
+namespace {
+
+// The bordered neutral system as LOCA sees it: x = (omega, K, mu), or (omega, mu) at a fixed
+// small K for the long-wave condition; parameter `along`.
+class NeutralAdapter : public ParametrizedSystem {
+ public:
+  NeutralAdapter(NeutralSystem& ns, int along, bool long_wave, double K_fixed)
+      : ns_(ns), along_(along), long_wave_(long_wave), K_(K_fixed) {}
+  int size() const override { return long_wave_ ? 2 : 3; }
+  std::vector<std::string> parameter_names() const override {
+    std::vector<std::string> n;
+    for (const auto& i : ns_.system().problem().parameters()) n.push_back(i.name);
+    return n;
+  }
+  Eigen::Vector3d full(const Eigen::VectorXd& x) const {
+    return long_wave_ ? Eigen::Vector3d(x(0), K_, x(1)) : Eigen::Vector3d(x(0), x(1), x(2));
+  }
+  bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override {
+    try {
+      ns_.set_parameter(along_, p[along_]);
+      const NeutralEvaluation e = ns_.evaluate(full(x));
+      f.resize(size());
+      if (long_wave_) f << e.F(0) / (K_ * K_), e.F(1) / K_;  // Re Omega ~ a2 K^2, Im Omega ~ c1 K
+      else f = e.F;
+      return f.allFinite();
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override {
+    try {
+      ns_.set_parameter(along_, p[along_]);
+      const Eigen::Vector3d z = full(x);
+      const NeutralEvaluation e = ns_.evaluate(z);
+      const Eigen::Matrix3d J3 = ns_.jacobian(z, e);
+      if (long_wave_) {
+        J.resize(2, 2);
+        J << J3(0, 0) / (K_ * K_), J3(0, 2) / (K_ * K_), J3(1, 0) / K_, J3(1, 2) / K_;
+      } else {
+        J = J3;
+      }
+      return J.allFinite();
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+
+ private:
+  NeutralSystem& ns_;
+  int along_;
+  bool long_wave_;
+  double K_;
+};
+
+struct Branch {
+  Symmetry symmetry;
+  bool long_wave;
+  Eigen::Vector3d z;  // omega, K, mu at the current `along`
+};
+
+// The dominant mode just on the stable side of mu: what the safety net sees.
+DominantGrowth stable_side_check(const PdeProblem& problem, const Grid& grid, std::vector<double> p,
+                                 const TraceOptions& o, double along, double mu) {
+  p[o.along] = along;
+  p[o.mu] = mu * (1.0 - o.stable_side);
+  return dominant_growth(problem, grid, p, o.K_grid);
+}
+
+// Starts a branch at `along`: the boundary by bisection on the dominant growth, then the
+// dominant mode just on the unstable side, then bordered Newton (or the long-wave system).
+Branch start_branch(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o,
+                    double along, double mu_lo, double mu_hi, NeutralSystem*& ns_out,
+                    std::vector<std::unique_ptr<NeutralSystem>>& systems) {
+  p[o.along] = along;
+  // A coarse bracket is enough: Newton on the bordered system makes the point exact.
+  const double mu_c = critical_by_bisection(problem, grid, p, o.mu, mu_lo, mu_hi, o.K_grid, 1e-2);
+  p[o.mu] = mu_c * (1.0 + o.stable_side);
+  const StabilityPoint pt(problem, grid, p);
+  std::vector<std::pair<double, Symmetry>> best;
+  for (double K : o.K_grid) {
+    const Mode m = least_stable(pt.dispersion(), K);
+    best.push_back({m.growth(), m.symmetry});
+  }
+  size_t k = 0;
+  for (size_t i = 1; i < best.size(); ++i)
+    if (best[i].first > best[k].first) k = i;
+  Branch b;
+  b.symmetry = best[k].second;
+  double K0 = o.K_grid[k];
+  b.long_wave = (k == 0);
+  if (!b.long_wave) {
+    const Maximum mx = refine_dominant(pt.dispersion(), o.K_grid, best);
+    K0 = mx.mode.K;
+    b.long_wave = K0 < o.long_wave_K;
+  }
+  if (b.long_wave) K0 = o.long_wave_probe;
+  // Eigenvectors of the mode at K0 for the borders.
+  const auto raw = pt.dispersion().raw(K0, b.symmetry, true);
+  const Mode target = least_stable(pt.dispersion(), K0, &b.symmetry);
+  const Eigenpair* e = &raw.front();
+  for (const auto& r : raw)
+    if (std::abs(r.omega - target.omega) < std::abs(e->omega - target.omega)) e = &r;
+  systems.push_back(std::make_unique<NeutralSystem>(problem, grid, p, o.mu, b.symmetry));
+  NeutralSystem& ns = *systems.back();
+  ns.set_borders(e->right, e->left);
+  ns_out = &ns;
+  b.z = Eigen::Vector3d(e->omega.imag(), K0, p[o.mu]);
+  if (b.long_wave) {
+    NeutralAdapter lw(ns, o.along, true, K0);
+    Eigen::VectorXd x(2);
+    x << b.z(0), b.z(2);
+    const NewtonResult r = solve_newton(lw, x, p, NewtonOptions{1e-10, 1e-7, 30});
+    if (!r.converged) throw std::runtime_error("long-wave neutral point: " + r.message);
+    b.z = lw.full(x);
+  } else {
+    const NeutralPoint np = ns.solve(b.z);
+    if (!np.converged) throw std::runtime_error("neutral point at " + std::to_string(along) + ": " + np.message);
+    b.z = Eigen::Vector3d(np.omega, np.K, np.mu);
+  }
+  return b;
+}
+
+}  // namespace
+
+NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, std::vector<double> p,
+                                 const TraceOptions& o) {
+  NeutralCurve curve;
+  std::vector<std::unique_ptr<NeutralSystem>> systems;
+  NeutralSystem* ns = nullptr;
+  const double dir = o.to > o.from ? 1.0 : -1.0;
+  double along = o.from;
+  int branch_id = 0;
+  Branch br;
+  try {
+    br = start_branch(problem, grid, p, o, along, o.mu_min, o.mu_max, ns, systems);
+  } catch (const std::exception& e) {
+    curve.message = std::string("no starting point: ") + e.what();
+    return curve;
+  }
+  auto push = [&](double a, const Eigen::Vector3d& z) {
+    curve.points.push_back({a, z(2), z(1), z(0), br.symmetry, branch_id, br.long_wave});
+  };
+  push(along, br.z);
+  while (dir * (o.to - along) > 1e-12) {
+    const double end = dir > 0 ? std::min(o.to, along + o.chunk) : std::max(o.to, along - o.chunk);
+    NeutralAdapter adapter(*ns, o.along, br.long_wave, br.z(1));
+    Eigen::VectorXd x0 = br.long_wave ? Eigen::VectorXd(Eigen::Vector2d(br.z(0), br.z(2))) : Eigen::VectorXd(br.z);
+    std::vector<double> pa = ns->parameters();
+    pa[o.along] = along;
+    ArclengthOptions ao;
+    ao.parameter = problem.parameters()[o.along].name;
+    ao.start = along;
+    ao.stop = end;
+    ao.initial_step = std::min(o.max_step, std::abs(end - along)) / 2;
+    ao.max_step = o.max_step;
+    ao.min_step = 1e-7;
+    ao.tolerance = 1e-9;
+    ao.on_accept = [&](double a, const Eigen::VectorXd& x) {
+      ns->set_parameter(o.along, a);
+      const NeutralEvaluation e = ns->evaluate(adapter.full(x));
+      ns->set_borders(e.phi, e.psi);
+    };
+    const ArclengthResult r = continue_arclength(adapter, x0, pa, ao);
+    if (!r.finished) {
+      curve.message = "tracing stopped: " + r.message;
+      return curve;
+    }
+    const size_t first_new = curve.points.size();
+    for (size_t i = 1; i < r.points.size(); ++i) push(r.points[i].value, adapter.full(r.points[i].x));
+    const CurvePoint last = curve.points.back();
+    // Safety net at the chunk end: is anything unstable just on the stable side?
+    ++curve.safety_checks;
+    const DominantGrowth check = stable_side_check(problem, grid, ns->parameters(), o, last.along, last.mu);
+    const bool regular_goes_long = !br.long_wave && last.K < o.long_wave_K;
+    if (check.mode.growth() <= 0 && !regular_goes_long) {
+      along = last.along;
+      br.z = Eigen::Vector3d(last.omega, last.K, last.mu);
+      continue;
+    }
+    // Locate the switch by bisection between the chunk's start and end.
+    double lo = along, hi = last.along;
+    auto mu_at = [&](double a) {  // the traced branch's mu at `a`, from the chunk's points
+      const CurvePoint* best = &curve.points[first_new - 1];
+      for (size_t i = first_new - 1; i < curve.points.size(); ++i)
+        if (std::abs(curve.points[i].along - a) < std::abs(best->along - a)) best = &curve.points[i];
+      return *best;
+    };
+    if (regular_goes_long) {
+      for (size_t i = first_new; i < curve.points.size(); ++i)
+        if (curve.points[i].K < o.long_wave_K) {
+          hi = curve.points[i].along;
+          break;
+        }
+    } else {
+      while (std::abs(hi - lo) > o.switch_tolerance) {
+        const double mid = 0.5 * (lo + hi);
+        const CurvePoint near = mu_at(mid);
+        ns->set_parameter(o.along, mid);
+        const NeutralPoint np = ns->solve(Eigen::Vector3d(near.omega, near.K, near.mu));
+        const double mu_mid = np.converged ? np.mu : near.mu;
+        ++curve.safety_checks;
+        if (stable_side_check(problem, grid, ns->parameters(), o, mid, mu_mid).mode.growth() > 0) hi = mid;
+        else lo = mid;
+      }
+    }
+    // Truncate the traced branch at the switch and start the new one there.
+    while (curve.points.size() > first_new && dir * (curve.points.back().along - hi) > 0) curve.points.pop_back();
+    const CurvePoint from = curve.points.back();
+    BranchSwitch sw;
+    sw.from_branch = branch_id;
+    sw.from_symmetry = br.symmetry;
+    sw.K_from = from.K;
+    sw.long_wave_from = br.long_wave;
+    const double mu_here = from.mu;
+    const double a_switch = from.along;
+    Branch next;
+    try {
+      next = start_branch(problem, grid, ns->parameters(), o, a_switch, mu_here * 0.5, mu_here * 1.01, ns, systems);
+    } catch (const std::exception& e) {
+      curve.message = "branch switch near " + std::to_string(a_switch) + ": " + e.what();
+      return curve;
+    }
+    br = next;
+    ++branch_id;
+    sw.along = a_switch;
+    sw.mu = br.z(2);
+    sw.to_branch = branch_id;
+    sw.to_symmetry = br.symmetry;
+    sw.K_to = br.z(1);
+    sw.long_wave_to = br.long_wave;
+    curve.switches.push_back(sw);
+    along = a_switch;
+    push(along, br.z);
+  }
+  curve.complete = true;
+  return curve;
+}
+
+}  // namespace nc

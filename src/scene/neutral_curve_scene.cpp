@@ -1,0 +1,155 @@
+// Scene neutral_curve: the stability boundary traced directly by bordered continuation, with
+// branch switches (figure 6 of Wang, Jackson & Sundaresan 1997).
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinds.hpp"
+#include "neutral/base/base_state.hpp"
+#include "neutral/neutral/neutral_curve.hpp"
+
+namespace nc {
+namespace {
+
+KeySpec number_key(const std::string& path, const std::string& def, double min, const std::string& help) {
+  KeySpec k{path, KeyType::Number};
+  k.min = min;
+  k.min_inclusive = false;
+  k.default_text = def;
+  k.help = help;
+  return k;
+}
+
+std::vector<KeySpec> neutral_keys() {
+  KeySpec along{"neutral.along", KeyType::String};
+  along.choices = {"nubar", "width", "e_p", "e_w"};
+  along.default_text = "nubar";
+  along.help = "the parameter the curve is traced along";
+  KeySpec mu{"neutral.solve_for", KeyType::String};
+  mu.choices = {"width", "nubar"};
+  mu.default_text = "width";
+  mu.help = "the parameter solved for at each point (stable below its critical value)";
+  KeySpec from{"neutral.from", KeyType::Number};
+  from.help = "start of the range of `along`";
+  KeySpec to{"neutral.to", KeyType::Number};
+  to.help = "end of the range of `along`";
+  KeySpec nk{"neutral.n_K", KeyType::Integer};
+  nk.min = 5;
+  nk.max = 1000;
+  nk.default_text = "24";
+  nk.help = "wavenumbers of the safety-net spectra (geometric from K_min to K_max)";
+  return {along, mu, from, to,
+          number_key("neutral.mu_min", "5", 0, "lower end of the bracket for the first critical value"),
+          number_key("neutral.mu_max", "60", 0, "upper end of the bracket for the first critical value"),
+          number_key("neutral.chunk", "0.05", 0, "LOCA runs between two safety-net checks, in units of `along`"),
+          number_key("neutral.max_step", "0.02", 0, "largest arclength step"),
+          number_key("neutral.K_min", "0.01", 0, "smallest K of the safety net"),
+          number_key("neutral.K_max", "8", 0, "largest K of the safety net"), nk,
+          number_key("neutral.long_wave_K", "0.02", 0, "an optimal K below this is a long-wave onset")};
+}
+
+int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const auto& f = in.file;
+  TraceOptions o;
+  o.along = in.problem->param_index(f.string("neutral.along", "nubar"));
+  o.mu = in.problem->param_index(f.string("neutral.solve_for", "width"));
+  o.from = f.number("neutral.from", 0);
+  o.to = f.number("neutral.to", 0);
+  o.mu_min = f.number("neutral.mu_min", 5);
+  o.mu_max = f.number("neutral.mu_max", 60);
+  o.chunk = f.number("neutral.chunk", 0.05);
+  o.max_step = f.number("neutral.max_step", 0.02);
+  o.long_wave_K = f.number("neutral.long_wave_K", 0.02);
+  const double kmin = f.number("neutral.K_min", 0.01), kmax = f.number("neutral.K_max", 8);
+  const int nk = f.integer("neutral.n_K", 24);
+  for (int k = 0; k < nk; ++k) o.K_grid.push_back(kmin * std::pow(kmax / kmin, static_cast<double>(k) / (nk - 1)));
+  const auto params = in.problem->parameters();
+  const std::string a = params[o.along].name, m = params[o.mu].name;
+
+  std::ostringstream csv, sw;
+  nlohmann::json summary;
+  summary["cases"] = nlohmann::json::array();
+  bool header = false;
+  for (const auto& c : in.cases) {
+    const NeutralCurve curve = trace_neutral_curve(*in.problem, in.grid.make(), c.p, o);
+    if (!curve.complete) throw SolveError("neutral curve" + (c.varying.empty() ? "" : " at " + c.label()) + ": " + curve.message);
+    auto derived = [&](double along, double mu) {
+      std::vector<double> p = c.p;
+      p[o.along] = along;
+      p[o.mu] = mu;
+      return in.problem->derived_columns(p.data());
+    };
+    if (!header) {
+      for (const auto& v : in.varying_names) csv << v << ",", sw << v << ",";
+      csv << a << "," << m;
+      sw << a << "," << m;
+      for (const auto& d : derived(o.from, 1.0)) csv << "," << d.first, sw << "," << d.first;
+      csv << ",K,frequency,speed,symmetry,branch,onset\n";
+      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to\n";
+      header = true;
+    }
+    for (const auto& pt : curve.points) {
+      for (const auto& v : c.varying) csv << num(v.second) << ",";
+      csv << num(pt.along) << "," << num(pt.mu);
+      for (const auto& d : derived(pt.along, pt.mu)) csv << "," << num(d.second);
+      csv << "," << num(pt.K) << "," << num(pt.omega) << "," << num(-pt.omega / pt.K) << "," << symmetry_code(pt.symmetry)
+          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "\n";
+    }
+    for (const auto& s : curve.switches) {
+      for (const auto& v : c.varying) sw << num(v.second) << ",";
+      sw << num(s.along) << "," << num(s.mu);
+      for (const auto& d : derived(s.along, s.mu)) sw << "," << num(d.second);
+      sw << "," << s.from_branch << "," << s.to_branch << "," << symmetry_code(s.from_symmetry) << ","
+         << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to) << "\n";
+    }
+    nlohmann::json j;
+    for (const auto& v : c.varying) j[v.first] = v.second;
+    j["points"] = curve.points.size();
+    j["switches"] = curve.switches.size();
+    j["safety_checks"] = curve.safety_checks;
+    // The most stable point: the largest critical value of `solve_for` along the curve.
+    const CurvePoint* top = &curve.points.front();
+    for (const auto& pt : curve.points)
+      if (pt.mu > top->mu) top = &pt;
+    j["most_stable"] = {{a, top->along}, {m, top->mu}, {"K", top->K}};
+    summary["cases"].push_back(j);
+    log << (c.varying.empty() ? std::string("neutral curve") : c.label()) << ": " << curve.points.size() << " points, "
+        << curve.switches.size() << " branch switches, largest critical " << m << " = " << std::setprecision(5) << top->mu
+        << " at " << a << " = " << top->along << "\n";
+  }
+  out.write("neutral_curve.csv", csv.str());
+  out.write("switches.csv", sw.str());
+  out.write("summary.json", summary.dump(2) + "\n");
+  if (in.plot) {
+    const int lead = static_cast<int>(in.varying_names.size());
+    const bool has_derived = !in.problem->derived_columns(in.cases[0].p.data()).empty();
+    const int ycol = lead + (has_derived ? 3 : 2);
+    std::ostringstream g;
+    g << "set terminal pngcairo noenhanced size 800,560 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
+      << "set grid\nset key top right\nset xlabel '" << a << "'\nset ylabel '"
+      << (has_derived ? in.problem->derived_columns(in.cases[0].p.data())[0].first : m) << "'\n"
+      << "set title 'neutral stability curve (traced by bordered continuation): "
+      << (has_derived ? "stable above, unstable below" : "stable below, unstable above") << "'\n"
+      << "set label 'stable' at graph 0.45, graph 0.9 font 'Sans,14'\nset label 'unstable' at graph 0.45, graph 0.1 font 'Sans,14'\n"
+      << "plot 'neutral_curve.csv' every ::1 using " << lead + 1 << ":((strcol(" << lead + (has_derived ? 7 : 6)
+      << ") eq 'S') ? $" << ycol << " : NaN) with linespoints pt 7 ps 0.5 lw 2 lc rgb 'black' title 'SDW (symmetric)', "
+      << "'' every ::1 using " << lead + 1 << ":((strcol(" << lead + (has_derived ? 7 : 6) << ") eq 'A') ? $" << ycol
+      << " : NaN) with linespoints pt 5 ps 0.5 lw 3 lc rgb 'red' title 'ASDW (antisymmetric)', "
+      << "'switches.csv' every ::1 using " << lead + 1 << ":" << ycol << " with points pt 6 ps 2 lc rgb 'blue' title 'branch switch'\n";
+    out.plot("neutral_curve.png", g.str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+SceneKind neutral_curve_scene() {
+  return {"neutral_curve",
+          "the stability boundary traced by bordered continuation with branch switches (neutral_curve.csv, "
+          "switches.csv, summary.json, neutral_curve.png); figure 6",
+          neutral_keys, nullptr, run_neutral_curve};
+}
+
+}  // namespace nc
