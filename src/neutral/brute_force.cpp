@@ -8,24 +8,53 @@ namespace nc {
 DominantGrowth dominant_growth(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                const std::vector<double>& Ks) {
   const StabilityPoint pt(problem, grid, p);
-  std::vector<std::pair<double, Symmetry>> best;
-  for (double K : Ks) {
-    // A K where every computed mode moves with N (none resolved) counts as no growth there.
-    try {
-      const Mode m = least_stable(pt.dispersion(), K);
-      best.push_back({m.growth(), m.symmetry});
-    } catch (const std::runtime_error&) {
-      best.push_back({-HUGE_VAL, Symmetry::Symmetric});
+  const DispersionRelation& d = pt.dispersion();
+  const size_t n = Ks.size();
+  // Growth of the least stable mode of each class at each K (-inf where nothing is resolved).
+  std::vector<double> g[2];
+  for (int c = 0; c < 2; ++c) {
+    const Symmetry s = c ? Symmetry::Antisymmetric : Symmetry::Symmetric;
+    for (double K : Ks) {
+      const auto m = d.modes(K, s, 1);
+      g[c].push_back(m.empty() ? -HUGE_VAL : m[0].growth());
     }
   }
-  try {
-    return {refine_dominant(pt.dispersion(), Ks, best).mode, true};
-  } catch (const std::runtime_error&) {
-    size_t k = 0;
-    for (size_t i = 1; i < best.size(); ++i)
-      if (best[i].first > best[k].first) k = i;
-    return {least_stable(pt.dispersion(), Ks[k]), false};
+  double filtered = -HUGE_VAL;
+  for (int c = 0; c < 2; ++c)
+    for (double x : g[c]) filtered = std::max(filtered, x);
+  // A growing raw mode that the resolution check rejects everywhere means the grid is too
+  // coarse for this point: say so rather than call the flow stable.
+  if (filtered <= 0) {
+    for (double K : Ks)
+      for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
+        const auto raw = d.raw(K, s);
+        if (!raw.empty() && raw.front().omega.real() > 0 && d.modes(K, s, 1).empty())
+          throw SolveError("unresolved: at K = " + std::to_string(K) + " a growing mode (Re Omega = " +
+                           std::to_string(raw.front().omega.real()) + ") moves with N; increase discretization.N");
+      }
   }
+  // Every interior local maximum of each class is refined (the global grid maximum may sit on
+  // the wrong hump near neutrality); an end maximum counts as the end value (the trivial mass
+  // mode as K -> 0, or a range to widen).
+  DominantGrowth out{Mode{}, false};
+  double top = -HUGE_VAL;
+  for (int c = 0; c < 2; ++c) {
+    const Symmetry s = c ? Symmetry::Antisymmetric : Symmetry::Symmetric;
+    for (size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(g[c][k])) continue;
+      const bool interior = k > 0 && k + 1 < n && g[c][k] >= g[c][k - 1] && g[c][k] >= g[c][k + 1];
+      const bool end = (k == 0 && n > 1 && g[c][0] > g[c][1]) || (k + 1 == n && n > 1 && g[c][k] > g[c][k - 1]);
+      if (interior) {
+        const Maximum m = maximise_growth(d, s, Ks[k - 1], Ks[k], Ks[k + 1], 1e-6);
+        if (m.mode.growth() > top) top = m.mode.growth(), out = {m.mode, true};
+      } else if (end && g[c][k] > top) {
+        top = g[c][k];
+        out = {least_stable(d, Ks[k], &s), false};
+      }
+    }
+  }
+  if (!std::isfinite(top)) throw SolveError("no resolved mode on the K grid");
+  return out;
 }
 
 double critical_by_bisection(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int param, double lo,

@@ -75,41 +75,23 @@ DominantGrowth stable_side_check(const PdeProblem& problem, const Grid& grid, st
   return dominant_growth(problem, grid, p, o.K_grid);
 }
 
-// Starts a branch at `along`: the boundary by bisection on the dominant growth, then the
-// dominant mode just on the unstable side, then bordered Newton (or the long-wave system).
-Branch start_branch(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o,
-                    double along, double mu_lo, double mu_hi, NeutralSystem*& ns_out,
-                    std::vector<std::unique_ptr<NeutralSystem>>& systems) {
+// Starts a branch on a given mode (class, K) at `along`, from parameters p near the boundary:
+// eigenvectors for the borders, then bordered Newton (or the long-wave system).
+Branch start_on_mode(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o,
+                     double along, Symmetry s, double K0, bool long_wave, NeutralSystem*& ns_out,
+                     std::vector<std::unique_ptr<NeutralSystem>>& systems) {
   p[o.along] = along;
-  // A coarse bracket is enough: Newton on the bordered system makes the point exact.
-  const double mu_c = critical_by_bisection(problem, grid, p, o.mu, mu_lo, mu_hi, o.K_grid, 1e-2);
-  p[o.mu] = mu_c * (1.0 + o.stable_side);
-  const StabilityPoint pt(problem, grid, p);
-  std::vector<std::pair<double, Symmetry>> best;
-  for (double K : o.K_grid) {
-    const Mode m = least_stable(pt.dispersion(), K);
-    best.push_back({m.growth(), m.symmetry});
-  }
-  size_t k = 0;
-  for (size_t i = 1; i < best.size(); ++i)
-    if (best[i].first > best[k].first) k = i;
   Branch b;
-  b.symmetry = best[k].second;
-  double K0 = o.K_grid[k];
-  b.long_wave = (k == 0);
-  if (!b.long_wave) {
-    const Maximum mx = refine_dominant(pt.dispersion(), o.K_grid, best);
-    K0 = mx.mode.K;
-    b.long_wave = K0 < o.long_wave_K;
-  }
+  b.symmetry = s;
+  b.long_wave = long_wave || K0 < o.long_wave_K;
   if (b.long_wave) K0 = o.long_wave_probe;
-  // Eigenvectors of the mode at K0 for the borders.
-  const auto raw = pt.dispersion().raw(K0, b.symmetry, true);
-  const Mode target = least_stable(pt.dispersion(), K0, &b.symmetry);
+  const StabilityPoint pt(problem, grid, p);
+  const auto raw = pt.dispersion().raw(K0, s, true);
+  const Mode target = least_stable(pt.dispersion(), K0, &s);
   const Eigenpair* e = &raw.front();
   for (const auto& r : raw)
     if (std::abs(r.omega - target.omega) < std::abs(e->omega - target.omega)) e = &r;
-  systems.push_back(std::make_unique<NeutralSystem>(problem, grid, p, o.mu, b.symmetry));
+  systems.push_back(std::make_unique<NeutralSystem>(problem, grid, p, o.mu, s));
   NeutralSystem& ns = *systems.back();
   ns.set_borders(e->right, e->left);
   ns_out = &ns;
@@ -129,6 +111,18 @@ Branch start_branch(const PdeProblem& problem, const Grid& grid, std::vector<dou
   return b;
 }
 
+// The first branch: the boundary by coarse bisection on the dominant growth (Newton makes it
+// exact), then the dominant mode just on the unstable side.
+Branch start_branch(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o,
+                    double along, NeutralSystem*& ns_out, std::vector<std::unique_ptr<NeutralSystem>>& systems) {
+  p[o.along] = along;
+  const double mu_c = critical_by_bisection(problem, grid, p, o.mu, o.mu_min, o.mu_max, o.K_grid, 1e-2);
+  p[o.mu] = mu_c * (1.0 + 1e-2);
+  const DominantGrowth d = dominant_growth(problem, grid, p, o.K_grid);
+  p[o.mu] = mu_c;
+  return start_on_mode(problem, grid, p, o, along, d.mode.symmetry, d.mode.K, !d.refined, ns_out, systems);
+}
+
 }  // namespace
 
 NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, std::vector<double> p,
@@ -141,7 +135,7 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
   int branch_id = 0;
   Branch br;
   try {
-    br = start_branch(problem, grid, p, o, along, o.mu_min, o.mu_max, ns, systems);
+    br = start_branch(problem, grid, p, o, along, ns, systems);
   } catch (const std::exception& e) {
     curve.message = std::string("no starting point: ") + e.what();
     return curve;
@@ -177,6 +171,12 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
     const size_t first_new = curve.points.size();
     for (size_t i = 1; i < r.points.size(); ++i) push(r.points[i].value, adapter.full(r.points[i].x));
     const CurvePoint last = curve.points.back();
+    if (o.progress) {
+      std::ostringstream m;
+      m << "  " << problem.parameters()[o.along].name << " = " << last.along << ": " << problem.parameters()[o.mu].name
+        << " = " << last.mu << ", K = " << last.K << ", " << symmetry_code(br.symmetry) << (br.long_wave ? " long-wave" : "");
+      o.progress(m.str());
+    }
     // Safety net at the chunk end: is anything unstable just on the stable side?
     ++curve.safety_checks;
     const DominantGrowth check = stable_side_check(problem, grid, ns->parameters(), o, last.along, last.mu);
@@ -186,9 +186,12 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
       br.z = Eigen::Vector3d(last.omega, last.K, last.mu);
       continue;
     }
-    // Locate the switch by bisection between the chunk's start and end.
+    // Locate the switch by bisection between the chunk's start and end; `found` is the mode
+    // the safety net saw unstable at the upper end of the bracket.
     double lo = along, hi = last.along;
-    auto mu_at = [&](double a) {  // the traced branch's mu at `a`, from the chunk's points
+    DominantGrowth found = check;
+    CurvePoint at_hi = last;
+    auto mu_at = [&](double a) {  // the traced branch's point nearest `a`, from the chunk's points
       const CurvePoint* best = &curve.points[first_new - 1];
       for (size_t i = first_new - 1; i < curve.points.size(); ++i)
         if (std::abs(curve.points[i].along - a) < std::abs(best->along - a)) best = &curve.points[i];
@@ -198,33 +201,42 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
       for (size_t i = first_new; i < curve.points.size(); ++i)
         if (curve.points[i].K < o.long_wave_K) {
           hi = curve.points[i].along;
+          at_hi = curve.points[i];
           break;
         }
+      found.mode.symmetry = br.symmetry;
+      found.mode.K = o.long_wave_probe;
+      found.refined = false;
     } else {
       while (std::abs(hi - lo) > o.switch_tolerance) {
         const double mid = 0.5 * (lo + hi);
         const CurvePoint near = mu_at(mid);
         ns->set_parameter(o.along, mid);
         const NeutralPoint np = ns->solve(Eigen::Vector3d(near.omega, near.K, near.mu));
-        const double mu_mid = np.converged ? np.mu : near.mu;
+        CurvePoint here = near;
+        here.along = mid;
+        if (np.converged) here.mu = np.mu, here.K = np.K, here.omega = np.omega;
         ++curve.safety_checks;
-        if (stable_side_check(problem, grid, ns->parameters(), o, mid, mu_mid).mode.growth() > 0) hi = mid;
+        const DominantGrowth c = stable_side_check(problem, grid, ns->parameters(), o, mid, here.mu);
+        if (c.mode.growth() > 0) hi = mid, found = c, at_hi = here;
         else lo = mid;
       }
     }
-    // Truncate the traced branch at the switch and start the new one there.
-    while (curve.points.size() > first_new && dir * (curve.points.back().along - hi) > 0) curve.points.pop_back();
-    const CurvePoint from = curve.points.back();
+    // Truncate the traced branch at the switch and start the new one there, on the mode found.
+    while (curve.points.size() > first_new && dir * (curve.points.back().along - hi) >= 0) curve.points.pop_back();
+    curve.points.push_back(at_hi);
+    const CurvePoint from = at_hi;
     BranchSwitch sw;
     sw.from_branch = branch_id;
     sw.from_symmetry = br.symmetry;
     sw.K_from = from.K;
     sw.long_wave_from = br.long_wave;
-    const double mu_here = from.mu;
     const double a_switch = from.along;
     Branch next;
     try {
-      next = start_branch(problem, grid, ns->parameters(), o, a_switch, mu_here * 0.5, mu_here * 1.01, ns, systems);
+      std::vector<double> pn = ns->parameters();
+      pn[o.mu] = from.mu;
+      next = start_on_mode(problem, grid, pn, o, a_switch, found.mode.symmetry, found.mode.K, !found.refined, ns, systems);
     } catch (const std::exception& e) {
       curve.message = "branch switch near " + std::to_string(a_switch) + ": " + e.what();
       return curve;
@@ -238,6 +250,13 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
     sw.K_to = br.z(1);
     sw.long_wave_to = br.long_wave;
     curve.switches.push_back(sw);
+    if (o.progress) {
+      std::ostringstream m;
+      m << "  branch switch at " << problem.parameters()[o.along].name << " = " << a_switch << ": "
+        << symmetry_code(sw.from_symmetry) << (sw.long_wave_from ? " long-wave" : "") << " K = " << sw.K_from << " -> "
+        << symmetry_code(sw.to_symmetry) << (sw.long_wave_to ? " long-wave" : "") << " K = " << sw.K_to;
+      o.progress(m.str());
+    }
     along = a_switch;
     push(along, br.z);
   }

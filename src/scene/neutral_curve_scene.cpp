@@ -65,6 +65,7 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   const double kmin = f.number("neutral.K_min", 0.01), kmax = f.number("neutral.K_max", 8);
   const int nk = f.integer("neutral.n_K", 24);
   for (int k = 0; k < nk; ++k) o.K_grid.push_back(kmin * std::pow(kmax / kmin, static_cast<double>(k) / (nk - 1)));
+  o.progress = [&log](const std::string& line) { log << line << std::endl; };
   const auto params = in.problem->parameters();
   const std::string a = params[o.along].name, m = params[o.mu].name;
 

@@ -48,7 +48,11 @@ Maximum maximise_growth(const DispersionRelation& d, Symmetry s, double a, doubl
   Maximum out;
   auto g = [&](double K) {
     ++out.evaluations;
-    return least_stable(d, K, &s).growth();
+    try {
+      return least_stable(d, K, &s).growth();
+    } catch (const std::runtime_error&) {
+      return -HUGE_VAL;  // nothing resolved in this class at K
+    }
   };
   double x = b, fx = g(b);
   while (c - a > tol) {

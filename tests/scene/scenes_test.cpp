@@ -34,7 +34,8 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   fs::remove_all(out);
   const std::string yaml = std::string(NEUTRAL_SOURCE_DIR) + "/yaml/" + stem + ".yaml";
   const std::string kind = read_scene(yaml, {}).kind;
-  const std::string reduce = kind == "dispersion" ? "--set dispersion.n_K=12 "
+  const std::string reduce = kind == "dispersion"      ? "--set dispersion.n_K=12 "
+                             : kind == "neutral_curve" ? "--set neutral.to=0.09 --set discretization.N=32 "
                              : kind == "eigenfunction" ? "--set eigenfunction.n_X=21 --set eigenfunction.n_Y=21 "
                                                         : "--set discretization.N=32 ";
   const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml + " --out " + out.string() + " " + reduce + extra + " > " +
@@ -49,6 +50,7 @@ const std::map<std::string, std::vector<std::string>> kFiles = {
     {"base_sweep", {"sweep.csv", "summary.json", "sweep.png"}},
     {"dispersion", {"dispersion.csv", "dominant.json", "dispersion.png"}},
     {"eigenfunction", {"eigenfunction.csv", "modes.json", "eigenfunction.png"}},
+    {"neutral_curve", {"neutral_curve.csv", "switches.csv", "summary.json", "neutral_curve.png"}},
 };
 
 }  // namespace
@@ -117,4 +119,11 @@ TEST(Scenes, DispersionOutputs) {
 TEST(Scenes, EigenfunctionHeader) {
   const fs::path out = run_scene("figure14");
   EXPECT_EQ(first_line(out / "eigenfunction.csv"), "panel,X,Y,nu");
+}
+
+TEST(Scenes, NeutralCurveHeaders) {
+  const fs::path out = run_scene("figure6");
+  EXPECT_EQ(first_line(out / "neutral_curve.csv"), "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset");
+  EXPECT_EQ(first_line(out / "switches.csv"),
+            "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to");
 }

@@ -12,6 +12,7 @@
 // just on the stable side of the traced point. A positive value means another mode (or the
 // same mode at another K) is unstable first: the switch is located by bisection in `along`,
 // recorded, and tracing continues along the new dominant branch from there.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,7 @@ struct TraceOptions {
   double long_wave_probe = 2e-3;    // the small K of the long-wave condition
   double stable_side = 1e-3;        // the safety net looks at mu (1 - stable_side)
   double switch_tolerance = 1e-4;   // bisection in `along` to this
+  std::function<void(const std::string&)> progress;  // one line per chunk and per switch
 };
 
 struct NeutralCurve {
