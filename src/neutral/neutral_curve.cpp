@@ -157,7 +157,7 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
     ao.initial_step = std::min(o.max_step, std::abs(end - along)) / 2;
     ao.max_step = o.max_step;
     ao.min_step = 1e-7;
-    ao.tolerance = 1e-9;
+    ao.tolerance = br.long_wave ? 1e-7 : 1e-9;  // the long-wave rows are scaled by 1/K^2
     ao.on_accept = [&](double a, const Eigen::VectorXd& x) {
       ns->set_parameter(o.along, a);
       const NeutralEvaluation e = ns->evaluate(adapter.full(x));

@@ -43,7 +43,7 @@ struct TraceOptions {
   double max_step = 0.01;
   std::vector<double> K_grid;       // for the safety net and the first point
   double long_wave_K = 0.02;        // optimal K below this: long-wave onset
-  double long_wave_probe = 2e-3;    // the small K of the long-wave condition
+  double long_wave_probe = 1e-2;    // the small K of the long-wave condition (error a4 K^2 in a2)
   double stable_side = 1e-3;        // the safety net looks at mu (1 - stable_side)
   double switch_tolerance = 1e-4;   // bisection in `along` to this
   std::function<void(const std::string&)> progress;  // one line per chunk and per switch
