@@ -41,10 +41,16 @@ class LocaInterface : public LOCA::LAPACK::Interface {
     for (size_t k = 0; k < names_.size(); ++k) p_[k] = pv.getValue(names_[k]);
   }
   void printSolution(const NOX::LAPACK::Vector& x, const double value) override {
+    // LOCA may step past the end before landing on it exactly: such a step is not returned.
+    if (direction_ * (value - stop_) > 1e-12 * std::max(1.0, std::abs(stop_))) return;
     result_.points.push_back({value, to_eigen(x)});
     if (on_accept_) on_accept_(value, result_.points.back().x);
   }
   const LOCA::ParameterVector& params() const { return params_; }
+  void set_end(double stop, double direction) {
+    stop_ = stop;
+    direction_ = direction;
+  }
 
  private:
   static Eigen::VectorXd to_eigen(const NOX::LAPACK::Vector& v) {
@@ -59,6 +65,7 @@ class LocaInterface : public LOCA::LAPACK::Interface {
   NOX::LAPACK::Vector x0_;
   ArclengthResult& result_;
   std::function<void(double, const Eigen::VectorXd&)> on_accept_;
+  double stop_ = 0, direction_ = 0;
 };
 
 }  // namespace
@@ -95,6 +102,7 @@ ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen
 
   auto gd = LOCA::createGlobalData(pl);
   auto iface = Teuchos::rcp(new LocaInterface(system, x0, p, result, o.on_accept));
+  iface->set_end(o.stop, dir);
   auto grp = Teuchos::rcp(new LOCA::LAPACK::Group(gd, *iface));
   grp->setParams(iface->params());
   // Converged: F at the tolerance, or F small and the Newton update at round-off (wide channels

@@ -169,9 +169,7 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
       return curve;
     }
     const size_t first_new = curve.points.size();
-    // LOCA may step past the chunk's end before landing on it: keep the curve ordered.
-    for (size_t i = 1; i < r.points.size(); ++i)
-      if (dir * (r.points[i].value - end) <= 1e-12) push(r.points[i].value, adapter.full(r.points[i].x));
+    for (size_t i = 1; i < r.points.size(); ++i) push(r.points[i].value, adapter.full(r.points[i].x));
     const CurvePoint last = curve.points.back();
     if (o.progress) {
       std::ostringstream m;
