@@ -17,6 +17,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(LAPACK REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)   # Debian builds Trilinos with Open MPI
+# SuiteSparse UMFPACK (libsuitesparse-dev) for the sparse shift-invert eigensolver.
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 
 set(NEUTRAL_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -25,10 +28,10 @@ file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER ENGINE_SOURCES EXCLUDE REGEX "src/app/")
 add_library(neutral_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(neutral_engine PUBLIC include)
-target_include_directories(neutral_engine SYSTEM PUBLIC ${NOX_INCLUDE_DIRS})
+target_include_directories(neutral_engine SYSTEM PUBLIC ${NOX_INCLUDE_DIRS} ${UMFPACK_INCLUDE_DIR})
 target_link_libraries(neutral_engine PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   trilinos_localapack trilinos_loca trilinos_noxlapack trilinos_nox trilinos_teuchoscore
-  trilinos_teuchosparameterlist MPI::MPI_CXX ${LAPACK_LIBRARIES})
+  trilinos_teuchosparameterlist MPI::MPI_CXX ${UMFPACK_LIBRARY} ${LAPACK_LIBRARIES})
 target_compile_options(neutral_engine PRIVATE ${NEUTRAL_WARNINGS})
 
 # Problems register themselves at static-initialisation time: an OBJECT library keeps every
