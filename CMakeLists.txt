@@ -15,6 +15,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(LAPACK REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)   # Debian builds Trilinos with Open MPI
 # SuiteSparse UMFPACK (libsuitesparse-dev) for the sparse shift-invert eigensolver.
@@ -31,7 +32,7 @@ target_include_directories(neutral_engine PUBLIC include)
 target_include_directories(neutral_engine SYSTEM PUBLIC ${NOX_INCLUDE_DIRS} ${UMFPACK_INCLUDE_DIR})
 target_link_libraries(neutral_engine PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   trilinos_localapack trilinos_loca trilinos_noxlapack trilinos_nox trilinos_teuchoscore
-  trilinos_teuchosparameterlist MPI::MPI_CXX ${UMFPACK_LIBRARY} ${LAPACK_LIBRARIES})
+  trilinos_teuchosparameterlist MPI::MPI_CXX Threads::Threads ${UMFPACK_LIBRARY} ${LAPACK_LIBRARIES})
 target_compile_options(neutral_engine PRIVATE ${NEUTRAL_WARNINGS})
 
 # Problems register themselves at static-initialisation time: an OBJECT library keeps every

@@ -10,5 +10,5 @@ scene: neutral_curve
 problem: granular_channel
 wall: {e_w: 0.5}
 neutral: {along: nubar, solve_for: width, from: 0.05, to: 0.6, mu_min: 8, mu_max: 60, chunk: 0.05, max_step: 0.02,
-          K_min: 0.01, K_max: 8, n_K: 20}
+          K_min: 0.01, K_max: 8, n_K: 40}
 discretization: {method: chebyshev, N: 64}

@@ -191,11 +191,20 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
     double lo = along, hi = last.along;
     DominantGrowth found = check;
     CurvePoint at_hi = last;
-    auto mu_at = [&](double a) {  // the traced branch's point nearest `a`, from the chunk's points
-      const CurvePoint* best = &curve.points[first_new - 1];
-      for (size_t i = first_new - 1; i < curve.points.size(); ++i)
-        if (std::abs(curve.points[i].along - a) < std::abs(best->along - a)) best = &curve.points[i];
-      return *best;
+    auto mu_at = [&](double a) {  // the traced branch at `a`, interpolated between the chunk's points
+      for (size_t i = first_new; i < curve.points.size(); ++i) {
+        const CurvePoint &p0 = curve.points[i - 1], &p1 = curve.points[i];
+        if ((a - p0.along) * (a - p1.along) <= 0 && p1.along != p0.along) {
+          const double t = (a - p0.along) / (p1.along - p0.along);
+          CurvePoint q = p0;
+          q.along = a;
+          q.mu = p0.mu + t * (p1.mu - p0.mu);
+          q.K = p0.K + t * (p1.K - p0.K);
+          q.omega = p0.omega + t * (p1.omega - p0.omega);
+          return q;
+        }
+      }
+      return curve.points.back();
     };
     if (regular_goes_long) {
       for (size_t i = first_new; i < curve.points.size(); ++i)
@@ -213,9 +222,14 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
         const CurvePoint near = mu_at(mid);
         ns->set_parameter(o.along, mid);
         const NeutralPoint np = ns->solve(Eigen::Vector3d(near.omega, near.K, near.mu));
+        if (!np.converged) {
+          curve.message = "locating a branch switch: the traced branch's neutral point at " +
+                          problem.parameters()[o.along].name + " = " + std::to_string(mid) + ": " + np.message;
+          return curve;
+        }
         CurvePoint here = near;
         here.along = mid;
-        if (np.converged) here.mu = np.mu, here.K = np.K, here.omega = np.omega;
+        here.mu = np.mu, here.K = np.K, here.omega = np.omega;
         ++curve.safety_checks;
         const DominantGrowth c = stable_side_check(problem, grid, ns->parameters(), o, mid, here.mu);
         if (c.mode.growth() > 0) hi = mid, found = c, at_hi = here;
@@ -231,8 +245,9 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
     sw.from_symmetry = br.symmetry;
     sw.K_from = from.K;
     sw.long_wave_from = br.long_wave;
-    const double a_switch = from.along;
+    double a_switch = from.along;
     Branch next;
+    NeutralSystem* old_ns = ns;
     try {
       std::vector<double> pn = ns->parameters();
       pn[o.mu] = from.mu;
@@ -240,6 +255,41 @@ NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, st
     } catch (const std::exception& e) {
       curve.message = "branch switch near " + std::to_string(a_switch) + ": " + e.what();
       return curve;
+    }
+    // The codimension-2 point: both branches neutral at the same (along, mu). Secant in
+    // `along` on mu_old - mu_new, each mu from its own bordered Newton (warm), from the
+    // bisection's bracket; the bisection alone is biased by the safety net's stable-side offset.
+    if (!br.long_wave && !next.long_wave) {
+      Eigen::Vector3d z_old(from.omega, from.K, from.mu), z_new = next.z;
+      auto gap = [&](double a, Eigen::Vector3d& zo, Eigen::Vector3d& zn, bool& ok) {
+        old_ns->set_parameter(o.along, a);
+        ns->set_parameter(o.along, a);
+        const NeutralPoint po = old_ns->solve(zo), pn2 = ns->solve(zn);
+        ok = po.converged && pn2.converged;
+        if (ok) zo = Eigen::Vector3d(po.omega, po.K, po.mu), zn = Eigen::Vector3d(pn2.omega, pn2.K, pn2.mu);
+        return zo(2) - zn(2);
+      };
+      bool ok = true;
+      double a1 = a_switch, a0 = lo;
+      Eigen::Vector3d zo0 = z_old, zn0 = z_new;
+      double g1 = gap(a1, z_old, z_new, ok), g0 = ok ? gap(a0, zo0, zn0, ok) : 0;
+      for (int it = 0; ok && it < 20 && std::abs(g1) > 1e-10 * std::abs(z_old(2)); ++it) {
+        const double a2 = a1 - g1 * (a1 - a0) / (g1 - g0);
+        a0 = a1, g0 = g1;
+        a1 = a2;
+        g1 = gap(a1, z_old, z_new, ok);
+      }
+      if (ok && std::abs(g1) <= 1e-8 * std::abs(z_old(2))) {
+        curve.points.back() = {a1, z_old(2), z_old(1), z_old(0), br.symmetry, branch_id, br.long_wave};
+        while (curve.points.size() > first_new && dir * (curve.points[curve.points.size() - 2].along - a1) > 0)
+          curve.points.erase(curve.points.end() - 2);
+        sw.K_from = z_old(1);
+        next.z = z_new;
+        a_switch = a1;
+      } else {
+        old_ns->set_parameter(o.along, a_switch);
+        ns->set_parameter(o.along, a_switch);
+      }
     }
     br = next;
     ++branch_id;

@@ -47,9 +47,11 @@ const BaseState& NeutralSystem::base_at(double mu) {
 }
 
 NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) {
-  const double omega = z(0), K = z(1), mu = z(2);
-  base_at(mu);
-  const Pencil& P = cache_.at(mu).second.pencil;
+  base_at(z(2));
+  return evaluate_at(cache_.at(z(2)).second.pencil, z(0), z(1));
+}
+
+NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, double K) const {
   const int m = P.size();
   const Eigen::MatrixXcd B = P.B.cast<cd>();
   Eigen::MatrixXcd A = Eigen::MatrixXcd::Zero(m + 1, m + 1);
@@ -71,6 +73,23 @@ NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) {
   return e;
 }
 
+std::pair<ClassPencil, ClassPencil> NeutralSystem::pencils_along_tangent(double mu, double h) {
+  const BaseState& st = base_at(mu);
+  Eigen::MatrixXd J, dfdp;
+  system_.jacobian(st.x, st.p, J, &dfdp);
+  const Eigen::VectorXd tangent = J.partialPivLu().solve(-dfdp.col(mu_));
+  std::pair<ClassPencil, ClassPencil> out;
+  for (int sgn : {1, -1}) {
+    BaseState moved = st;
+    moved.x = st.x + (sgn * h) * tangent;
+    moved.p[mu_] = mu + sgn * h;
+    moved.p = system_.with_unknowns(moved.x, moved.p);
+    (sgn > 0 ? out.first : out.second) =
+        restrict_to_class(linearize(system_, moved), problem_, system_.grid().N, s_);
+  }
+  return out;
+}
+
 Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {
   const double K = z(1), mu = z(2);
   const Pencil& P = cache_.at(mu).second.pencil;
@@ -83,15 +102,23 @@ Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralE
   J(1, 0) = g_omega.imag();
   J(0, 1) = g_K.real();
   J(1, 1) = g_K.imag();
-  // Central differences for the mu column and the third row (each a bordered solve; the base
-  // state at mu +- h by warm Newton).
+  // Central differences for the mu column (base state moved along its tangent) and the third
+  // row (omega and K at the same pencil).
   const double steps[3] = {1e-6 * std::max(1.0, std::abs(z(0))), 1e-6 * std::max(1.0, std::abs(z(1))),
                            1e-6 * std::max(1.0, std::abs(z(2)))};
+  const auto [plus, minus] = pencils_along_tangent(mu, steps[2]);
   for (int j = 0; j < 3; ++j) {
-    Eigen::Vector3d zp = z, zm = z;
-    zp(j) += steps[j];
-    zm(j) -= steps[j];
-    const NeutralEvaluation ep = evaluate(zp), em = evaluate(zm);
+    NeutralEvaluation ep, em;
+    if (j == 2) {
+      ep = evaluate_at(plus.pencil, z(0), z(1));
+      em = evaluate_at(minus.pencil, z(0), z(1));
+    } else {
+      Eigen::Vector3d zp = z, zm = z;
+      zp(j) += steps[j];
+      zm(j) -= steps[j];
+      ep = evaluate_at(P, zp(0), zp(1));
+      em = evaluate_at(P, zm(0), zm(1));
+    }
     const Eigen::Vector3d d = (ep.F - em.F) / (2 * steps[j]);
     if (j == 2) {
       J(0, 2) = d(0);

@@ -8,4 +8,5 @@ SceneKind base_sweep_scene();
 SceneKind dispersion_scene();
 SceneKind eigenfunction_scene();
 SceneKind neutral_curve_scene();
+SceneKind contour_map_scene();
 }  // namespace nc

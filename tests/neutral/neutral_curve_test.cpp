@@ -85,3 +85,39 @@ TEST(NeutralCurve, TracedBoundaryMatchesBruteForceBisection) {
     EXPECT_FALSE(pt.long_wave);
   }
 }
+
+// Across the symmetric -> antisymmetric switch of figure 6 (near nubar = 0.248 at N = 64): one
+// switch is recorded, at the codimension-2 point where both branches are neutral: the largest
+// growth of each class, maximised in K near the recorded K, within 1e-6 of zero, and the two
+// branches' widths equal to 1e-6 relative there (secant on the width difference, each width
+// from its own bordered Newton, after the bisection of the safety net brackets it).
+TEST(NeutralCurve, SwitchPointHasBothModesNeutral) {
+  const Grid g = make_chebyshev_grid(64);
+  TraceOptions o;
+  o.along = kNubar;
+  o.mu = kWidth;
+  o.from = 0.235;
+  o.to = 0.26;
+  o.mu_min = 35;
+  o.mu_max = 60;
+  o.chunk = 0.025;
+  o.max_step = 0.01;
+  // 40 K (spacing factor 1.19): with 20 the antisymmetric hump near K = 4.95 falls between
+  // grid points, the safety net sees it late and the switch is recorded 1 in width too far.
+  o.K_grid = geometric_K(0.01, 8, 40);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, granular_params(0.24, 45, 0.5), o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_EQ(curve.switches.size(), 1u);
+  const BranchSwitch& sw = curve.switches[0];
+  EXPECT_EQ(sw.from_symmetry, Symmetry::Symmetric);
+  EXPECT_EQ(sw.to_symmetry, Symmetry::Antisymmetric);
+  const StabilityPoint pt(problem, g, granular_params(sw.along, sw.mu, 0.5));
+  for (auto [s, K] : {std::pair{sw.from_symmetry, sw.K_from}, std::pair{sw.to_symmetry, sw.K_to}}) {
+    const Maximum m = maximise_growth(pt.dispersion(), s, 0.8 * K, K, 1.25 * K, 1e-6);
+    EXPECT_LT(std::abs(m.mode.growth()), 1e-6) << symmetry_code(s) << " at K = " << m.mode.K;
+  }
+  // The boundary is continuous through the switch: both branches give the same width there.
+  for (const auto& pt2 : curve.points)
+    if (std::abs(pt2.along - sw.along) < 1e-12 && pt2.branch == sw.from_branch)
+      EXPECT_NEAR(pt2.mu, sw.mu, 1e-6 * sw.mu);
+}

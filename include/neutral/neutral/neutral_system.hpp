@@ -15,7 +15,9 @@
 //
 // The base state is solved inside each evaluation, warm-started from the last one. g_omega and
 // g_K are exact (adjoint); g_mu and the third row are central differences of the same
-// evaluations (the base state at mu +- h by warm Newton).
+// evaluations. In mu the base state is moved along its tangent dx/dmu = -F_x^-1 F_mu
+// (implicit function theorem, AD for F_mu, the Jacobian factored once) instead of re-solved:
+// central differences along the tangent are second-order accurate.
 #include <map>
 #include <vector>
 
@@ -49,6 +51,8 @@ class NeutralSystem {
   void set_borders(const Eigen::VectorXcd& right, const Eigen::VectorXcd& left);
 
   NeutralEvaluation evaluate(const Eigen::Vector3d& z);
+  // The same at the given class pencil (the base state already chosen).
+  NeutralEvaluation evaluate_at(const Pencil& P, double omega, double K) const;
   Eigen::Matrix3d jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at);
   // Newton from z0; on success the borders are updated to the converged eigenvectors.
   NeutralPoint solve(Eigen::Vector3d z0, double tol = 1e-10, int max_iterations = 25);
@@ -59,6 +63,8 @@ class NeutralSystem {
 
  private:
   const BaseState& base_at(double mu);
+  // Class pencils at x(mu) +- h dx/dmu, mu +- h.
+  std::pair<ClassPencil, ClassPencil> pencils_along_tangent(double mu, double h);
   const PdeProblem& problem_;
   BaseSystem system_;
   std::vector<double> p_;

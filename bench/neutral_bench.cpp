@@ -1,0 +1,76 @@
+// Google Benchmark: the building blocks of the tool at the default resolution (Chebyshev
+// N = 48 unless stated), granular channel at point A (nubar, width) = (0.15, 33.3), e_w = 0.5.
+// Build with -DNEUTRAL_BUILD_BENCH=ON; run build/bench/neutral_bench.
+#include <benchmark/benchmark.h>
+
+#include "base_fixture.hpp"
+#include "neutral/neutral/brute_force.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/stability_point.hpp"
+
+using namespace nc;
+using namespace nc::granular;
+
+namespace {
+const GranularChannel problem;
+const std::vector<double> kPointA = nc::testing::granular_params(0.15, 33.3, 0.5);
+
+void BaseStateSolve(benchmark::State& state) {
+  const BaseSystem s(problem, make_chebyshev_grid(static_cast<int>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(solve_base_state(s, kPointA));
+}
+BENCHMARK(BaseStateSolve)->Arg(32)->Arg(48)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void Linearize(benchmark::State& state) {
+  const BaseSystem s(problem, make_chebyshev_grid(48));
+  const BaseState st = solve_base_state(s, kPointA);
+  for (auto _ : state) benchmark::DoNotOptimize(linearize(s, st));
+}
+BENCHMARK(Linearize)->Unit(benchmark::kMillisecond);
+
+void DenseSpectrumOneClass(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const BaseSystem s(problem, make_chebyshev_grid(N));
+  const BaseState st = solve_base_state(s, kPointA);
+  const ClassPencil c = restrict_to_class(linearize(s, st), problem, N, Symmetry::Symmetric);
+  for (auto _ : state) benchmark::DoNotOptimize(generalized_eigen(c.pencil.L(0.68), c.pencil.B.cast<cd>(), false, false));
+}
+BENCHMARK(DenseSpectrumOneClass)->Arg(32)->Arg(48)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void PhysicalModesWithCheck(benchmark::State& state) {
+  const StabilityPoint pt(problem, make_chebyshev_grid(48), kPointA);
+  for (auto _ : state) benchmark::DoNotOptimize(pt.dispersion().modes(0.68, Symmetry::Symmetric, 3));
+}
+BENCHMARK(PhysicalModesWithCheck)->Unit(benchmark::kMillisecond);
+
+// One bordered critical point (omega, K, width) at nubar = 0.15 from a start 2% off in width.
+void CriticalPoint(benchmark::State& state) {
+  const Grid g = make_chebyshev_grid(48);
+  const StabilityPoint pt(problem, g, kPointA);
+  const Mode m = least_stable(pt.dispersion(), 0.68);
+  const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
+  const Eigenpair* e = &raw.front();
+  for (const auto& r : raw)
+    if (std::abs(r.omega - m.omega) < std::abs(e->omega - m.omega)) e = &r;
+  NeutralSystem ns(problem, g, kPointA, kWidth, m.symmetry);
+  ns.set_borders(e->right, e->left);
+  const NeutralPoint exact = ns.solve(Eigen::Vector3d(m.omega.imag(), 0.68, 33.3));
+  for (auto _ : state) {
+    NeutralSystem fresh(problem, g, kPointA, kWidth, m.symmetry);
+    fresh.set_borders(e->right, e->left);
+    benchmark::DoNotOptimize(fresh.solve(Eigen::Vector3d(exact.omega, exact.K, 1.02 * exact.mu)));
+  }
+}
+BENCHMARK(CriticalPoint)->Unit(benchmark::kMillisecond);
+
+// One brute-force point of the contour map: dominant growth over 20 K and both classes.
+void BruteForcePoint(benchmark::State& state) {
+  std::vector<double> Ks;
+  for (int k = 0; k < 20; ++k) Ks.push_back(0.01 * std::pow(800.0, k / 19.0));
+  const Grid g = make_chebyshev_grid(48);
+  for (auto _ : state) benchmark::DoNotOptimize(dominant_growth(problem, g, kPointA, Ks));
+}
+BENCHMARK(BruteForcePoint)->Unit(benchmark::kMillisecond);
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,11 @@
+# Figure 6 of Wang, Jackson & Sundaresan (1997) the paper's way: the growth rate of the
+# dominant mode (the largest Re Omega over K and both symmetry classes, from full spectra) on a
+# grid of (nubar, d/Delta), drawn as contours, sink wall e_w = 0.5. The independent check of
+# yaml/figure6.yaml: its zero contour must lie on the traced neutral curve.
+# Expect: stable (negative) for narrow channels (large d/Delta), unstable for wide ones, the
+# stable range reaching lowest d/Delta near nubar = 0.3.
+scene: contour_map
+problem: granular_channel
+wall: {e_w: 0.5}
+map: {nubar_min: 0.05, nubar_max: 0.6, n_nubar: 12, d_min: 0.015, d_max: 0.09, n_d: 6, n_K: 20, threads: 2}
+discretization: {method: chebyshev, N: 64}
