@@ -35,7 +35,9 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   const std::string yaml = std::string(NEUTRAL_SOURCE_DIR) + "/yaml/" + stem + ".yaml";
   const std::string kind = read_scene(yaml, {}).kind;
   const std::string reduce = kind == "dispersion"      ? "--set dispersion.n_K=12 "
-                             : kind == "neutral_curve" ? "--set neutral.to=0.09 --set discretization.N=32 "
+                             : kind == "neutral_curve" ? "--set neutral.to=0.09 --set discretization.N=32 --set neutral.n_K=20 "
+                             : kind == "contour_map"
+                                 ? "--set map.n_nubar=2 --set map.n_d=2 --set map.n_K=8 --set map.nubar_max=0.4 --set map.d_min=0.04 --set discretization.N=32 "
                              : kind == "eigenfunction" ? "--set eigenfunction.n_X=21 --set eigenfunction.n_Y=21 "
                                                         : "--set discretization.N=32 ";
   const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml + " --out " + out.string() + " " + reduce + extra + " > " +
@@ -51,6 +53,7 @@ const std::map<std::string, std::vector<std::string>> kFiles = {
     {"dispersion", {"dispersion.csv", "dominant.json", "dispersion.png"}},
     {"eigenfunction", {"eigenfunction.csv", "modes.json", "eigenfunction.png"}},
     {"neutral_curve", {"neutral_curve.csv", "switches.csv", "summary.json", "neutral_curve.png"}},
+    {"contour_map", {"contour_map.csv", "summary.json", "contour_map.png"}},
 };
 
 }  // namespace
@@ -126,4 +129,9 @@ TEST(Scenes, NeutralCurveHeaders) {
   EXPECT_EQ(first_line(out / "neutral_curve.csv"), "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset");
   EXPECT_EQ(first_line(out / "switches.csv"),
             "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to");
+}
+
+TEST(Scenes, ContourMapHeader) {
+  const fs::path out = run_scene("contour_map");
+  EXPECT_EQ(first_line(out / "contour_map.csv"), "nubar,width,d_over_delta,growth,K,symmetry");
 }
