@@ -45,6 +45,8 @@ class PlanePoiseuille : public ProblemModel<PlanePoiseuille> {
   }
   std::vector<int> profile_fields() const override { return {kU}; }
   std::vector<std::string> sweep_columns() const override { return {"Re", "ubar"}; }
+  std::string wavenumber_name() const override { return "alpha"; }
+  std::string speed_name() const override { return "c"; }
 
   template <class S>
   void interior_t(const S* p, const Jet<S>* q, const S* q_t, S* r) const {

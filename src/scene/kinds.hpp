@@ -9,4 +9,5 @@ SceneKind dispersion_scene();
 SceneKind eigenfunction_scene();
 SceneKind neutral_curve_scene();
 SceneKind contour_map_scene();
+SceneKind critical_point_scene();
 }  // namespace nc

@@ -54,6 +54,7 @@ const std::map<std::string, std::vector<std::string>> kFiles = {
     {"eigenfunction", {"eigenfunction.csv", "modes.json", "eigenfunction.png"}},
     {"neutral_curve", {"neutral_curve.csv", "switches.csv", "summary.json", "neutral_curve.png"}},
     {"contour_map", {"contour_map.csv", "summary.json", "contour_map.png"}},
+    {"critical_point", {"critical.json"}},
 };
 
 }  // namespace
@@ -134,4 +135,14 @@ TEST(Scenes, NeutralCurveHeaders) {
 TEST(Scenes, ContourMapHeader) {
   const fs::path out = run_scene("contour_map");
   EXPECT_EQ(first_line(out / "contour_map.csv"), "nubar,width,d_over_delta,growth,K,symmetry");
+}
+
+// yaml/orr_sommerfeld.yaml: critical.json under the problem's own names, Orszag's digits.
+TEST(Scenes, OrrSommerfeldCriticalJson) {
+  const fs::path out = run_scene("orr_sommerfeld");
+  nlohmann::json j;
+  std::ifstream(out / "critical.json") >> j;
+  EXPECT_NEAR(j["Re"].get<double>(), 5772.22, 0.005);
+  EXPECT_NEAR(j["alpha"].get<double>(), 1.02056, 0.00005);
+  EXPECT_NEAR(j["c"].get<double>(), 0.264, 0.0005);
 }

@@ -89,6 +89,9 @@ class PdeProblem {
   virtual std::vector<int> profile_fields() const = 0;
   // Columns of a base-state sweep table: parameter names or base_summary names.
   virtual std::vector<std::string> sweep_columns() const = 0;
+  // Names of the wavenumber and of the phase speed -Im(Omega)/K in this problem's literature.
+  virtual std::string wavenumber_name() const { return "K"; }
+  virtual std::string speed_name() const { return "speed"; }
   // Quantities derived from the parameters that tables of critical points carry after the
   // parameters themselves (e.g. d/Delta = 1/width).
   virtual std::vector<std::pair<std::string, double>> derived_columns(const double* /*p*/) const { return {}; }

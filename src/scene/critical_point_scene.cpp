@@ -1,0 +1,75 @@
+// Scene critical_point: the neutral point with optimal wavenumber of one branch, by Newton on
+// the bordered system (omega, K, mu), for any registered problem: critical.json under the
+// problem's own names (Re, alpha, c for plane Poiseuille flow).
+#include <iomanip>
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinds.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+
+namespace nc {
+namespace {
+
+std::vector<KeySpec> critical_keys() {
+  KeySpec mu{"critical.solve_for", KeyType::String};
+  mu.choices = {"Re", "width", "nubar", "e_p", "e_w"};
+  mu.help = "the parameter to solve for (its scene value is the starting guess)";
+  KeySpec k{"critical.K", KeyType::Number};
+  k.min = 0;
+  k.min_inclusive = false;
+  k.help = "starting guess of the wavenumber";
+  KeySpec s{"critical.symmetry", KeyType::String};
+  s.choices = {"S", "A", "either"};
+  s.default_text = "either";
+  s.help = "the symmetry class of the branch (either: the least stable at the guess)";
+  return {mu, k, s};
+}
+
+int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const auto& f = in.file;
+  const int imu = in.problem->param_index(f.string("critical.solve_for", ""));
+  const double K = f.number("critical.K", 1.0);
+  const std::string cls = f.string("critical.symmetry", "either");
+  if (in.cases.size() != 1) f.fail("", "a critical_point scene takes single parameter values");
+  const Grid grid = in.grid.make();
+  const std::vector<double>& p = in.cases[0].p;
+  const StabilityPoint pt(*in.problem, grid, p);
+  const Symmetry only = cls == "A" ? Symmetry::Antisymmetric : Symmetry::Symmetric;
+  const Mode m = least_stable(pt.dispersion(), K, cls == "either" ? nullptr : &only);
+  const auto raw = pt.dispersion().raw(K, m.symmetry, true);
+  const Eigenpair* e = &raw.front();
+  for (const auto& r : raw)
+    if (std::abs(r.omega - m.omega) < std::abs(e->omega - m.omega)) e = &r;
+  NeutralSystem ns(*in.problem, grid, p, imu, m.symmetry);
+  ns.set_borders(e->right, e->left);
+  const NeutralPoint np = ns.solve(Eigen::Vector3d(m.omega.imag(), K, p[imu]));
+  if (!np.converged) throw SolveError("critical point: " + np.message);
+  const auto params = in.problem->parameters();
+  nlohmann::json j;
+  j[params[imu].name] = np.mu;
+  j[in.problem->wavenumber_name()] = np.K;
+  j[in.problem->speed_name()] = np.speed();
+  j["frequency"] = np.omega;
+  j["symmetry"] = std::string(1, symmetry_code(np.symmetry));
+  j["N"] = grid.N;
+  j["newton_residuals"] = np.residuals;
+  for (size_t k = 0; k < params.size(); ++k)
+    if (static_cast<int>(k) != imu && !params[k].yaml_path.empty()) j[params[k].name] = p[k];
+  out.write("critical.json", j.dump(2) + "\n");
+  log << std::setprecision(9) << "critical point (" << in.problem->name() << ", " << grid.describe()
+      << "): " << params[imu].name << " = " << np.mu << ", " << in.problem->wavenumber_name() << " = " << np.K << ", "
+      << in.problem->speed_name() << " = " << np.speed() << ", class " << symmetry_code(np.symmetry) << ", "
+      << np.residuals.size() - 1 << " Newton steps\n";
+  return 0;
+}
+
+}  // namespace
+
+SceneKind critical_point_scene() {
+  return {"critical_point", "the neutral point with optimal wavenumber by the bordered system (critical.json)",
+          critical_keys, nullptr, run_critical_point};
+}
+
+}  // namespace nc
