@@ -133,11 +133,16 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       << (has_derived ? in.problem->derived_columns(in.cases[0].p.data())[0].first : m) << "'\n"
       << "set title 'neutral stability curve (traced by bordered continuation): "
       << (has_derived ? "stable above, unstable below" : "stable below, unstable above") << "'\n"
-      << "set label 'stable' at graph 0.45, graph 0.9 font 'Sans,14'\nset label 'unstable' at graph 0.45, graph 0.1 font 'Sans,14'\n"
-      << "plot 'neutral_curve.csv' every ::1 using " << lead + 1 << ":((strcol(" << lead + (has_derived ? 7 : 6)
-      << ") eq 'S') ? $" << ycol << " : NaN) with linespoints pt 7 ps 0.5 lw 2 lc rgb 'black' title 'SDW (symmetric)', "
-      << "'' every ::1 using " << lead + 1 << ":((strcol(" << lead + (has_derived ? 7 : 6) << ") eq 'A') ? $" << ycol
-      << " : NaN) with linespoints pt 5 ps 0.5 lw 3 lc rgb 'red' title 'ASDW (antisymmetric)', "
+      << "set label 'stable' at graph 0.45, graph 0.93 font 'Sans,14'\nset label 'unstable' at graph 0.03, graph 0.05 font 'Sans,14'\n";
+    const int sym = lead + (has_derived ? 7 : 6), onset = sym + 2;
+    auto series = [&](const std::string& cls, const std::string& kind, const std::string& style, const std::string& title) {
+      return "'neutral_curve.csv' every ::1 using " + std::to_string(lead + 1) + ":((strcol(" + std::to_string(sym) +
+             ") eq '" + cls + "' && strcol(" + std::to_string(onset) + ") eq '" + kind + "') ? $" + std::to_string(ycol) +
+             " : NaN) with linespoints " + style + " title '" + title + "'";
+    };
+    g << "plot " << series("S", "finite-K", "pt 7 ps 0.5 lw 2 lc rgb 'black'", "SDW (symmetric), finite K") << ", "
+      << series("S", "long-wave", "pt 7 ps 0.5 lw 2 dt 2 lc rgb 'black'", "SDW, long-wave onset (K -> 0)") << ", "
+      << series("A", "finite-K", "pt 5 ps 0.5 lw 3 lc rgb 'red'", "ASDW (antisymmetric)") << ", "
       << "'switches.csv' every ::1 using " << lead + 1 << ":" << ycol << " with points pt 6 ps 2 lc rgb 'blue' title 'branch switch'\n";
     out.plot("neutral_curve.png", g.str());
   }

@@ -36,6 +36,7 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   const std::string kind = read_scene(yaml, {}).kind;
   const std::string reduce = kind == "dispersion"      ? "--set dispersion.n_K=12 "
                              : kind == "neutral_curve" ? "--set neutral.to=0.09 --set discretization.N=32 --set neutral.n_K=20 "
+                             : kind == "critical_point" ? ""  // 20 ms at full size; N = 32 gives Re_c 5774.8
                              : kind == "contour_map"
                                  ? "--set map.n_nubar=2 --set map.n_d=2 --set map.n_K=8 --set map.nubar_max=0.4 --set map.d_min=0.04 --set discretization.N=32 "
                              : kind == "eigenfunction" ? "--set eigenfunction.n_X=21 --set eigenfunction.n_Y=21 "
