@@ -35,16 +35,8 @@ int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream&
   if (in.cases.size() != 1) f.fail("", "a critical_point scene takes single parameter values");
   const Grid grid = in.grid.make();
   const std::vector<double>& p = in.cases[0].p;
-  const StabilityPoint pt(*in.problem, grid, p);
   const Symmetry only = cls == "A" ? Symmetry::Antisymmetric : Symmetry::Symmetric;
-  const Mode m = least_stable(pt.dispersion(), K, cls == "either" ? nullptr : &only);
-  const auto raw = pt.dispersion().raw(K, m.symmetry, true);
-  const Eigenpair* e = &raw.front();
-  for (const auto& r : raw)
-    if (std::abs(r.omega - m.omega) < std::abs(e->omega - m.omega)) e = &r;
-  NeutralSystem ns(*in.problem, grid, p, imu, m.symmetry);
-  ns.set_borders(e->right, e->left);
-  const NeutralPoint np = ns.solve(Eigen::Vector3d(m.omega.imag(), K, p[imu]));
+  const NeutralPoint np = solve_critical_point(*in.problem, grid, p, imu, K, cls == "either" ? nullptr : &only);
   if (!np.converged) throw SolveError("critical point: " + np.message);
   const auto params = in.problem->parameters();
   nlohmann::json j;

@@ -10,4 +10,5 @@ SceneKind eigenfunction_scene();
 SceneKind neutral_curve_scene();
 SceneKind contour_map_scene();
 SceneKind critical_point_scene();
+SceneKind convergence_scene();
 }  // namespace nc

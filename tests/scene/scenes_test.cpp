@@ -37,6 +37,8 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   const std::string reduce = kind == "dispersion"      ? "--set dispersion.n_K=12 "
                              : kind == "neutral_curve" ? "--set neutral.to=0.09 --set discretization.N=32 --set neutral.n_K=20 "
                              : kind == "critical_point" ? ""  // 20 ms at full size; N = 32 gives Re_c 5774.8
+                             : kind == "convergence"
+                                 ? "--set 'convergence.chebyshev_N=[24, 40]' --set 'convergence.fd_N=[40]' --set 'convergence.fd_orders=[4]' "
                              : kind == "contour_map"
                                  ? "--set map.n_nubar=2 --set map.n_d=2 --set map.n_K=8 --set map.nubar_max=0.4 --set map.d_min=0.04 --set discretization.N=32 "
                              : kind == "eigenfunction" ? "--set eigenfunction.n_X=21 --set eigenfunction.n_Y=21 "
@@ -56,6 +58,7 @@ const std::map<std::string, std::vector<std::string>> kFiles = {
     {"neutral_curve", {"neutral_curve.csv", "switches.csv", "summary.json", "neutral_curve.png"}},
     {"contour_map", {"contour_map.csv", "summary.json", "contour_map.png"}},
     {"critical_point", {"critical.json"}},
+    {"convergence", {"convergence.csv", "summary.json", "convergence.png"}},
 };
 
 }  // namespace
@@ -146,4 +149,9 @@ TEST(Scenes, OrrSommerfeldCriticalJson) {
   EXPECT_NEAR(j["Re"].get<double>(), 5772.22, 0.005);
   EXPECT_NEAR(j["alpha"].get<double>(), 1.02056, 0.00005);
   EXPECT_NEAR(j["c"].get<double>(), 0.264, 0.0005);
+}
+
+TEST(Scenes, ConvergenceHeader) {
+  const fs::path out = run_scene("convergence");
+  EXPECT_EQ(first_line(out / "convergence.csv"), "method,N,seconds,K,mu,frequency,error");
 }

@@ -76,4 +76,13 @@ class NeutralSystem {
   std::map<double, std::pair<BaseState, ClassPencil>> cache_;  // by mu, for the current p_
 };
 
+// The critical point of the branch of the least stable mode at the guess (p, K), in class
+// `only` if given: eigenvectors from the dense solve as borders, then Newton on (omega, K, mu).
+NeutralPoint solve_critical_point(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int mu_index,
+                                  double K, const Symmetry* only = nullptr);
+// The same on the branch through the raw eigenvalue nearest `target` in class s (no
+// resolution check: for convergence studies, where coarse grids are the point).
+NeutralPoint solve_critical_point_near(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                       int mu_index, double K, Symmetry s, cd target);
+
 }  // namespace nc

@@ -1,0 +1,116 @@
+// Scene convergence: the critical point of one branch at increasing N for each discretisation
+// offered (Chebyshev; finite differences of each order asked for), with the wall time of each
+// solve: error against run time, the measure of a method's worth.
+#include <algorithm>
+#include <chrono>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinds.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+
+namespace nc {
+namespace {
+
+std::vector<KeySpec> convergence_keys() {
+  KeySpec mu{"convergence.solve_for", KeyType::String};
+  mu.choices = {"Re", "width", "nubar"};
+  mu.help = "the parameter solved for (its scene value is the guess)";
+  KeySpec k{"convergence.K", KeyType::Number};
+  k.min = 0;
+  k.min_inclusive = false;
+  k.help = "guess of the wavenumber";
+  KeySpec cheb{"convergence.chebyshev_N", KeyType::Integer};
+  cheb.list_only = true;
+  cheb.min = 8;
+  cheb.max = 400;
+  cheb.help = "Chebyshev resolutions, ascending";
+  KeySpec fd{"convergence.fd_N", KeyType::Integer};
+  fd.list_only = true;
+  fd.min = 8;
+  fd.max = 2000;
+  fd.default_text = "[]";
+  fd.help = "finite-difference resolutions, ascending";
+  KeySpec orders{"convergence.fd_orders", KeyType::Integer};
+  orders.list_only = true;
+  orders.min = 2;
+  orders.max = 8;
+  orders.default_text = "[2, 4, 6]";
+  orders.help = "finite-difference orders";
+  KeySpec ref{"convergence.reference", KeyType::Number};
+  ref.default_text = "(the finest Chebyshev value)";
+  ref.help = "published value of the solved parameter to measure errors against";
+  return {mu, k, cheb, fd, orders, ref};
+}
+
+int run_convergence(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const auto& f = in.file;
+  const int imu = in.problem->param_index(f.string("convergence.solve_for", ""));
+  const double K = f.number("convergence.K", 1.0);
+  const auto cheb = f.numbers("convergence.chebyshev_N", {});
+  const auto fd = f.numbers("convergence.fd_N", {});
+  const auto orders = f.numbers("convergence.fd_orders", {2, 4, 6});
+  struct Row { std::string method; int N; double seconds, K, mu, omega; };
+  std::vector<Row> rows;
+  // The branch is fixed on the finest Chebyshev grid (resolution-checked); every other grid
+  // starts from its raw eigenvalue nearest that mode, so coarse grids show their real error.
+  if (cheb.empty()) f.fail("convergence.chebyshev_N", "'convergence.chebyshev_N' needs at least one resolution");
+  const Grid finest = make_chebyshev_grid(static_cast<int>(cheb.back()));
+  const StabilityPoint ref_point(*in.problem, finest, in.cases[0].p);
+  const Mode ref_mode = least_stable(ref_point.dispersion(), K);
+  auto run = [&](const std::string& method, const Grid& g) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const NeutralPoint np =
+        solve_critical_point_near(*in.problem, g, in.cases[0].p, imu, K, ref_mode.symmetry, ref_mode.omega);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!np.converged) throw SolveError("convergence: " + method + " N = " + std::to_string(g.N) + ": " + np.message);
+    rows.push_back({method, g.N, s, np.K, np.mu, np.omega});
+    log << "  " << std::setw(10) << method << " N = " << std::setw(4) << g.N << ": " << std::setprecision(12) << np.mu
+        << "  (" << std::setprecision(3) << s << " s)" << std::endl;
+  };
+  for (double n : cheb) run("chebyshev", make_chebyshev_grid(static_cast<int>(n)));
+  for (double o : orders)
+    for (double n : fd) run("fd" + std::to_string(static_cast<int>(o)), make_fd_grid(static_cast<int>(n), static_cast<int>(o)));
+  double reference = 0;
+  for (const auto& r : rows)
+    if (r.method == "chebyshev") reference = r.mu;  // the finest Chebyshev value
+  reference = f.number("convergence.reference", reference);
+  std::ostringstream csv;
+  csv << "method,N,seconds,K,mu,frequency,error\n";
+  for (const auto& r : rows)
+    csv << r.method << "," << r.N << "," << num(r.seconds) << "," << num(r.K) << "," << num(r.mu) << "," << num(r.omega)
+        << "," << num(std::abs(r.mu - reference) / std::abs(reference)) << "\n";
+  out.write("convergence.csv", csv.str());
+  nlohmann::json j;
+  j["reference"] = reference;
+  j["solve_for"] = in.problem->parameters()[imu].name;
+  out.write("summary.json", j.dump(2) + "\n");
+  if (in.plot) {
+    std::ostringstream g;
+    g << "set terminal pngcairo noenhanced size 720,520 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
+      << "set logscale xy\nset grid\nset key top right\nset xlabel 'wall time of the critical point (s)'\n"
+      << "set ylabel 'relative error of " << in.problem->parameters()[imu].name << "'\n"
+      << "set title '" << in.problem->name() << ": error against run time'\nplot ";
+    std::vector<std::string> methods;
+    for (const auto& r : rows)
+      if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+    for (size_t m = 0; m < methods.size(); ++m)
+      g << (m ? ", " : "") << "'convergence.csv' every ::1 using ((strcol(1) eq '" << methods[m]
+        << "' && $7 > 0) ? $3 : NaN):7 with linespoints pt 7 lw 2 title '" << methods[m] << "'";
+    g << "\n";
+    out.plot("convergence.png", g.str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+SceneKind convergence_scene() {
+  return {"convergence", "critical point at increasing N per discretisation, with wall times (convergence.csv, convergence.png)",
+          convergence_keys, nullptr, run_convergence};
+}
+
+}  // namespace nc
