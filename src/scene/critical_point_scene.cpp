@@ -14,7 +14,7 @@ namespace {
 
 std::vector<KeySpec> critical_keys() {
   KeySpec mu{"critical.solve_for", KeyType::String};
-  mu.choices = {"Re", "width", "nubar", "e_p", "e_w"};
+  mu.choices = {"Re", "Ra", "width", "nubar", "e_p", "e_w"};
   mu.help = "the parameter to solve for (its scene value is the starting guess)";
   KeySpec k{"critical.K", KeyType::Number};
   k.min = 0;

@@ -29,8 +29,11 @@ std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen
   if (info != 0) throw std::runtime_error("zggev failed, info = " + std::to_string(info));
   std::vector<Eigenpair> out;
   for (int k = 0; k < n; ++k) {
-    // beta = 0 up to round-off: an infinite eigenvalue of the singular B (a wall row).
-    if (std::abs(beta(k)) <= 1e-11 * std::abs(alpha(k))) continue;
+    // beta = 0 up to round-off: an infinite eigenvalue of the singular B (wall rows, algebraic
+    // rows such as continuity). Round-off can leave such a beta at 1e-10 |alpha|, so every
+    // |Omega| above 1e8 is taken as infinite: no dimensionless rate of the problems here
+    // comes within five orders of magnitude of it.
+    if (std::abs(beta(k)) <= 1e-8 * std::abs(alpha(k))) continue;
     Eigenpair e;
     e.omega = alpha(k) / beta(k);
     if (right) e.right = VR.col(k);

@@ -1,7 +1,7 @@
 #pragma once
 // Eigenvalues of a pencil (A, B): A phi = Omega B phi, with B singular (wall rows), by dense
-// generalized complex QZ (LAPACK zggev). Infinite eigenvalues (beta = 0, the wall rows) are
-// dropped. Left eigenvectors psi satisfy psi^H A = Omega psi^H B.
+// generalized complex QZ (LAPACK zggev). Infinite eigenvalues (beta = 0, the wall rows and
+// algebraic rows) are dropped: |alpha / beta| above 1e8 counts as infinite. Left eigenvectors psi satisfy psi^H A = Omega psi^H B.
 #include <complex>
 #include <vector>
 
