@@ -49,9 +49,7 @@ void CriticalPoint(benchmark::State& state) {
   const StabilityPoint pt(problem, g, kPointA);
   const Mode m = least_stable(pt.dispersion(), 0.68);
   const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
-  const Eigenpair* e = &raw.front();
-  for (const auto& r : raw)
-    if (std::abs(r.omega - m.omega) < std::abs(e->omega - m.omega)) e = &r;
+  const Eigenpair* e = &nearest_eigenpair(raw, m.omega);
   NeutralSystem ns(problem, g, kPointA, kWidth, m.symmetry);
   ns.set_borders(e->right, e->left);
   const NeutralPoint exact = ns.solve(Eigen::Vector3d(m.omega.imag(), 0.68, 33.3));

@@ -87,10 +87,7 @@ Branch start_on_mode(const PdeProblem& problem, const Grid& grid, std::vector<do
   if (b.long_wave) K0 = o.long_wave_probe;
   const StabilityPoint pt(problem, grid, p);
   const auto raw = pt.dispersion().raw(K0, s, true);
-  const Mode target = least_stable(pt.dispersion(), K0, &s);
-  const Eigenpair* e = &raw.front();
-  for (const auto& r : raw)
-    if (std::abs(r.omega - target.omega) < std::abs(e->omega - target.omega)) e = &r;
+  const Eigenpair* e = &nearest_eigenpair(raw, least_stable(pt.dispersion(), K0, &s).omega);
   systems.push_back(std::make_unique<NeutralSystem>(problem, grid, p, o.mu, s));
   NeutralSystem& ns = *systems.back();
   ns.set_borders(e->right, e->left);

@@ -175,30 +175,29 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
   return out;
 }
 
+namespace {
+// Newton on the branch of eigenpair e of class s at K, borders from its eigenvectors.
+NeutralPoint solve_on_eigenpair(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int mu_index,
+                                double K, Symmetry s, const Eigenpair& e) {
+  NeutralSystem ns(problem, grid, p, mu_index, s);
+  ns.set_borders(e.right, e.left);
+  return ns.solve(Eigen::Vector3d(e.omega.imag(), K, p[mu_index]));
+}
+}  // namespace
+
 NeutralPoint solve_critical_point(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int mu_index,
                                   double K, const Symmetry* only) {
   const StabilityPoint pt(problem, grid, p);
   const Mode m = least_stable(pt.dispersion(), K, only);
   const auto raw = pt.dispersion().raw(K, m.symmetry, true);
-  const Eigenpair* e = &raw.front();
-  for (const auto& r : raw)
-    if (std::abs(r.omega - m.omega) < std::abs(e->omega - m.omega)) e = &r;
-  NeutralSystem ns(problem, grid, p, mu_index, m.symmetry);
-  ns.set_borders(e->right, e->left);
-  return ns.solve(Eigen::Vector3d(m.omega.imag(), K, p[mu_index]));
+  return solve_on_eigenpair(problem, grid, p, mu_index, K, m.symmetry, nearest_eigenpair(raw, m.omega));
 }
 
 NeutralPoint solve_critical_point_near(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                        int mu_index, double K, Symmetry s, cd target) {
   const StabilityPoint pt(problem, grid, p);
   const auto raw = pt.dispersion().raw(K, s, true);
-  if (raw.empty()) throw SolveError("no finite eigenvalue");
-  const Eigenpair* e = &raw.front();
-  for (const auto& r : raw)
-    if (std::abs(r.omega - target) < std::abs(e->omega - target)) e = &r;
-  NeutralSystem ns(problem, grid, p, mu_index, s);
-  ns.set_borders(e->right, e->left);
-  return ns.solve(Eigen::Vector3d(e->omega.imag(), K, p[mu_index]));
+  return solve_on_eigenpair(problem, grid, p, mu_index, K, s, nearest_eigenpair(raw, target));
 }
 
 }  // namespace nc

@@ -1,8 +1,17 @@
 #include "neutral/stability/dispersion.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace nc {
+
+const Eigenpair& nearest_eigenpair(const std::vector<Eigenpair>& pairs, cd target) {
+  if (pairs.empty()) throw std::runtime_error("no finite eigenvalue");
+  const Eigenpair* e = &pairs.front();
+  for (const auto& r : pairs)
+    if (std::abs(r.omega - target) < std::abs(e->omega - target)) e = &r;
+  return *e;
+}
 
 int check_resolution(int N) {
   int n2 = static_cast<int>(std::lround(1.5 * N));

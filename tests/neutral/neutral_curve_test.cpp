@@ -28,16 +28,7 @@ std::vector<double> geometric_K(double a, double b, int n) {
 TEST(NeutralSystem, BorderedNewtonConvergesQuadratically) {
   const Grid g = make_chebyshev_grid(32);
   const auto p = granular_params(0.15, 33.3, 0.5);
-  const StabilityPoint pt(problem, g, p);
-  const double K = 0.68;
-  const Mode m = least_stable(pt.dispersion(), K);
-  const auto raw = pt.dispersion().raw(K, m.symmetry, true);
-  const Eigenpair* e = &raw.front();
-  for (const auto& r : raw)
-    if (std::abs(r.omega - m.omega) < std::abs(e->omega - m.omega)) e = &r;
-  NeutralSystem ns(problem, g, p, kWidth, m.symmetry);
-  ns.set_borders(e->right, e->left);
-  const NeutralPoint np = ns.solve(Eigen::Vector3d(m.omega.imag(), K, 33.3));
+  const NeutralPoint np = solve_critical_point(problem, g, p, kWidth, 0.68);
   ASSERT_TRUE(np.converged) << np.message;
   const auto& r = np.residuals;
   for (double x : r) std::cout << x << " ";

@@ -50,6 +50,9 @@ class DispersionRelation {
   double tol_;
 };
 
+// The eigenpair of `pairs` whose eigenvalue is nearest `target`; throws if there is none.
+const Eigenpair& nearest_eigenpair(const std::vector<Eigenpair>& pairs, cd target);
+
 // The even N2 used for the spurious-mode check of grid N: round(1.5 N) made even.
 int check_resolution(int N);
 

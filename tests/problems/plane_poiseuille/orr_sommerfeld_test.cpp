@@ -28,17 +28,7 @@ TEST(OrrSommerfeld, CriticalPointByTheBorderedSystem) {
   double re[2];
   int k = 0;
   for (int N : {64, 80}) {
-    const Grid g = make_chebyshev_grid(N);
-    const StabilityPoint pt(problem, g, {5800.0});
-    const double K = 1.02;
-    const Mode m = least_stable(pt.dispersion(), K);
-    const auto raw = pt.dispersion().raw(K, m.symmetry, true);
-    const Eigenpair* e = &raw.front();
-    for (const auto& r : raw)
-      if (std::abs(r.omega - m.omega) < std::abs(e->omega - m.omega)) e = &r;
-    NeutralSystem ns(problem, g, {5800.0}, kRe, m.symmetry);
-    ns.set_borders(e->right, e->left);
-    const NeutralPoint np = ns.solve(Eigen::Vector3d(m.omega.imag(), K, 5800.0));
+    const NeutralPoint np = solve_critical_point(problem, make_chebyshev_grid(N), {5800.0}, kRe, 1.02);
     ASSERT_TRUE(np.converged) << np.message;
     EXPECT_NEAR(np.mu, 5772.22, 0.005);
     EXPECT_NEAR(np.K, 1.02056, 0.00005);
