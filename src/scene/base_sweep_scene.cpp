@@ -24,11 +24,7 @@ std::vector<KeySpec> sweep_keys() {
   from.help = "start value of the continuation parameter";
   KeySpec to{"sweep.to", KeyType::Number};
   to.help = "end value of the continuation parameter";
-  KeySpec step{"sweep.max_step", KeyType::Number};
-  step.min = 0;
-  step.min_inclusive = false;
-  step.default_text = "(to - from)/40";
-  step.help = "largest continuation step (LOCA 'Max Step Size')";
+  const KeySpec step = positive_key("sweep.max_step", "(to - from)/40", "largest continuation step (LOCA 'Max Step Size')");
   return {par, from, to, step};
 }
 

@@ -36,6 +36,24 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, size_t i, 
 
 }  // namespace
 
+KeySpec positive_key(const std::string& path, const std::string& default_text, const std::string& help) {
+  KeySpec k{path, KeyType::Number};
+  k.min = 0;
+  k.min_inclusive = false;
+  k.default_text = default_text;
+  k.help = help;
+  return k;
+}
+
+KeySpec integer_key(const std::string& path, const std::string& default_text, int min, int max, const std::string& help) {
+  KeySpec k{path, KeyType::Integer};
+  k.min = min;
+  k.max = max;
+  k.default_text = default_text;
+  k.help = help;
+  return k;
+}
+
 std::string KeySpec::rule() const {
   std::ostringstream o;
   const std::string name = path.substr(path.rfind('.') + 1);

@@ -20,30 +20,13 @@
 namespace nc {
 namespace {
 
-KeySpec num_key(const std::string& path, const std::string& def, const std::string& help) {
-  KeySpec k{path, KeyType::Number};
-  k.min = 0;
-  k.min_inclusive = false;
-  k.default_text = def;
-  k.help = help;
-  return k;
-}
-KeySpec int_key(const std::string& path, const std::string& def, int min, const std::string& help) {
-  KeySpec k{path, KeyType::Integer};
-  k.min = min;
-  k.max = 10000;
-  k.default_text = def;
-  k.help = help;
-  return k;
-}
-
 std::vector<KeySpec> map_keys() {
-  return {num_key("map.nubar_min", "0.05", "smallest nubar"), num_key("map.nubar_max", "0.6", "largest nubar"),
-          int_key("map.n_nubar", "12", 2, "nubar values"), num_key("map.d_min", "0.01", "smallest d/Delta (widest channel)"),
-          num_key("map.d_max", "0.09", "largest d/Delta"), int_key("map.n_d", "9", 2, "d/Delta values"),
-          num_key("map.K_min", "0.01", "smallest K"), num_key("map.K_max", "8", "largest K"),
-          int_key("map.n_K", "20", 5, "wavenumbers per point (geometric)"),
-          int_key("map.threads", "2", 1, "worker threads")};
+  return {positive_key("map.nubar_min", "0.05", "smallest nubar"), positive_key("map.nubar_max", "0.6", "largest nubar"),
+          integer_key("map.n_nubar", "12", 2, 10000, "nubar values"), positive_key("map.d_min", "0.01", "smallest d/Delta (widest channel)"),
+          positive_key("map.d_max", "0.09", "largest d/Delta"), integer_key("map.n_d", "9", 2, 10000, "d/Delta values"),
+          positive_key("map.K_min", "0.01", "smallest K"), positive_key("map.K_max", "8", "largest K"),
+          integer_key("map.n_K", "20", 5, 10000, "wavenumbers per point (geometric)"),
+          integer_key("map.threads", "2", 1, 10000, "worker threads")};
 }
 
 int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& log) {

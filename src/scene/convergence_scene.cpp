@@ -19,10 +19,7 @@ std::vector<KeySpec> convergence_keys() {
   KeySpec mu{"convergence.solve_for", KeyType::String};
   mu.choices = {"Re", "width", "nubar"};
   mu.help = "the parameter solved for (its scene value is the guess)";
-  KeySpec k{"convergence.K", KeyType::Number};
-  k.min = 0;
-  k.min_inclusive = false;
-  k.help = "guess of the wavenumber";
+  const KeySpec k = positive_key("convergence.K", "", "guess of the wavenumber");
   KeySpec cheb{"convergence.chebyshev_N", KeyType::Integer};
   cheb.list_only = true;
   cheb.min = 8;

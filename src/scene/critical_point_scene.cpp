@@ -16,10 +16,7 @@ std::vector<KeySpec> critical_keys() {
   KeySpec mu{"critical.solve_for", KeyType::String};
   mu.choices = {"Re", "Ra", "width", "nubar", "e_p", "e_w"};
   mu.help = "the parameter to solve for (its scene value is the starting guess)";
-  KeySpec k{"critical.K", KeyType::Number};
-  k.min = 0;
-  k.min_inclusive = false;
-  k.help = "starting guess of the wavenumber";
+  const KeySpec k = positive_key("critical.K", "", "starting guess of the wavenumber");
   KeySpec s{"critical.symmetry", KeyType::String};
   s.choices = {"S", "A", "either"};
   s.default_text = "either";

@@ -14,27 +14,10 @@ namespace nc {
 namespace {
 
 std::vector<KeySpec> dispersion_keys() {
-  KeySpec kmin{"dispersion.K_min", KeyType::Number};
-  kmin.min = 0;
-  kmin.min_inclusive = false;
-  kmin.default_text = "0.05";
-  kmin.help = "smallest wavenumber K (K = 0 is the trivial mass mode)";
-  KeySpec kmax{"dispersion.K_max", KeyType::Number};
-  kmax.min = 0;
-  kmax.min_inclusive = false;
-  kmax.default_text = "5";
-  kmax.help = "largest wavenumber K";
-  KeySpec nk{"dispersion.n_K", KeyType::Integer};
-  nk.min = 3;
-  nk.max = 10000;
-  nk.default_text = "100";
-  nk.help = "number of equally spaced K from K_min to K_max";
-  KeySpec modes{"dispersion.modes", KeyType::Integer};
-  modes.min = 1;
-  modes.max = 50;
-  modes.default_text = "3";
-  modes.help = "least stable modes written per class and K";
-  return {kmin, kmax, nk, modes};
+  return {positive_key("dispersion.K_min", "0.05", "smallest wavenumber K (K = 0 is the trivial mass mode)"),
+          positive_key("dispersion.K_max", "5", "largest wavenumber K"),
+          integer_key("dispersion.n_K", "100", 3, 10000, "number of equally spaced K from K_min to K_max"),
+          integer_key("dispersion.modes", "3", 1, 50, "least stable modes written per class and K")};
 }
 
 void check_dispersion(const SceneInput& in) {

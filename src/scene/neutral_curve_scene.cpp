@@ -13,15 +13,6 @@
 namespace nc {
 namespace {
 
-KeySpec number_key(const std::string& path, const std::string& def, double min, const std::string& help) {
-  KeySpec k{path, KeyType::Number};
-  k.min = min;
-  k.min_inclusive = false;
-  k.default_text = def;
-  k.help = help;
-  return k;
-}
-
 std::vector<KeySpec> neutral_keys() {
   KeySpec along{"neutral.along", KeyType::String};
   along.choices = {"nubar", "width", "e_p", "e_w"};
@@ -35,19 +26,15 @@ std::vector<KeySpec> neutral_keys() {
   from.help = "start of the range of `along`";
   KeySpec to{"neutral.to", KeyType::Number};
   to.help = "end of the range of `along`";
-  KeySpec nk{"neutral.n_K", KeyType::Integer};
-  nk.min = 5;
-  nk.max = 1000;
-  nk.default_text = "24";
-  nk.help = "wavenumbers of the safety-net spectra (geometric from K_min to K_max)";
+  const KeySpec nk = integer_key("neutral.n_K", "24", 5, 1000, "wavenumbers of the safety-net spectra (geometric from K_min to K_max)");
   return {along, mu, from, to,
-          number_key("neutral.mu_min", "5", 0, "lower end of the bracket for the first critical value"),
-          number_key("neutral.mu_max", "60", 0, "upper end of the bracket for the first critical value"),
-          number_key("neutral.chunk", "0.05", 0, "LOCA runs between two safety-net checks, in units of `along`"),
-          number_key("neutral.max_step", "0.02", 0, "largest arclength step"),
-          number_key("neutral.K_min", "0.01", 0, "smallest K of the safety net"),
-          number_key("neutral.K_max", "8", 0, "largest K of the safety net"), nk,
-          number_key("neutral.long_wave_K", "0.02", 0, "an optimal K below this is a long-wave onset")};
+          positive_key("neutral.mu_min", "5", "lower end of the bracket for the first critical value"),
+          positive_key("neutral.mu_max", "60", "upper end of the bracket for the first critical value"),
+          positive_key("neutral.chunk", "0.05", "LOCA runs between two safety-net checks, in units of `along`"),
+          positive_key("neutral.max_step", "0.02", "largest arclength step"),
+          positive_key("neutral.K_min", "0.01", "smallest K of the safety net"),
+          positive_key("neutral.K_max", "8", "largest K of the safety net"), nk,
+          positive_key("neutral.long_wave_K", "0.02", "an optimal K below this is a long-wave onset")};
 }
 
 int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {

@@ -35,6 +35,11 @@ struct KeySpec {
   std::string rule() const;          // "0 <= e_w <= 1", "one of chebyshev, fd", ...
 };
 
+// The two key shapes most scenes declare: a number > 0, and an integer in [min, max].
+// An empty default_text makes the key required.
+KeySpec positive_key(const std::string& path, const std::string& default_text, const std::string& help);
+KeySpec integer_key(const std::string& path, const std::string& default_text, int min, int max, const std::string& help);
+
 // A parsed scene: the YAML tree after --set, and where each overridden path came from.
 struct SceneFile {
   std::string path;
