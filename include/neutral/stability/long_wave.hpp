@@ -1,0 +1,81 @@
+#pragma once
+// The long-wave expansion of the mass mode of a pencil L(K) = L0 + K L1 + K^2 L2, B.
+//
+// A conserved quantity gives L0 a null vector q0: Omega(0) = 0. Where that eigenvalue is
+// simple, the eigenpair is analytic in K (regular perturbation):
+//
+//     q = q0 + K q1 + K^2 q2 + ...,      Omega = w1 K + w2 K^2 + w3 K^3 + w4 K^4 + ...,
+//
+// normalised by q0^H qk = 0 (k >= 1). Collecting powers of K in (L(K) - Omega B) q = 0, order k
+// reads
+//
+//     L0 qk - wk B q0 = -L1 q_{k-1} - L2 q_{k-2} + sum_{j=1}^{k-1} wj B q_{k-j},
+//
+// one solve per order with the bordered matrix [[L0, -B q0], [q0^H, 0]] (regular exactly where
+// 0 is a semisimple eigenvalue), one LU for all orders. The null space of L0 comes from one
+// bordered LU [[L0, B V], [V^H, 0]], V a fixed generic vector (r of them for r null vectors).
+//
+// For a real problem (L0, L2 real and L1 imaginary, up to a diagonal similarity), L(-K) =
+// conj(L(K)), so Omega(-K) = conj(Omega(K)): w1, w3 imaginary and w2, w4 real,
+//
+//     Omega = -i c1 K + a2 K^2 - i c3 K^3 + a4 K^4 + ...,
+//
+// c1 the kinematic wave speed. a2 = 0 is the long-wave neutral condition; the sign of a4 says
+// whether the onset there is long-wave. The parts that should vanish are reported
+// (parity_defect) rather than assumed. Nothing here knows which problem the pencil comes from.
+//
+// A null space of dimension r > 1. A discretisation can add null vectors of its own: with the
+// granular channel's wall-row variant 0 (continuity kept up to the wall, v = 0 there) the
+// continuity rows of the symmetric class outnumber the free v unknowns they act on by two, so
+// L0 has two null vectors: the mass mode and a grid-scale (sawtooth) density mode, both with
+// Omega(0) = 0 exactly. Then q0 = Q c with Q an orthonormal basis of the null space, and order
+// 1 is the r x r problem Y c = w1 c, Y = (P^H B Q)^-1 P^H L1 Q (P the left null space), found
+// without P as the bottom block of the bordered solves [[L0, -B Q], [Q^H, 0]] [X; Y] =
+// [-L1 Q; 0]. Each eigenvector c of Y starts one branch. Where the w1 are distinct
+// (first-order splitting) each branch is regular: the null-space component of q_{k-1} along
+// the other branches' directions is fixed by the solvability of order k (the y part of that
+// order's bordered solve, expanded in the eigenvectors of Y). The normalisation is then "no
+// component along q0 in the null space" (q0^H qk = 0 exactly when r = 1); the w do not depend
+// on it. With r > 1 the branch is chosen by the largest overlap with q0_guess.
+#include <vector>
+
+#include "neutral/stability/pencil.hpp"
+
+namespace nc {
+
+struct LongWaveExpansion {
+  std::vector<cd> w;                // w[0] = 0, w[k] the coefficient of K^k, k = 1..order
+  std::vector<Eigen::VectorXcd> q;  // q[0] (unit norm) .. q[order]
+  double c1 = 0;                    // -Im w1: the kinematic wave speed
+  double a2 = 0;                    // Re w2: K^2 coefficient of the growth (NaN if order < 2)
+  double c3 = 0;                    // -Im w3 (NaN if order < 3)
+  double a4 = 0;                    // Re w4 (NaN if order < 4)
+  // max over k of |Re wk| / |wk| for odd k and |Im wk| / |wk| for even k: ~ round-off for a
+  // problem with L(-K) = conj(L(K)).
+  double parity_defect = 0;
+  // ||L0 Q||_inf / (||L0||_inf ||Q||_inf), Q the null basis: ~ 1e-16 when L0 is singular.
+  double null_residual = 0;
+  int null_dimension = 0;       // r: the number of null vectors of L0
+  int branch = 0;               // which eigenvector of the order-1 problem (0 .. r-1)
+  std::vector<cd> w1_branches;  // w1 of every branch (r values); this branch's is w[1]
+  double overlap = 1;           // |q0_guess^H q0| / |q0_guess| (1 with no guess)
+  // Reciprocal condition estimates (1-norm) of the null-space bordered matrix and of the
+  // expansion's bordered matrix [[L0, -B Q], [Q^H, 0]]; the second near round-off: 0 is not a
+  // semisimple eigenvalue (a Jordan block) and the expansion does not exist in this form.
+  double rcond_null = 0, rcond_expansion = 0;
+};
+
+// The expansion to order `order` (>= 1) of the mode with Omega(0) = 0. q0_guess chooses the
+// branch when L0 has more than one null vector: any vector with a clear overlap with the wanted
+// q0 (the last q0 along a curve, or the mode's eigenvector at a small K, q0 + O(K)). Throws
+// std::runtime_error if L0 has no null vector (null residual above 1e-8), more than 4, a
+// semisimple zero whose branches do not split at first order, or r > 1 and no guess.
+LongWaveExpansion long_wave_expansion(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr);
+// Every branch (one per null vector of L0), by increasing |w1|.
+std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order = 4);
+
+// The truncated series sum_k wk K^k, and its real part (the growth, a2 K^2 + a4 K^4 + ...).
+cd long_wave_omega(const LongWaveExpansion& e, double K);
+double long_wave_growth(const LongWaveExpansion& e, double K);
+
+}  // namespace nc

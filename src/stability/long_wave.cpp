@@ -1,0 +1,238 @@
+#include "neutral/stability/long_wave.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace nc {
+
+namespace {
+constexpr int kMaxNull = 4;
+// A bordered matrix whose rcond estimate is below this is singular. Measured for the granular
+// symmetric pencils at N = 32-96: too few borders for the null space, 5e-23 to 6e-21 (exactly
+// singular, round-off); the right number, 2e-13 (N = 96) to 2e-9 (N = 32), falling as N^-4
+// with the second-derivative entries of L0.
+constexpr double kSingular = 1e-17;
+constexpr double kNullResidual = 1e-8;
+
+double inf_norm(const Eigen::MatrixXcd& A) { return A.rowwise().lpNorm<1>().maxCoeff(); }
+
+// [[A, s col], [s row^H, 0]]; s brings the borders to the size of A's rows (L0 carries the N^4
+// of a second Chebyshev derivative; O(1) borders would be lost in the pivoting).
+Eigen::MatrixXcd bordered(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& col, const Eigen::MatrixXcd& row, double s) {
+  const int m = static_cast<int>(A.rows()), r = static_cast<int>(col.cols());
+  Eigen::MatrixXcd M = Eigen::MatrixXcd::Zero(m + r, m + r);
+  M.topLeftCorner(m, m) = A;
+  M.topRightCorner(m, r) = s * col;
+  M.bottomLeftCorner(r, m) = s * row.adjoint();
+  return M;
+}
+
+// Fixed vectors with no special structure (no symmetry, no zero entries), r columns.
+Eigen::MatrixXcd generic_vectors(int m, int r) {
+  Eigen::MatrixXcd V(m, r);
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < m; ++i)
+      V(i, j) = cd(1.0 + 0.5 * std::sin((1.7 + 0.61 * j) * i + 0.3 + j), 0.25 * std::cos((0.9 + 0.37 * j) * i + 1.1 * (j + 1)));
+  return V;
+}
+
+bool debug() {
+  static const bool on = std::getenv("NEUTRAL_LONG_WAVE_DEBUG") != nullptr;
+  return on;
+}
+
+// Everything the branches share: the null basis Q, the expansion's LU, the order-1 solves
+// [X; Y] and the eigen-decomposition Y = C diag(lambda) C^-1.
+struct Setup {
+  int m = 0, r = 0;
+  Eigen::MatrixXcd B, Q, X, Y, C, Cinv;
+  Eigen::VectorXcd lambda;
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu;
+  double s = 1, null_residual = 0, rcond_null = 0, rcond_expansion = 0;
+};
+
+Setup make_setup(const Pencil& P) {
+  Setup S;
+  S.m = P.size();
+  const int m = S.m;
+  S.B = P.B.cast<cd>();
+  const double scale = inf_norm(P.L0);
+  if (!(scale > 0)) throw std::runtime_error("long_wave_expansion: L0 is zero");
+
+  // Null space: [[L0, B V], [V^H, 0]] [Phi; G] = [0; I], with as many borders as null vectors
+  // (fewer or more leave the bordered matrix singular).
+  for (int r = 1; r <= kMaxNull && S.Q.size() == 0; ++r) {
+    const Eigen::MatrixXcd V = generic_vectors(m, r);
+    Eigen::MatrixXcd BV = S.B * V;
+    if (BV.lpNorm<Eigen::Infinity>() == 0) BV = V;
+    const double s = scale / BV.lpNorm<Eigen::Infinity>();
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(bordered(P.L0, BV, V, s));
+    const double rc = lu.rcond();
+    if (debug()) std::fprintf(stderr, "long_wave: m %d, %d border(s): rcond %.3e\n", m, r, rc);
+    if (!(rc > kSingular)) continue;
+    Eigen::MatrixXcd rhs = Eigen::MatrixXcd::Zero(m + r, r);
+    rhs.bottomRows(r).setIdentity();
+    const Eigen::MatrixXcd Phi = lu.solve(rhs).topRows(m);
+    const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(Phi);
+    S.Q = qr.householderQ() * Eigen::MatrixXcd::Identity(m, r);
+    S.r = r;
+    S.rcond_null = rc;
+    S.null_residual = (P.L0 * S.Q).lpNorm<Eigen::Infinity>() / (scale * S.Q.lpNorm<Eigen::Infinity>());
+  }
+  if (S.r == 0)
+    throw std::runtime_error("long_wave_expansion: L0 has more than " + std::to_string(kMaxNull) + " null vectors");
+  if (!(S.null_residual < kNullResidual))
+    throw std::runtime_error("long_wave_expansion: L0 has no null vector (relative residual " +
+                             std::to_string(S.null_residual) + "): no mode with Omega = 0 at K = 0");
+
+  // The expansion: [[L0, -B Q], [Q^H, 0]] [x; y/s] = [rhs; 0], i.e. L0 x - B Q y = rhs, Q^H x = 0.
+  const Eigen::MatrixXcd BQ = S.B * S.Q;
+  if (BQ.lpNorm<Eigen::Infinity>() == 0) throw std::runtime_error("long_wave_expansion: B Q = 0 (infinite eigenvalues)");
+  S.s = scale / BQ.lpNorm<Eigen::Infinity>();
+  S.lu.compute(bordered(P.L0, -BQ, S.Q, S.s));
+  S.rcond_expansion = S.lu.rcond();
+  if (debug()) std::fprintf(stderr, "long_wave: null dimension %d, residual %.3e, expansion rcond %.3e\n", S.r, S.null_residual,
+                            S.rcond_expansion);
+  if (!(S.rcond_expansion > kSingular))
+    throw std::runtime_error("long_wave_expansion: [[L0, -B Q], [Q^H, 0]] is singular (rcond " +
+                             std::to_string(S.rcond_expansion) + "): Omega = 0 is not a semisimple eigenvalue at K = 0");
+
+  // Order 1 for every null direction: L0 X - B Q Y = -L1 Q.
+  Eigen::MatrixXcd rhs = Eigen::MatrixXcd::Zero(m + S.r, S.r);
+  rhs.topRows(m) = -(P.L1 * S.Q);
+  const Eigen::MatrixXcd sol = S.lu.solve(rhs);
+  S.X = sol.topRows(m);
+  S.Y = S.s * sol.bottomRows(S.r);
+  if (S.r == 1) {
+    S.lambda = S.Y.col(0);
+    S.C = Eigen::MatrixXcd::Identity(1, 1);
+    S.Cinv = S.C;
+  } else {
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(S.Y);
+    S.lambda = es.eigenvalues();
+    S.C = es.eigenvectors();
+    S.Cinv = S.C.inverse();
+  }
+  return S;
+}
+
+LongWaveExpansion expand_branch(const Setup& S, const Pencil& P, int b, int order) {
+  const int m = S.m, r = S.r;
+  LongWaveExpansion e;
+  e.null_dimension = r;
+  e.branch = b;
+  e.null_residual = S.null_residual;
+  e.rcond_null = S.rcond_null;
+  e.rcond_expansion = S.rcond_expansion;
+  for (int j = 0; j < r; ++j) e.w1_branches.push_back(S.lambda(j));
+  const cd lb = S.lambda(b);
+  double scale_l = 0;
+  for (int j = 0; j < r; ++j) scale_l = std::max(scale_l, std::abs(S.lambda(j)));
+  for (int j = 0; j < r; ++j)
+    if (j != b && !(std::abs(S.lambda(j) - lb) > 1e-8 * scale_l))
+      throw std::runtime_error("long_wave_expansion: two branches of Omega = 0 have the same w1; they do not split at first order");
+
+  // q0 = Q c0 with unit norm (Q orthonormal, |c0| = 1) and its largest component real positive.
+  Eigen::VectorXcd c0 = S.C.col(b) / S.C.col(b).norm();
+  Eigen::VectorXcd q0 = S.Q * c0;
+  Eigen::Index imax;
+  q0.cwiseAbs().maxCoeff(&imax);
+  const cd phase = std::conj(q0(imax)) / std::abs(q0(imax));
+  c0 *= phase;
+  q0 *= phase;
+  e.q.push_back(q0);
+  e.w.assign(order + 1, cd(0));
+  e.w[1] = lb;
+  e.q.push_back(S.X * c0);  // q1 up to its null-space component, fixed at order 2
+
+  for (int k = 2; k <= order; ++k) {
+    Eigen::VectorXcd rhs_k = -(P.L1 * e.q[k - 1]) - P.L2 * e.q[k - 2];
+    for (int j = 1; j <= k - 1; ++j) rhs_k += e.w[j] * (S.B * e.q[k - j]);
+    Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + r);
+    rhs.head(m) = rhs_k;
+    const Eigen::VectorXcd sol = S.lu.solve(rhs);
+    const Eigen::VectorXcd y = S.s * sol.tail(r);
+    Eigen::VectorXcd qk = sol.head(m);
+    if (r == 1) {
+      e.w[k] = y(0) / c0(0);
+    } else {
+      // y in the eigenvectors of Y: its component along c0 is wk; the others are removed by the
+      // null-space component beta_j c_j of q_{k-1}, which adds (lambda_j - lambda_b) beta_j c_j
+      // to y and X c_j beta_j to qk.
+      const Eigen::VectorXcd eta = S.Cinv * y;
+      e.w[k] = eta(b) / (S.Cinv.row(b) * c0)(0);
+      Eigen::VectorXcd gamma = Eigen::VectorXcd::Zero(r);
+      for (int j = 0; j < r; ++j)
+        if (j != b) gamma += (-eta(j) / (S.lambda(j) - lb)) * S.C.col(j);
+      e.q[k - 1] += S.Q * gamma;
+      qk += S.X * gamma;
+    }
+    e.q.push_back(std::move(qk));
+  }
+
+  auto coef = [&](int k) { return k <= order ? e.w[k] : cd(NAN, NAN); };
+  e.c1 = -coef(1).imag();
+  e.a2 = coef(2).real();
+  e.c3 = -coef(3).imag();
+  e.a4 = coef(4).real();
+  for (int k = 1; k <= order; ++k) {
+    const double a = std::abs(e.w[k]);
+    if (a == 0) continue;
+    const double off = (k % 2 == 1) ? std::abs(e.w[k].real()) : std::abs(e.w[k].imag());
+    e.parity_defect = std::max(e.parity_defect, off / a);
+  }
+  return e;
+}
+}  // namespace
+
+LongWaveExpansion long_wave_expansion(const Pencil& P, int order, const Eigen::VectorXcd* q0_guess) {
+  if (order < 1) throw std::invalid_argument("long_wave_expansion: order must be at least 1");
+  if (q0_guess && q0_guess->size() != P.size()) throw std::invalid_argument("long_wave_expansion: q0_guess has the wrong size");
+  const Setup S = make_setup(P);
+  int best = 0;
+  double overlap = 1;
+  if (q0_guess) {
+    overlap = -1;
+    const double gn = q0_guess->norm();
+    for (int j = 0; j < S.r; ++j) {
+      const Eigen::VectorXcd qj = S.Q * S.C.col(j);
+      const double o = std::abs(q0_guess->dot(qj)) / (gn * qj.norm());
+      if (o > overlap) overlap = o, best = j;
+    }
+  } else if (S.r > 1) {
+    std::string w1s;
+    for (int j = 0; j < S.r; ++j) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s(%.6g%+.6gi)", j ? ", " : "", S.lambda(j).real(), S.lambda(j).imag());
+      w1s += buf;
+    }
+    throw std::runtime_error("long_wave_expansion: L0 has " + std::to_string(S.r) + " null vectors (w1 = " + w1s +
+                             "); pass q0_guess to choose the branch");
+  }
+  LongWaveExpansion e = expand_branch(S, P, best, order);
+  e.overlap = overlap;
+  return e;
+}
+
+std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order) {
+  if (order < 1) throw std::invalid_argument("long_wave_branches: order must be at least 1");
+  const Setup S = make_setup(P);
+  std::vector<LongWaveExpansion> out;
+  for (int j = 0; j < S.r; ++j) out.push_back(expand_branch(S, P, j, order));
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return std::abs(a.w[1]) < std::abs(b.w[1]); });
+  return out;
+}
+
+cd long_wave_omega(const LongWaveExpansion& e, double K) {
+  cd sum = 0;
+  for (int k = static_cast<int>(e.w.size()) - 1; k >= 1; --k) sum = (sum + e.w[k]) * K;
+  return sum;
+}
+
+double long_wave_growth(const LongWaveExpansion& e, double K) { return long_wave_omega(e, K).real(); }
+
+}  // namespace nc
