@@ -206,3 +206,72 @@ TEST(LongWave, A2ConvergesInN) {
     EXPECT_NEAR(e64.c1, e96.c1, 1e-8 * std::abs(e96.c1));
   }
 }
+
+namespace {
+// The width at which the mass mode's long-wave growth coefficient a2 vanishes (the long-wave
+// neutral point), and the width at which the dense growth at K = Kp vanishes (the probe the
+// tracer uses), at fixed nubar and e_w, by secant iterations on full base solves (warm-started),
+// the branch followed by the last q0.
+struct NeutralWidths { double a2_zero, probe_zero, series_zero, a4; int solves; };
+NeutralWidths long_wave_neutral_widths(int N, double nubar, double e_w, double w0, double w1, double Kp) {
+  const BaseSystem sys(gc, make_chebyshev_grid(N));
+  BaseState warm = solve_base_state(sys, granular_params(nubar, w0, e_w));
+  Eigen::VectorXcd q0;
+  {
+    const StabilityPoint pt(gc, make_chebyshev_grid(N), granular_params(nubar, w0, e_w));
+    q0 = mass_mode_vector(pt.dispersion(), 0.005);
+  }
+  int solves = 0;
+  double a4 = 0;
+  // kind 0: a2; 1: the dense Re Omega(Kp) / Kp^2; 2: the order-8 series' Re Omega(Kp) / Kp^2.
+  auto eval = [&](double width, int kind) {
+    warm = solve_base_state_from(sys, granular_params(nubar, width, e_w), warm);
+    ++solves;
+    const Pencil P = symmetric_pencil(sys, warm).pencil;
+    const LongWaveExpansion e = long_wave_expansion(P, 8, &q0);
+    q0 = e.q[0];
+    a4 = e.a4;
+    if (kind == 0) return e.a2;
+    if (kind == 2) return long_wave_growth(e, Kp) / (Kp * Kp);
+    return dense_nearest(P, Kp, long_wave_omega(e, Kp)).real() / (Kp * Kp);
+  };
+  auto secant = [&](int probe) {
+    double xa = w0, xb = w1, fa = eval(xa, probe), fb = eval(xb, probe);
+    for (int it = 0; it < 30 && std::abs(xb - xa) > 1e-11 * std::abs(xb); ++it) {
+      const double xc = xb - fb * (xb - xa) / (fb - fa);
+      xa = xb, fa = fb;
+      xb = xc, fb = eval(xb, probe);
+    }
+    return xb;
+  };
+  NeutralWidths r;
+  r.a2_zero = secant(0);
+  eval(r.a2_zero, 0);
+  r.a4 = a4;
+  r.probe_zero = secant(1);
+  r.series_zero = secant(2);
+  r.solves = solves;
+  return r;
+}
+}  // namespace
+
+// nubar = 0.35, e_w = 0.5: the width where a2 = 0 against the width where the dense
+// Re Omega(K = 0.01) = 0 (the tracer's long-wave probe). Re Omega / K^2 = a2 + a4 K^2 + ...
+// with a4 = -53.5 there, so the probe's width is off by about -a4 K^2 / (da2/dwidth); the issue
+// puts it at about 5e-4 relative. Measured at N = 64 (1.4 s, 34 base solves): a2 = 0 at
+// 22.8462964094, Re Omega(0.01) = 0 at 22.8583949445, 5.2956e-4 relative; at N = 32 (0.3 s,
+// checked here): 22.8462982621 (8e-8 from N = 64), 22.8583968073, 5.2956e-4. The order-8
+// series at K = 0.01 puts the probe's zero within 1.8e-11 of the dense one at N = 32 (4e-10 at
+// N = 64, the QZ's round-off there). Bounds: 2e-7 against N = 64, 1% on the offset, 1e-9.
+TEST(LongWave, NeutralWidthAgainstProbeAtNubar035) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const NeutralWidths w = long_wave_neutral_widths(32, 0.35, 0.5, 24, 25, 0.01);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double offset = (w.probe_zero - w.a2_zero) / w.a2_zero;
+  std::printf("[ long-wave ] nubar 0.35 N 32: a2 = 0 at width %.12g (a4 %.8g), Re Omega(0.01) = 0 at %.12g, rel %.4e; series "
+              "(order 8) at K 0.01 zero at %.12g (vs dense %.2e); %d base solves, %.2f s\n",
+              w.a2_zero, w.a4, w.probe_zero, offset, w.series_zero, (w.series_zero - w.probe_zero) / w.probe_zero, w.solves, s);
+  EXPECT_NEAR(w.a2_zero, 22.8462964094, 2e-7 * 22.8462964094);
+  EXPECT_NEAR(offset, 5.2956e-4, 0.01 * 5.2956e-4);
+  EXPECT_NEAR(w.series_zero, w.probe_zero, 1e-9 * w.probe_zero);
+}
