@@ -6,17 +6,21 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace nc {
 
 namespace {
 constexpr int kMaxNull = 4;
-// A bordered matrix whose rcond estimate is below this is singular. Measured for the granular
-// symmetric pencils at N = 32-96: too few borders for the null space, 5e-23 to 6e-21 (exactly
-// singular, round-off); the right number, 2e-13 (N = 96) to 2e-9 (N = 32), falling as N^-4
-// with the second-derivative entries of L0.
-constexpr double kSingular = 1e-17;
+// A bordered matrix whose pivot ratio (min |U_ii| / max |U_ii| of its LU) is below this is
+// singular. Measured for the granular symmetric pencils at N = 64 and 96: too few borders for
+// the null space, 4e-18 to 5e-16 (exactly singular, round-off); the right number, 4e-8 to
+// 2e-5.
+constexpr double kSingular = 1e-12;
 constexpr double kNullResidual = 1e-8;
+// The smallest singular value of T (scaled, see make_setup) below which the zero eigenvalue is
+// taken for a Jordan block: T = 0 exactly there. Measured 0.0xx-1 for the pencils tested.
+constexpr double kNotSemisimple = 1e-10;
 
 double inf_norm(const Eigen::MatrixXcd& A) { return A.rowwise().lpNorm<1>().maxCoeff(); }
 
@@ -40,22 +44,42 @@ Eigen::MatrixXcd generic_vectors(int m, int r) {
   return V;
 }
 
+// min |U_ii| / max |U_ii| of an LU with partial pivoting: an O(m) indicator of singularity
+// (LAPACK-style rcond estimates cost several solves, 4 ms at m = 131, more than the LU).
+double pivot_ratio(const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu) {
+  const Eigen::VectorXd d = lu.matrixLU().diagonal().cwiseAbs();
+  return d.minCoeff() / d.maxCoeff();
+}
+
 bool debug() {
   static const bool on = std::getenv("NEUTRAL_LONG_WAVE_DEBUG") != nullptr;
   return on;
 }
 
-// Everything the branches share: the null basis Q, the expansion's LU, the order-1 solves
-// [X; Y] and the eigen-decomposition Y = C diag(lambda) C^-1.
+// Everything the branches share: the null basis Q, the LU of the null-space bordered matrix
+// M = [[L0, s B V], [s V^H, 0]] (which also serves every order, see solve), the order-1
+// solves X, Y and the eigen-decomposition Y = C diag(lambda) C^-1.
 struct Setup {
   int m = 0, r = 0;
-  Eigen::MatrixXcd B, Q, X, Y, C, Cinv;
+  Eigen::MatrixXcd B, Q, Z, Tinv, X, Y, C, Cinv;
   Eigen::VectorXcd lambda;
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu;
-  double s = 1, null_residual = 0, rcond_null = 0, rcond_expansion = 0;
+  double s = 1, null_residual = 0, pivot_null = 0, semisimple = 0;
+
+  // L0 x - B Q y = rhs (columns) with V^H x = 0, by the one LU of M: M [x~; y~] = [rhs; 0] gives
+  // L0 x~ + s B V y~ = rhs, and with M [Z; T] = [B Q; 0] (L0 Z + s B V T = B Q),
+  // y = -T^-1 y~, x = x~ + Z y satisfy L0 x - B Q y = rhs - s B V (y~ + T y) = rhs. T is
+  // regular exactly where the bordered matrix [[L0, -B Q], [Q^H, 0]] of the expansion is.
+  std::pair<Eigen::MatrixXcd, Eigen::MatrixXcd> solve(const Eigen::MatrixXcd& rhs) const {
+    Eigen::MatrixXcd full = Eigen::MatrixXcd::Zero(m + r, rhs.cols());
+    full.topRows(m) = rhs;
+    const Eigen::MatrixXcd sol = lu.solve(full);
+    const Eigen::MatrixXcd y = -Tinv * sol.bottomRows(r);
+    return {sol.topRows(m) + Z * y, y};
+  }
 };
 
-Setup make_setup(const Pencil& P) {
+Setup make_setup(const Pencil& P, int null_dimension) {
   Setup S;
   S.m = P.size();
   const int m = S.m;
@@ -63,51 +87,58 @@ Setup make_setup(const Pencil& P) {
   const double scale = inf_norm(P.L0);
   if (!(scale > 0)) throw std::runtime_error("long_wave_expansion: L0 is zero");
 
-  // Null space: [[L0, B V], [V^H, 0]] [Phi; G] = [0; I], with as many borders as null vectors
-  // (fewer or more leave the bordered matrix singular).
-  for (int r = 1; r <= kMaxNull && S.Q.size() == 0; ++r) {
+  // Null space: M [Phi; G] = [0; I], with as many borders as null vectors (fewer or more leave M
+  // singular): from null_dimension if given, else from 1 up.
+  Eigen::MatrixXcd BV;
+  const int r0 = null_dimension > 0 ? null_dimension : 1, r1 = null_dimension > 0 ? null_dimension : kMaxNull;
+  for (int r = r0; r <= r1 && S.r == 0; ++r) {
     const Eigen::MatrixXcd V = generic_vectors(m, r);
-    Eigen::MatrixXcd BV = S.B * V;
+    BV = S.B * V;
     if (BV.lpNorm<Eigen::Infinity>() == 0) BV = V;
-    const double s = scale / BV.lpNorm<Eigen::Infinity>();
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(bordered(P.L0, BV, V, s));
-    const double rc = lu.rcond();
-    if (debug()) std::fprintf(stderr, "long_wave: m %d, %d border(s): rcond %.3e\n", m, r, rc);
+    S.s = scale / BV.lpNorm<Eigen::Infinity>();
+    S.lu.compute(bordered(P.L0, BV, V, S.s));
+    const double rc = pivot_ratio(S.lu);
+    if (debug()) std::fprintf(stderr, "long_wave: m %d, %d border(s): pivot ratio %.3e\n", m, r, rc);
     if (!(rc > kSingular)) continue;
-    Eigen::MatrixXcd rhs = Eigen::MatrixXcd::Zero(m + r, r);
-    rhs.bottomRows(r).setIdentity();
-    const Eigen::MatrixXcd Phi = lu.solve(rhs).topRows(m);
-    const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(Phi);
-    S.Q = qr.householderQ() * Eigen::MatrixXcd::Identity(m, r);
     S.r = r;
-    S.rcond_null = rc;
-    S.null_residual = (P.L0 * S.Q).lpNorm<Eigen::Infinity>() / (scale * S.Q.lpNorm<Eigen::Infinity>());
+    S.pivot_null = rc;
   }
-  if (S.r == 0)
+  if (S.r == 0) {
+    if (null_dimension > 0)
+      throw std::runtime_error("long_wave_expansion: L0 does not have " + std::to_string(null_dimension) + " null vectors");
     throw std::runtime_error("long_wave_expansion: L0 has more than " + std::to_string(kMaxNull) + " null vectors");
+  }
+  const int r = S.r;
+  Eigen::MatrixXcd rhs = Eigen::MatrixXcd::Zero(m + r, r);
+  rhs.bottomRows(r).setIdentity();
+  const Eigen::MatrixXcd Phi = S.lu.solve(rhs).topRows(m);
+  const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(Phi);
+  S.Q = qr.householderQ() * Eigen::MatrixXcd::Identity(m, r);
+  S.null_residual = (P.L0 * S.Q).lpNorm<Eigen::Infinity>() / (scale * S.Q.lpNorm<Eigen::Infinity>());
   if (!(S.null_residual < kNullResidual))
     throw std::runtime_error("long_wave_expansion: L0 has no null vector (relative residual " +
                              std::to_string(S.null_residual) + "): no mode with Omega = 0 at K = 0");
 
-  // The expansion: [[L0, -B Q], [Q^H, 0]] [x; y/s] = [rhs; 0], i.e. L0 x - B Q y = rhs, Q^H x = 0.
+  // Z, T for the expansion's solves; T scaled to O(1) (s B V T is B Q up to range(L0)).
   const Eigen::MatrixXcd BQ = S.B * S.Q;
   if (BQ.lpNorm<Eigen::Infinity>() == 0) throw std::runtime_error("long_wave_expansion: B Q = 0 (infinite eigenvalues)");
-  S.s = scale / BQ.lpNorm<Eigen::Infinity>();
-  S.lu.compute(bordered(P.L0, -BQ, S.Q, S.s));
-  S.rcond_expansion = S.lu.rcond();
-  if (debug()) std::fprintf(stderr, "long_wave: null dimension %d, residual %.3e, expansion rcond %.3e\n", S.r, S.null_residual,
-                            S.rcond_expansion);
-  if (!(S.rcond_expansion > kSingular))
-    throw std::runtime_error("long_wave_expansion: [[L0, -B Q], [Q^H, 0]] is singular (rcond " +
-                             std::to_string(S.rcond_expansion) + "): Omega = 0 is not a semisimple eigenvalue at K = 0");
+  rhs.setZero();
+  rhs.topRows(m) = BQ;
+  const Eigen::MatrixXcd zt = S.lu.solve(rhs);
+  S.Z = zt.topRows(m);
+  const Eigen::MatrixXcd T = zt.bottomRows(r);
+  const double t_scale = S.s * BV.lpNorm<Eigen::Infinity>() / BQ.lpNorm<Eigen::Infinity>();
+  const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(T * t_scale);
+  S.semisimple = svd.singularValues()(r - 1);
+  if (debug()) std::fprintf(stderr, "long_wave: null dimension %d, residual %.3e, semisimple %.3e\n", r, S.null_residual, S.semisimple);
+  if (!(S.semisimple > kNotSemisimple))
+    throw std::runtime_error("long_wave_expansion: P^H B Q is singular (" + std::to_string(S.semisimple) +
+                             "): Omega = 0 is not a semisimple eigenvalue at K = 0 (a Jordan block)");
+  S.Tinv = T.inverse();
 
   // Order 1 for every null direction: L0 X - B Q Y = -L1 Q.
-  Eigen::MatrixXcd rhs = Eigen::MatrixXcd::Zero(m + S.r, S.r);
-  rhs.topRows(m) = -(P.L1 * S.Q);
-  const Eigen::MatrixXcd sol = S.lu.solve(rhs);
-  S.X = sol.topRows(m);
-  S.Y = S.s * sol.bottomRows(S.r);
-  if (S.r == 1) {
+  std::tie(S.X, S.Y) = S.solve(-(P.L1 * S.Q));
+  if (r == 1) {
     S.lambda = S.Y.col(0);
     S.C = Eigen::MatrixXcd::Identity(1, 1);
     S.Cinv = S.C;
@@ -126,8 +157,8 @@ LongWaveExpansion expand_branch(const Setup& S, const Pencil& P, int b, int orde
   e.null_dimension = r;
   e.branch = b;
   e.null_residual = S.null_residual;
-  e.rcond_null = S.rcond_null;
-  e.rcond_expansion = S.rcond_expansion;
+  e.pivot_null = S.pivot_null;
+  e.semisimple = S.semisimple;
   for (int j = 0; j < r; ++j) e.w1_branches.push_back(S.lambda(j));
   const cd lb = S.lambda(b);
   double scale_l = 0;
@@ -152,11 +183,9 @@ LongWaveExpansion expand_branch(const Setup& S, const Pencil& P, int b, int orde
   for (int k = 2; k <= order; ++k) {
     Eigen::VectorXcd rhs_k = -(P.L1 * e.q[k - 1]) - P.L2 * e.q[k - 2];
     for (int j = 1; j <= k - 1; ++j) rhs_k += e.w[j] * (S.B * e.q[k - j]);
-    Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + r);
-    rhs.head(m) = rhs_k;
-    const Eigen::VectorXcd sol = S.lu.solve(rhs);
-    const Eigen::VectorXcd y = S.s * sol.tail(r);
-    Eigen::VectorXcd qk = sol.head(m);
+    const auto [x, yy] = S.solve(rhs_k);
+    const Eigen::VectorXcd y = yy.col(0);
+    Eigen::VectorXcd qk = x.col(0);
     if (r == 1) {
       e.w[k] = y(0) / c0(0);
     } else {
@@ -189,10 +218,10 @@ LongWaveExpansion expand_branch(const Setup& S, const Pencil& P, int b, int orde
 }
 }  // namespace
 
-LongWaveExpansion long_wave_expansion(const Pencil& P, int order, const Eigen::VectorXcd* q0_guess) {
+LongWaveExpansion long_wave_expansion(const Pencil& P, int order, const Eigen::VectorXcd* q0_guess, int null_dimension) {
   if (order < 1) throw std::invalid_argument("long_wave_expansion: order must be at least 1");
   if (q0_guess && q0_guess->size() != P.size()) throw std::invalid_argument("long_wave_expansion: q0_guess has the wrong size");
-  const Setup S = make_setup(P);
+  const Setup S = make_setup(P, null_dimension);
   int best = 0;
   double overlap = 1;
   if (q0_guess) {
@@ -218,9 +247,9 @@ LongWaveExpansion long_wave_expansion(const Pencil& P, int order, const Eigen::V
   return e;
 }
 
-std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order) {
+std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order, int null_dimension) {
   if (order < 1) throw std::invalid_argument("long_wave_branches: order must be at least 1");
-  const Setup S = make_setup(P);
+  const Setup S = make_setup(P, null_dimension);
   std::vector<LongWaveExpansion> out;
   for (int j = 0; j < S.r; ++j) out.push_back(expand_branch(S, P, j, order));
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return std::abs(a.w[1]) < std::abs(b.w[1]); });

@@ -109,6 +109,33 @@ TEST(LongWave, TaylorDispersionMatchesClosedFormAndDenseEigenvalue) {
   EXPECT_NEAR(remainder[1] / remainder[2], 16.0, 0.5);
 }
 
+// A pencil without a conserved quantity is refused: u = 0 at the walls (Dirichlet) leaves L0
+// regular, no mode has Omega(0) = 0. With two null vectors and no guess the choice is refused
+// too; long_wave_branches gives both: at point B (N = 32) the mass mode's w1 = +0.5575i
+// (c1 = -0.5575, d(flux)/d(nubar) < 0 above the flux maximum) and the grid-scale density
+// mode's -2.48i (it moves with N: -2.49i at N = 64).
+TEST(LongWave, RefusesMissingNullVectorAndAmbiguousBranch) {
+  Pencil P = scalar_transport(16, [](double) { return 1.0; }, 1.0);
+  for (int i : {0, 16}) P.L0.row(i) = Eigen::RowVectorXcd::Unit(17, i);
+  EXPECT_THROW(long_wave_expansion(P), std::runtime_error);
+
+  const BaseSystem sys(gc, make_chebyshev_grid(32));
+  const BaseState st = solve_base_state(sys, granular_params(0.40, 33.3, 0.5));
+  const Pencil G = symmetric_pencil(sys, st).pencil;
+  EXPECT_THROW(long_wave_expansion(G), std::runtime_error);
+  EXPECT_THROW(long_wave_expansion(G, 4, nullptr, 1), std::runtime_error);  // wrong dimension
+  const auto branches = long_wave_branches(G, 4);
+  ASSERT_EQ(branches.size(), 2u);
+  EXPECT_EQ(branches[0].null_dimension, 2);
+  EXPECT_NEAR(branches[0].c1, -0.557513, 1e-5);
+  EXPECT_NEAR(branches[1].c1, 2.48111, 1e-4);
+  EXPECT_NEAR(branches[0].a2, 31.4704, 1e-3);
+  // A branch's q0 passed back as the guess picks that branch again.
+  const LongWaveExpansion again = long_wave_expansion(G, 4, &branches[0].q[0], 2);
+  EXPECT_NEAR(again.a2, branches[0].a2, 1e-10 * std::abs(branches[0].a2));
+  EXPECT_GT(again.overlap, 1 - 1e-12);
+}
+
 // Point B (nubar 0.40, width 33.3, e_w 0.5), N = 64. L0 has two null vectors in the symmetric
 // class (the mass mode and the grid-scale density mode of the wall-row variant 0); the mass
 // mode's eigenvector at K = 0.005 picks its branch (overlap 0.99999). The other branch has
@@ -151,13 +178,21 @@ TEST(LongWave, PointBAgreesWithDenseEigenvalueToOrderK4) {
     EXPECT_LT(std::abs(g8), growth_tol[k]) << "K " << K;
     EXPECT_LT(std::abs(s8), speed_tol[k]) << "K " << K;
   }
-  // Cost of one call (one LU for the null space that fails with one border, one with two,
-  // one for the expansion; sizes 131-133).
-  const auto t0 = std::chrono::steady_clock::now();
-  const int reps = 20;
-  for (int i = 0; i < reps; ++i) (void)long_wave_expansion(P, 4, &e.q[0]);
-  const auto t1 = std::chrono::steady_clock::now();
-  std::printf("[ long-wave ] one call at N 64: %.2f ms\n", std::chrono::duration<double, std::milli>(t1 - t0).count() / reps);
+  // Cost of one call: one LU of size 133 with the null dimension given, one more (size 132,
+  // singular) when it is searched for.
+  // The best of 5 batches of 10 (the machine is shared).
+  for (int hint : {0, 2}) {
+    double best = HUGE_VAL;
+    for (int batch = 0; batch < 5; ++batch) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < 10; ++i) (void)long_wave_expansion(P, 4, &e.q[0], hint);
+      const auto t1 = std::chrono::steady_clock::now();
+      best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count() / 10);
+    }
+    std::printf("[ long-wave ] one call at N 64, null dimension %s: %.2f ms\n", hint ? "given" : "searched", best);
+  }
+  const LongWaveExpansion h = long_wave_expansion(P, 8, &e.q[0], 2);
+  for (int k = 1; k <= 8; ++k) EXPECT_LT(std::abs(h.w[k] - e.w[k]), 1e-9 * std::abs(e.w[k])) << "w" << k;
 }
 
 // c1 is the kinematic wave speed d(flux)/d(nubar) at fixed width (the existing check of the
@@ -189,10 +224,10 @@ TEST(LongWave, SpeedIsTheKinematicWaveSpeed) {
 }
 
 // a2 converges in N: N = 64 against 96 (the check grid's 1.5 N). Measured (N = 48, 64, 96):
-// point B 31.4701375670, 31.4701383656, 31.4701383588 (64 vs 96: 2e-10);
-// (0.35, 25, 0.5) 1.19416666169, 1.19416665688, 1.19416665863 (1.5e-9);
+// point B 31.4701375670, 31.4701383656, 31.4701383586 (64 vs 96: 2e-10);
+// (0.35, 25, 0.5) 1.19416666169, 1.19416665694, 1.19416665789 (8e-10);
 // (0.40, 33.3, 0.97) 54.6177800784, 54.6177808685, 54.6177807798 (1.6e-9);
-// (0.25, 40, 0.97) -15.4717381708, -15.4718620618, -15.4718622858 (1.4e-8).
+// (0.25, 40, 0.97) -15.4717381708, -15.4718620617, -15.4718622873 (1.5e-8).
 // Bound 1e-7 relative (the resolution check's own tolerance is 1e-4).
 TEST(LongWave, A2ConvergesInN) {
   struct Pt { double nubar, width, e_w; };
@@ -231,6 +266,7 @@ NeutralWidths long_wave_neutral_widths(int N, double nubar, double e_w, double w
     const LongWaveExpansion e = long_wave_expansion(P, 8, &q0);
     q0 = e.q[0];
     a4 = e.a4;
+    EXPECT_LT(e.semisimple, 10.0);
     if (kind == 0) return e.a2;
     if (kind == 2) return long_wave_growth(e, Kp) / (Kp * Kp);
     return dense_nearest(P, Kp, long_wave_omega(e, Kp)).real() / (Kp * Kp);

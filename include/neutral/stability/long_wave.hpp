@@ -12,8 +12,13 @@
 //     L0 qk - wk B q0 = -L1 q_{k-1} - L2 q_{k-2} + sum_{j=1}^{k-1} wj B q_{k-j},
 //
 // one solve per order with the bordered matrix [[L0, -B q0], [q0^H, 0]] (regular exactly where
-// 0 is a semisimple eigenvalue), one LU for all orders. The null space of L0 comes from one
-// bordered LU [[L0, B V], [V^H, 0]], V a fixed generic vector (r of them for r null vectors).
+// 0 is a semisimple eigenvalue). Here one LU serves the null space and every order: the LU of
+// M = [[L0, B V], [V^H, 0]], V a fixed generic vector (r of them for r null vectors), gives the
+// null space (M [Phi; G] = [0; I]) and, with the r extra solves M [Z; T] = [B Q; 0], every
+// solve of the expansion's bordered system (L0 x - B Q y = rhs: y = -T^-1 y~, x = x~ + Z y from
+// M [x~; y~] = [rhs; 0]); the normalisation is then V^H qk = 0 instead of q0^H qk = 0 (k >= 1),
+// which changes the qk but not the w. Finding r costs one LU per border count tried (from 1
+// up) unless null_dimension is passed (e.g. the last call's).
 //
 // For a real problem (L0, L2 real and L1 imaginary, up to a diagonal similarity), L(-K) =
 // conj(L(K)), so Omega(-K) = conj(Omega(K)): w1, w3 imaginary and w2, w4 real,
@@ -34,9 +39,8 @@
 // [-L1 Q; 0]. Each eigenvector c of Y starts one branch. Where the w1 are distinct
 // (first-order splitting) each branch is regular: the null-space component of q_{k-1} along
 // the other branches' directions is fixed by the solvability of order k (the y part of that
-// order's bordered solve, expanded in the eigenvectors of Y). The normalisation is then "no
-// component along q0 in the null space" (q0^H qk = 0 exactly when r = 1); the w do not depend
-// on it. With r > 1 the branch is chosen by the largest overlap with q0_guess.
+// order's bordered solve, expanded in the eigenvectors of Y). The w do not depend on that
+// normalisation. With r > 1 the branch is chosen by the largest overlap with q0_guess.
 #include <vector>
 
 #include "neutral/stability/pencil.hpp"
@@ -45,7 +49,7 @@ namespace nc {
 
 struct LongWaveExpansion {
   std::vector<cd> w;                // w[0] = 0, w[k] the coefficient of K^k, k = 1..order
-  std::vector<Eigen::VectorXcd> q;  // q[0] (unit norm) .. q[order]
+  std::vector<Eigen::VectorXcd> q;  // q[0] (unit norm) .. q[order] (q[order] up to a null-space part)
   double c1 = 0;                    // -Im w1: the kinematic wave speed
   double a2 = 0;                    // Re w2: K^2 coefficient of the growth (NaN if order < 2)
   double c3 = 0;                    // -Im w3 (NaN if order < 3)
@@ -59,10 +63,12 @@ struct LongWaveExpansion {
   int branch = 0;               // which eigenvector of the order-1 problem (0 .. r-1)
   std::vector<cd> w1_branches;  // w1 of every branch (r values); this branch's is w[1]
   double overlap = 1;           // |q0_guess^H q0| / |q0_guess| (1 with no guess)
-  // Reciprocal condition estimates (1-norm) of the null-space bordered matrix and of the
-  // expansion's bordered matrix [[L0, -B Q], [Q^H, 0]]; the second near round-off: 0 is not a
-  // semisimple eigenvalue (a Jordan block) and the expansion does not exist in this form.
-  double rcond_null = 0, rcond_expansion = 0;
+  // Pivot ratio min |U_ii| / max |U_ii| of the LU of M (an O(m) singularity indicator; a
+  // LAPACK-style rcond estimate would cost more than the LU).
+  double pivot_null = 0;
+  // The smallest singular value of T, scaled to O(1): near 0, Omega = 0 is not a semisimple
+  // eigenvalue (a Jordan block: P^H B Q singular) and the expansion does not exist in this form.
+  double semisimple = 0;
 };
 
 // The expansion to order `order` (>= 1) of the mode with Omega(0) = 0. q0_guess chooses the
@@ -70,9 +76,11 @@ struct LongWaveExpansion {
 // q0 (the last q0 along a curve, or the mode's eigenvector at a small K, q0 + O(K)). Throws
 // std::runtime_error if L0 has no null vector (null residual above 1e-8), more than 4, a
 // semisimple zero whose branches do not split at first order, or r > 1 and no guess.
-LongWaveExpansion long_wave_expansion(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr);
+// null_dimension > 0: L0 has that many null vectors (one LU instead of one per count tried).
+LongWaveExpansion long_wave_expansion(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr,
+                                      int null_dimension = 0);
 // Every branch (one per null vector of L0), by increasing |w1|.
-std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order = 4);
+std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order = 4, int null_dimension = 0);
 
 // The truncated series sum_k wk K^k, and its real part (the growth, a2 K^2 + a4 K^4 + ...).
 cd long_wave_omega(const LongWaveExpansion& e, double K);
