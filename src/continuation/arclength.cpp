@@ -145,9 +145,11 @@ ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen
   // The Stepper prints its status test's result at the end whatever the level: to nowhere.
   static std::ostream null_stream(nullptr);
   loca.sublist("Utilities").set("Output Stream", Teuchos::rcp(&null_stream, false));
+  loca.sublist("Utilities").set("Error Stream", Teuchos::rcp(&null_stream, false));
   auto& nl = pl->sublist("NOX");
   nl.sublist("Printing").set("Output Information", 0);
   nl.sublist("Printing").set("Output Stream", Teuchos::rcp(&null_stream, false));
+  nl.sublist("Printing").set("Error Stream", Teuchos::rcp(&null_stream, false));
   nl.set("Nonlinear Solver", "Line Search Based");
 
   auto gd = LOCA::createGlobalData(pl);

@@ -1,50 +1,72 @@
 #include "neutral/neutral/neutral_curve.hpp"
 
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "neutral/continuation/arclength.hpp"
-#include "neutral/neutral/brute_force.hpp"
+#include "neutral/stability/long_wave.hpp"
+#include "neutral/stability/mode_follower.hpp"
 
 namespace nc {
 namespace {
 
-// The bordered neutral system as LOCA sees it: x = (omega, K, mu), or (omega, mu) at a fixed
-// small K for the long-wave condition; parameter `along`.
-class NeutralAdapter : public ParametrizedSystem {
+enum class Kind { FiniteK, LongWave };
+
+// What LOCA traces, with the guards every traced system shares. LOCA scales the arclength so
+// that the parameter's share stays near one half, so a step can move `along` much further
+// than max_step, and a corrector iterate can wander onto another solution (seen: from nubar
+// 0.1 to 0.002). Iterates beyond `radius` in `along`, or changing mu by half, from the last
+// accepted point are refused: LOCA then cuts the step. Once halted every evaluation is
+// refused: LOCA cuts its step to the minimum and gives up at once (refusals cost nothing),
+// which ends a run at an accepted point without a status test of our own (one changes how the
+// Stepper lands on its bound).
+class TracedAdapter : public ParametrizedSystem {
  public:
-  NeutralAdapter(NeutralSystem& ns, int along, bool long_wave, double K_fixed)
-      : ns_(ns), along_(along), long_wave_(long_wave), K_(K_fixed) {}
-  int size() const override { return long_wave_ ? 2 : 3; }
+  TracedAdapter(const PdeProblem& problem, int along) : problem_(problem), along_(along) {}
   std::vector<std::string> parameter_names() const override {
     std::vector<std::string> n;
-    for (const auto& i : ns_.system().problem().parameters()) n.push_back(i.name);
+    for (const auto& i : problem_.parameters()) n.push_back(i.name);
     return n;
   }
-  Eigen::Vector3d full(const Eigen::VectorXd& x) const {
-    return long_wave_ ? Eigen::Vector3d(x(0), K_, x(1)) : Eigen::Vector3d(x(0), x(1), x(2));
-  }
-  // LOCA scales the arclength so that the parameter's share stays near one half, so a step can
-  // move `along` much further than max_step, and a corrector iterate can wander onto another
-  // solution of the bordered system (seen: from nubar 0.1 to 0.002). Iterates beyond
-  // `radius` in `along`, or changing mu by half, from the last accepted point are refused:
-  // LOCA then cuts the step.
-  void set_trust(double along, double mu, double radius) {
-    trust_along_ = along, trust_mu_ = mu, trust_radius_ = radius;
-  }
+  virtual Eigen::Vector3d full(const Eigen::VectorXd& x) const = 0;  // (omega, K, mu)
+  virtual Eigen::VectorXd reduced(const Eigen::Vector3d& z) const = 0;
+  void set_trust(double along, double mu, double radius) { trust_along_ = along, trust_mu_ = mu, trust_radius_ = radius; }
+  void halt() { halted_ = true; }
+  // Why the last refused evaluation was refused (a parameter out of range, a failed base state).
+  const std::string& last_refusal() const { return last_refusal_; }
+
+ protected:
   bool trusted(const Eigen::VectorXd& x, const std::vector<double>& p) const {
+    if (halted_) return false;
     if (!std::isfinite(trust_radius_)) return true;  // no trust region set (a plain Newton solve)
     const double mu = full(x)(2);
     return std::abs(p[along_] - trust_along_) <= trust_radius_ && std::abs(mu - trust_mu_) <= 0.5 * std::abs(trust_mu_);
   }
+  const PdeProblem& problem_;
+  int along_;
+  mutable std::string last_refusal_;
+
+ private:
+  double trust_along_ = 0, trust_mu_ = 0, trust_radius_ = HUGE_VAL;
+  bool halted_ = false;
+};
+
+// The bordered neutral system of a finite-K branch: x = (omega, K, mu), parameter `along`.
+class NeutralAdapter : public TracedAdapter {
+ public:
+  NeutralAdapter(NeutralSystem& ns, int along) : TracedAdapter(ns.system().problem(), along), ns_(ns) {}
+  int size() const override { return 3; }
+  Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return x.head<3>(); }
+  Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return z; }
   bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override {
     if (!trusted(x, p)) return false;
     try {
       ns_.set_parameter(along_, p[along_]);
-      const NeutralEvaluation e = ns_.evaluate(full(x));
-      f.resize(size());
-      if (long_wave_) f << e.F(0) / (K_ * K_), e.F(1) / K_;  // Re Omega ~ a2 K^2, Im Omega ~ c1 K
-      else f = e.F;
+      f = ns_.evaluate(full(x)).F;
       return f.allFinite();
     } catch (const std::exception& ex) {
       last_refusal_ = ex.what();
@@ -56,385 +78,797 @@ class NeutralAdapter : public ParametrizedSystem {
     try {
       ns_.set_parameter(along_, p[along_]);
       const Eigen::Vector3d z = full(x);
-      const NeutralEvaluation e = ns_.evaluate(z);
-      const Eigen::Matrix3d J3 = ns_.jacobian(z, e);
-      if (long_wave_) {
-        J.resize(2, 2);
-        J << J3(0, 0) / (K_ * K_), J3(0, 2) / (K_ * K_), J3(1, 0) / K_, J3(1, 2) / K_;
-      } else {
-        J = J3;
-      }
+      J = ns_.jacobian(z, ns_.evaluate(z));
       return J.allFinite();
-    } catch (const std::exception&) {
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
       return false;
     }
   }
 
  private:
   NeutralSystem& ns_;
-  int along_;
-  bool long_wave_;
-  double K_;
-  double trust_along_ = 0, trust_mu_ = 0, trust_radius_ = HUGE_VAL;
-  mutable std::string last_refusal_;
-
- public:
-  // Why the last refused evaluation was refused (a parameter out of range, a failed base state).
-  const std::string& last_refusal() const { return last_refusal_; }
 };
 
-struct Branch {
-  Symmetry symmetry;
-  bool long_wave;
-  Eigen::Vector3d z;  // omega, K, mu at the current `along`
-};
-
-// The dominant mode just on the stable side of mu: what the safety net sees.
-// The parameters just on the stable side of the traced point (along, mu).
-std::vector<double> stable_side(std::vector<double> p, const TraceOptions& o, double along, double mu) {
-  p[o.along] = along;
-  p[o.mu] = mu * (1.0 - o.stable_side);
-  return p;
-}
-
-DominantGrowth stable_side_check(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
-                                 const TraceOptions& o, double along, double mu) {
-  return dominant_growth(problem, grid, stable_side(p, o, along, mu), o.K_grid);
-}
-
-// Starts a branch on a given mode (class, K) at `along`, from parameters p near the boundary:
-// eigenvectors for the borders, then bordered Newton (or the long-wave system).
-Branch start_on_mode(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o,
-                     double along, Symmetry s, double K0, bool long_wave, NeutralSystem*& ns_out,
-                     std::vector<std::unique_ptr<NeutralSystem>>& systems) {
-  p[o.along] = along;
-  Branch b;
-  b.symmetry = s;
-  b.long_wave = long_wave || K0 < o.long_wave_K;
-  if (b.long_wave) K0 = o.long_wave_probe;
-  const StabilityPoint pt(problem, grid, p);
-  const auto raw = pt.dispersion().raw(K0, s, true);
-  const Eigenpair* e = &nearest_eigenpair(raw, least_stable(pt.dispersion(), K0, &s).omega);
-  systems.push_back(std::make_unique<NeutralSystem>(problem, grid, p, o.mu, s));
-  NeutralSystem& ns = *systems.back();
-  ns.set_borders(e->right, e->left);
-  ns_out = &ns;
-  b.z = Eigen::Vector3d(e->omega.imag(), K0, p[o.mu]);
-  if (b.long_wave) {
-    NeutralAdapter lw(ns, o.along, true, K0);
-    Eigen::VectorXd x(2);
-    x << b.z(0), b.z(2);
-    const NewtonResult r = solve_newton(lw, x, p, NewtonOptions{1e-10, 1e-7, 30});
-    if (!r.converged) throw std::runtime_error("long-wave neutral point: " + r.message);
-    b.z = lw.full(x);
-  } else {
-    const NeutralPoint np = ns.solve(b.z);
-    if (!np.converged) {
-      // Newton drifting K to 0 is a long-wave onset seen from a finite K: start there instead.
-      if (np.K < o.long_wave_K)
-        return start_on_mode(problem, grid, p, o, along, s, o.long_wave_probe, true, ns_out, systems);
-      throw std::runtime_error("neutral point at " + std::to_string(along) + ": " + np.message);
-    }
-    b.z = Eigen::Vector3d(np.omega, np.K, np.mu);
+// The mass mode's long-wave expansion along a curve: the last q0 chooses the branch when L0
+// has more than one null vector (long_wave.hpp), and the last null dimension saves an LU.
+struct LongWaveState {
+  Eigen::VectorXcd q0;
+  int null_dimension = 0;
+  double c1 = 0, a4 = 0;
+  LongWaveExpansion expand(const Pencil& P) {
+    const LongWaveExpansion e = long_wave_expansion(P, 4, q0.size() ? &q0 : nullptr, null_dimension);
+    q0 = e.q[0];
+    null_dimension = e.null_dimension;
+    c1 = e.c1;
+    a4 = e.a4;
+    return e;
   }
+};
+
+// The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
+// mode's growth, by its regular expansion in K): x = (mu). da2/dmu moves the base state along
+// its tangent (one assembly).
+class LongWaveAdapter : public TracedAdapter {
+ public:
+  LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state)
+      : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state) {}
+  int size() const override { return 1; }
+  Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return Eigen::Vector3d(0, 0, x(0)); }
+  Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return Eigen::VectorXd::Constant(1, z(2)); }
+  bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      f.resize(1);
+      f(0) = state_.expand(cache_.class_pencil(at(p, x(0)), Symmetry::Symmetric).pencil).a2;
+      return std::isfinite(f(0));
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
+  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      const std::vector<double> q = at(p, x(0));
+      const double a2 = state_.expand(cache_.class_pencil(q, Symmetry::Symmetric).pencil).a2;
+      const double h = 1e-7 * std::max(1.0, std::abs(x(0)));
+      LongWaveState probe = state_;
+      const double a2h = probe.expand(cache_.moved_class_pencil(q, Symmetry::Symmetric, mu_, h).pencil).a2;
+      J.resize(1, 1);
+      J(0, 0) = (a2h - a2) / h;
+      return J.allFinite();
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
+
+ private:
+  std::vector<double> at(const std::vector<double>& p, double mu) const {
+    std::vector<double> q = p_;
+    q[along_] = p[along_];
+    q[mu_] = mu;
+    return q;
+  }
+  PencilCache& cache_;
+  std::vector<double> p_;
+  int mu_;
+  LongWaveState& state_;
+};
+
+// A branch that is not traced: followed at every traced point by its own small Newton.
+struct Competitor {
+  Kind kind = Kind::FiniteK;
+  FollowedMode mode;  // finite K (long wave: only its class, S)
+  LongWaveState lw;   // long wave
+  double value = 0;   // its growth at the last point (long wave: a2)
+  // A hump born after the audit the trace restarts from is followed only from where it was
+  // found stable (NaN: everywhere).
+  double active_from = NAN;
+};
+
+// The traced branch: its bordered system on the shared cache and its neutral point.
+struct Branch {
+  Kind kind = Kind::FiniteK;
+  Symmetry symmetry = Symmetry::Symmetric;
+  std::unique_ptr<NeutralSystem> ns;  // finite K
+  LongWaveState lw;                   // long wave
+  Eigen::Vector3d z;  // omega, K, mu (long wave: 0, 0, mu)
+  bool long_wave() const { return kind == Kind::LongWave; }
+};
+
+Competitor finite_competitor(const FollowedMode& f) {
+  Competitor c;
+  c.mode = f;
+  c.value = f.growth();
+  return c;
+}
+
+bool same_hump(const FollowedMode& a, Symmetry s, double K) {
+  return a.symmetry == s && std::abs(std::log(a.K / K)) < std::log(1.35);
+}
+
+// What the trace was at an audit that passed: where it restarts if a later audit finds a
+// switch it missed.
+struct Snapshot {
+  double along;
+  Kind kind;
+  Symmetry symmetry;
+  Eigen::Vector3d z;
+  Eigen::VectorXcd right, left;  // the branch's borders (finite K)
+  LongWaveState lw;              // (long wave)
+  std::vector<Competitor> comps;
+  size_t rows, switches;
+  int branch_id;
+};
+
+class Tracer {
+ public:
+  Tracer(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o)
+      : problem_(problem), grid_(grid), p_(std::move(p)), o_(o), cache_(std::make_shared<PencilCache>(problem, grid)) {
+    int Na = o.audit_N > 0 ? o.audit_N : std::max(24, grid.N / 2);
+    Na += Na % 2;
+    audit_grid_ = grid.method == Method::Chebyshev ? make_chebyshev_grid(Na) : make_fd_grid(Na, grid.fd_order);
+  }
+
+  NeutralCurve run();
+
+ private:
+  std::vector<double> at(double along, double mu) const {
+    std::vector<double> p = p_;
+    p[o_.along] = along;
+    p[o_.mu] = mu;
+    return p;
+  }
+  const std::string& along_name() const { return names_[o_.along]; }
+  const std::string& mu_name() const { return names_[o_.mu]; }
+
+  // Dense scan at p: every hump (interior local maximum over K of the least stable resolved
+  // mode, per class, and a growing end at K_max) refined on the fine grid into a followed mode.
+  std::vector<FollowedMode> humps(const std::vector<double>& p, bool fine_only = false);
+  std::vector<FollowedMode> humps_on(const Grid& g, const std::vector<double>& p);
+  bool evaluate(Competitor& c, const std::vector<double>& p);
+  Competitor long_wave_competitor(const std::vector<double>& p);
+  bool neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::string* why = nullptr);
+  Branch promote(const Competitor& c, double along, const Eigen::Vector3d& guess);
+  Competitor demote(const Branch& b) const;
+  void first_point();
+  // Traces from along_ to `end`; true if it got there, false on a crossing (crossing_ set) or a
+  // failure (curve_.message set).
+  bool trace_to(double end);
+  bool switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j);
+  bool audit();
+  void row(double along, const Eigen::Vector3d& z);
+  void say(const std::string& line) {
+    if (o_.progress) o_.progress(line);
+    last_line_ = std::chrono::steady_clock::now();
+  }
+
+  const PdeProblem& problem_;
+  const Grid& grid_;
+  std::vector<double> p_;
+  const TraceOptions& o_;
+  std::shared_ptr<PencilCache> cache_;
+  Grid audit_grid_;
+  std::vector<std::string> names_ = [&] {
+    std::vector<std::string> n;
+    for (const auto& i : problem_.parameters()) n.push_back(i.name);
+    return n;
+  }();
+  NeutralCurve curve_;
+  Branch br_;
+  int branch_id_ = 0;
+  std::vector<Competitor> comps_;
+  double along_ = 0;
+  std::vector<Snapshot> snapshots_;  // one per audit passed, oldest first
+  int restores_ = 0;
+  int crossing_ = -1;     // competitor that turned unstable in the last trace_to
+  double cross_along_ = 0;
+  Eigen::Vector3d cross_z_;
+  std::chrono::steady_clock::time_point last_line_ = std::chrono::steady_clock::now();
+};
+
+std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p) {
+  const StabilityPoint pt(problem_, g, p);
+  const DispersionRelation& d = pt.dispersion();
+  const auto& Ks = o_.K_grid;
+  const size_t n = Ks.size();
+  std::vector<std::pair<Symmetry, Mode>> found;
+  Mode unresolved;
+  unresolved.omega = cd(-HUGE_VAL, 0);
+  double top = -HUGE_VAL;
+  for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
+    std::vector<Mode> best(n);
+    std::vector<double> gr(n, -HUGE_VAL);
+    for (size_t k = 0; k < n; ++k) {
+      const auto m = d.modes(Ks[k], s, 1, false, &unresolved);
+      if (!m.empty()) best[k] = m[0], gr[k] = m[0].growth(), top = std::max(top, gr[k]);
+    }
+    for (size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(gr[k])) continue;
+      const bool interior = k > 0 && k + 1 < n && gr[k] >= gr[k - 1] && gr[k] >= gr[k + 1];
+      const bool high_end = k + 1 == n && n > 1 && gr[k] > gr[k - 1];
+      if (interior || high_end) found.push_back({s, best[k]});
+    }
+  }
+  // A growing physical mode the grid resolves only to 1e-2 and that grows faster than every
+  // resolved one would change the answer: the point is unresolved on this grid, not stable.
+  if (unresolved.growth() > 0 && unresolved.growth() > top)
+    throw SolveError("unresolved: at K = " + std::to_string(unresolved.K) + " a growing " +
+                     std::string(1, symmetry_code(unresolved.symmetry)) + " mode (Re Omega = " +
+                     std::to_string(unresolved.growth()) + ") is not resolved to the spurious-mode tolerance on " +
+                     g.describe() + " and grows faster than every resolved mode (" + std::to_string(top) +
+                     "); increase discretization.N");
+  ++curve_.safety_checks;
+  // Each hump on the fine grid: the eigenpair nearest the scan's, then its maximum over K.
+  std::vector<FollowedMode> out;
+  for (const auto& [s, m] : found) {
+    const ClassPencil& cp = cache_->class_pencil(p, s);
+    const auto raw = generalized_eigen(cp.pencil.L(m.K), cp.pencil.B.cast<cd>(), true, true);
+    if (raw.empty()) continue;
+    const Eigenpair& e = nearest_eigenpair(raw, m.omega);
+    FollowedMode f;
+    f.symmetry = s;
+    f.K = m.K;
+    f.omega = e.omega;
+    f.right = e.right;
+    f.left = e.left;
+    const FollowResult r = follow_to_maximum(cp.pencil, f, 1e-10, 30, o_.long_wave_K);
+    curve_.competitor_solves += r.solves;
+    if (!r.converged) continue;  // its maximum left for K -> 0: the long-wave competitor's
+    bool dup = false;
+    for (const auto& q : out) dup = dup || (q.symmetry == s && std::abs(q.K - f.K) < 1e-4 * f.K);
+    if (!dup) out.push_back(f);
+  }
+  return out;
+}
+
+std::vector<FollowedMode> Tracer::humps(const std::vector<double>& p, bool fine_only) {
+  if (!fine_only) {
+    try {
+      return humps_on(audit_grid_, p);
+    } catch (const SolveError&) {
+      // unresolved at the coarse resolution: the fine grid decides
+    }
+  }
+  return humps_on(grid_, p);
+}
+
+Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
+  Competitor c;
+  c.kind = Kind::LongWave;
+  c.mode.symmetry = Symmetry::Symmetric;
+  // The mass mode among the resolved modes at a small K (the resolution check rejects the
+  // grid's own Omega(0) = 0 modes): its eigenvector chooses the expansion's branch.
+  const StabilityPoint pt(problem_, grid_, p);
+  const double K = 1e-3;
+  const auto modes = pt.dispersion().modes(K, Symmetry::Symmetric, 8);
+  const Mode* mass = nullptr;
+  for (const auto& m : modes)
+    if (!mass || std::abs(m.omega) < std::abs(mass->omega)) mass = &m;
+  if (!mass || std::abs(mass->omega) > 1e3 * K) throw SolveError("no mass mode (Omega -> 0 as K -> 0) among the resolved symmetric modes");
+  const Eigenpair& e = nearest_eigenpair(pt.dispersion().raw(K, Symmetry::Symmetric, true), mass->omega);
+  c.lw.q0 = e.right;
+  c.value = c.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a2;
+  return c;
+}
+
+bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
+  const ClassPencil& cp = cache_->class_pencil(p, c.mode.symmetry);
+  if (c.kind == Kind::LongWave) {
+    try {
+      c.value = c.lw.expand(cp.pencil).a2;
+      return std::isfinite(c.value);
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  auto follow = [&](FollowedMode& m) {
+    const FollowResult r = follow_to_maximum(cp.pencil, m, 1e-10, 30, o_.long_wave_K);
+    curve_.competitor_solves += r.solves;
+    return r;
+  };
+  FollowedMode m = c.mode;
+  FollowResult r = follow(m);
+  if (!r.converged && r.message.find("long-wave") == std::string::npos) {
+    // The warm eigenvectors were too far (a long step): the eigenpair nearest the last
+    // eigenvalue at the last K from one dense solve, then the same Newton.
+    const auto raw = generalized_eigen(cp.pencil.L(c.mode.K), cp.pencil.B.cast<cd>(), true, true);
+    if (raw.empty()) return false;
+    const Eigenpair& e = nearest_eigenpair(raw, c.mode.omega);
+    m = c.mode;
+    m.omega = e.omega;
+    m.right = e.right;
+    m.left = e.left;
+    r = follow(m);
+  }
+  // A maximum that moved by half its K in one step is another hump (the followed one has
+  // merged into it or died): lost, not moved.
+  if (!r.converged || std::abs(std::log(m.K / c.mode.K)) > std::log(1.5)) return false;
+  c.mode = m;
+  c.value = m.growth();
+  return true;
+}
+
+bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::string* why) {
+  if (b.kind == Kind::FiniteK) {
+    b.ns->set_parameter(o_.along, along);
+    const NeutralPoint np = b.ns->solve(z);
+    if (!np.converged) {
+      if (why) *why = np.message;
+      return false;
+    }
+    z = Eigen::Vector3d(np.omega, np.K, np.mu);
+    return true;
+  }
+  LongWaveAdapter lw(*cache_, at(along, z(2)), o_.along, o_.mu, b.lw);
+  Eigen::VectorXd x = lw.reduced(z);
+  const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-11, 1e-8, 30});
+  if (!r.converged) {
+    if (why) *why = "long-wave neutral point (a2 = 0): " + r.message + (lw.last_refusal().empty() ? "" : " (" + lw.last_refusal() + ")");
+    return false;
+  }
+  z = lw.full(x);
+  return true;
+}
+
+Branch Tracer::promote(const Competitor& c, double along, const Eigen::Vector3d& guess) {
+  Branch b;
+  b.kind = c.kind;
+  b.symmetry = c.mode.symmetry;
+  if (c.kind == Kind::LongWave) {
+    b.lw = c.lw;
+    b.z = Eigen::Vector3d(0, 0, guess(2));
+    return b;
+  }
+  b.ns = std::make_unique<NeutralSystem>(cache_, at(along, guess(2)), o_.mu, b.symmetry);
+  b.ns->set_borders(c.mode.right, c.mode.left);
+  b.z = guess;
   return b;
 }
 
-// The first branch. The dominant mode on the unstable side (mu_max) names a branch (class, K);
-// the growth of that one mode at that K, one spectrum per value, is bisected in mu to 1e-2, and
-// bordered Newton makes it exact. If anything else is unstable just on the stable side of the
-// point found, the dominant mode at mu_max was not the first to go unstable: the boundary is
-// then bisected on the full dominant growth, every K and both classes (ten times the cost).
-Branch start_branch(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o,
-                    double along, NeutralSystem*& ns_out, std::vector<std::unique_ptr<NeutralSystem>>& systems) {
-  p[o.along] = along;
-  p[o.mu] = o.mu_max;
-  const DominantGrowth top = dominant_growth(problem, grid, p, o.K_grid);
-  if (top.mode.growth() > 0) {
-    const Symmetry s = top.mode.symmetry;
-    auto growth = [&](double mu) {
-      p[o.mu] = mu;
-      const StabilityPoint pt(problem, grid, p);
-      return least_stable(pt.dispersion(), top.mode.K, &s).growth();
-    };
-    double lo = o.mu_min, hi = o.mu_max;
-    if (growth(lo) <= 0) {
-      while (hi - lo > 1e-2 * hi) {
-        const double mid = 0.5 * (lo + hi);
-        (growth(mid) > 0 ? hi : lo) = mid;
-      }
-      p[o.mu] = hi;
-      try {
-        Branch b = start_on_mode(problem, grid, p, o, along, s, top.mode.K, !top.refined, ns_out, systems);
-        if (stable_side_check(problem, grid, p, o, along, b.z(2)).mode.growth() <= 0) return b;
-      } catch (const std::exception&) {
-        // the mode's own neutral point was not found from there: the careful way below
-      }
+Competitor Tracer::demote(const Branch& b) const {
+  Competitor c;
+  c.kind = b.kind;
+  c.mode.symmetry = b.symmetry;
+  c.value = 0;
+  if (b.long_wave()) {
+    c.lw = b.lw;
+    return c;
+  }
+  c.mode.K = b.z(1);
+  c.mode.omega = cd(0, b.z(0));
+  c.mode.right = b.ns->right_border();
+  c.mode.left = b.ns->left_border();
+  return c;
+}
+
+void Tracer::row(double along, const Eigen::Vector3d& z) {
+  curve_.points.push_back({along, z(2), z(1), z(0), br_.symmetry, branch_id_, br_.long_wave(),
+                           br_.long_wave() ? br_.lw.c1 : -z(0) / z(1)});
+  if (std::getenv("NC_TRACE_ALL") || std::chrono::steady_clock::now() - last_line_ > std::chrono::seconds(2)) {
+    std::ostringstream m;
+    m << "  " << along_name() << " = " << along << ": " << mu_name() << " = " << z(2) << ", K = " << z(1) << ", "
+      << symmetry_code(br_.symmetry) << (br_.long_wave() ? " long-wave" : "");
+    say(m.str());
+  }
+}
+
+// The first point. Every hump of a dense scan at (from, mu_max) and the long-wave mass mode
+// become competitors; all are followed down in mu (15% a step, shared base states) until every
+// one is stable; each that was unstable at the step above has its own critical mu there (its
+// followed growth's root, then its bordered Newton), and the smallest is the boundary.
+void Tracer::first_point() {
+  along_ = o_.from;
+  double mu = o_.mu_max;
+  std::vector<FollowedMode> found;
+  for (;;) {
+    try {
+      found = humps(at(along_, mu));
+      break;
+    } catch (const SolveError& e) {
+      // The widest channel may need a resolution the boundary itself does not: look narrower.
+      if (mu * 0.8 < o_.mu_min) throw;
+      mu *= 0.8;
     }
   }
-  const double mu_c = critical_by_bisection(problem, grid, p, o.mu, o.mu_min, o.mu_max, o.K_grid, 1e-2);
-  p[o.mu] = mu_c * (1.0 + 1e-2);
-  const DominantGrowth d = dominant_growth(problem, grid, p, o.K_grid);
-  p[o.mu] = mu_c;
-  return start_on_mode(problem, grid, p, o, along, d.mode.symmetry, d.mode.K, !d.refined, ns_out, systems);
+  for (const auto& f : found) comps_.push_back(finite_competitor(f));
+  try {
+    comps_.push_back(long_wave_competitor(at(along_, mu)));
+  } catch (const std::exception&) {
+    // no mass mode (no conserved quantity, or not resolved): no long-wave competitor
+  }
+  auto any_unstable = [&] {
+    for (const auto& c : comps_)
+      if (c.value > 0) return true;
+    return false;
+  };
+  if (!any_unstable()) {
+    double top = -HUGE_VAL;
+    for (const auto& c : comps_)
+      if (c.kind == Kind::FiniteK) top = std::max(top, c.value);
+    std::ostringstream m;
+    m << "stable at " << mu_name() << " = " << mu << " (" << along_name() << " = " << along_ << "): no boundary below mu_max; largest growth " << top;
+    throw SolveError(m.str());
+  }
+  std::vector<Competitor> upper;
+  double mu_hi = mu;
+  for (;;) {
+    upper = comps_;
+    mu_hi = mu;
+    mu *= 0.85;
+    if (mu < o_.mu_min) {
+      std::ostringstream m;
+      m << "still unstable at " << mu_name() << " = " << mu_hi << " (" << along_name() << " = " << along_ << "): lower mu_min";
+      throw SolveError(m.str());
+    }
+    const auto p = at(along_, mu);
+    std::vector<Competitor> kept;
+    for (auto& c : comps_)
+      if (evaluate(c, p)) kept.push_back(c);
+    comps_ = kept;
+    if (!any_unstable()) break;
+  }
+  // Root of each competitor unstable at mu_hi, in [mu, mu_hi]: Illinois on its followed growth,
+  // then its bordered Newton.
+  double best = HUGE_VAL;
+  int best_j = -1;
+  Branch best_branch;
+  for (size_t j = 0; j < upper.size(); ++j) {
+    if (upper[j].value <= 0) continue;
+    Competitor c = upper[j];
+    double lo = mu, hi = mu_hi, flo = -1, fhi = c.value;
+    {
+      Competitor d = c;
+      if (!evaluate(d, at(along_, lo))) continue;
+      flo = d.value;
+    }
+    if (flo > 0) continue;
+    int side = 0;
+    for (int it = 0; it < 40 && hi - lo > 1e-4 * hi; ++it) {
+      const double m = (lo * fhi - hi * flo) / (fhi - flo);
+      if (!evaluate(c, at(along_, m))) break;
+      if (c.value > 0) {
+        hi = m, fhi = c.value;
+        if (side == 1) flo *= 0.5;
+        side = 1;
+      } else {
+        lo = m, flo = c.value;
+        if (side == -1) fhi *= 0.5;
+        side = -1;
+      }
+    }
+    const double guess_mu = lo - flo * (hi - lo) / (fhi - flo);
+    Eigen::Vector3d z(c.mode.omega.imag(), c.mode.K, guess_mu);
+    if (!evaluate(c, at(along_, guess_mu))) continue;
+    z = Eigen::Vector3d(c.mode.omega.imag(), c.mode.K, guess_mu);
+    Branch b = promote(c, along_, z);
+    if (!neutral_point(b, along_, z)) continue;
+    if (z(2) < best) best = z(2), best_j = static_cast<int>(j), b.z = z, best_branch = std::move(b);
+  }
+  if (best_j < 0) throw SolveError("no competitor's neutral point converged between " + mu_name() + " = " +
+                                   std::to_string(mu) + " and " + std::to_string(mu_hi));
+  br_ = std::move(best_branch);
+  // The others at the boundary point.
+  std::vector<Competitor> rest;
+  const auto p = at(along_, br_.z(2));
+  for (size_t j = 0; j < upper.size(); ++j) {
+    if (static_cast<int>(j) == best_j) continue;
+    Competitor c = upper[j];
+    if (evaluate(c, p)) rest.push_back(c);
+  }
+  comps_ = rest;
+  row(along_, br_.z);
+}
+
+bool Tracer::trace_to(double end) {
+  crossing_ = -1;
+  std::unique_ptr<TracedAdapter> traced;
+  if (br_.long_wave()) traced = std::make_unique<LongWaveAdapter>(*cache_, at(along_, br_.z(2)), o_.along, o_.mu, br_.lw);
+  else traced = std::make_unique<NeutralAdapter>(*br_.ns, o_.along);
+  TracedAdapter& adapter = *traced;
+  std::vector<double> pa = at(along_, br_.z(2));
+  ArclengthOptions ao;
+  ao.parameter = along_name();
+  ao.start = along_;
+  ao.stop = end;
+  ao.initial_step = std::min(o_.max_step, std::abs(end - along_)) / 2;
+  ao.max_step = o_.max_step;
+  ao.min_step = 1e-7;
+  ao.tolerance = 1e-9;
+  adapter.set_trust(along_, br_.z(2), 2 * o_.max_step);
+  bool first = true, stop = false;
+  ao.on_accept = [&](double a, const Eigen::VectorXd& x) {
+    const Eigen::Vector3d z = adapter.full(x);
+    adapter.set_trust(a, z(2), 2 * o_.max_step);
+    if (first) {  // the start, already a row
+      first = false;
+      return;
+    }
+    if (!br_.long_wave()) {
+      br_.ns->set_parameter(o_.along, a);
+      try {
+        const NeutralEvaluation e = br_.ns->evaluate(z);
+        br_.ns->set_borders(e.phi, e.psi);
+      } catch (const std::exception&) {
+        // the old borders still serve: they only need to keep the bordered matrix regular
+      }
+    }
+    // Competitors at the accepted point: the first one unstable there ends the run.
+    const auto p = at(a, z(2));
+    for (size_t j = 0; j < comps_.size() && !stop; ++j) {
+      if (std::isfinite(comps_[j].active_from) && (o_.to - o_.from) * (a - comps_[j].active_from) < 0) continue;
+      if (!evaluate(comps_[j], p)) continue;  // lost; the next audit finds it again if it matters
+      if (comps_[j].value > 0) stop = true, crossing_ = static_cast<int>(j);
+    }
+    if (!stop && br_.kind == Kind::FiniteK && z(1) < o_.long_wave_K) {
+      for (size_t j = 0; j < comps_.size(); ++j)
+        if (comps_[j].kind == Kind::LongWave) stop = true, crossing_ = static_cast<int>(j);
+    }
+    if (stop) {
+      cross_along_ = a;
+      cross_z_ = z;
+      adapter.halt();
+      return;
+    }
+    br_.z = z;
+    along_ = a;
+    row(a, z);
+  };
+  const ArclengthResult r = continue_arclength(adapter, adapter.reduced(br_.z), pa, ao);
+  if (stop) return false;
+  if (!r.finished) {
+    curve_.message = "tracing stopped: " + r.message;
+    if (!adapter.last_refusal().empty()) curve_.message += "; the last evaluation refused: " + adapter.last_refusal();
+    return false;
+  }
+  return true;
+}
+
+// The codimension-2 point between the traced branch (neutral at z0 at a0 with competitor j
+// stable, at z1 at a1 with j unstable) and competitor j: Illinois regula falsi in `along` on
+// gap = mu_traced - mu_j, each from its own bordered Newton.
+bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j) {
+  Competitor c = comps_[j];
+  Branch nb = promote(c, a1, Eigen::Vector3d(c.mode.omega.imag(), c.mode.K, z1(2)));
+  const bool to_long = c.kind == Kind::LongWave;
+  // A finite-K branch whose optimal K went to 0 joins the long-wave branch where it left:
+  // solve the long-wave neutral point at the last accepted row.
+  if (br_.kind == Kind::FiniteK && to_long && z1(1) < o_.long_wave_K) {
+    Eigen::Vector3d zn(0, 0, z0(2));
+    std::string why;
+    if (!neutral_point(nb, a0, zn, &why)) {
+      curve_.message = "switch to the long-wave branch at " + along_name() + " = " + std::to_string(a0) + ": " + why;
+      return false;
+    }
+    nb.z = zn;
+    cross_along_ = a0;
+    cross_z_ = z0;
+  } else {
+    // v(a) = competitor j's growth at the traced branch's neutral point at a: negative at a0,
+    // positive at a1, and zero exactly at the codimension-2 point (both neutral at one
+    // (along, mu), each at its optimal K). Illinois regula falsi, each v from the traced
+    // branch's bordered Newton (warm) and the competitor's followed maximum.
+    const std::string side_a0 = std::to_string(a0);
+    double lo = a0, hi = a1, vlo = -1, vhi = c.value;
+    {
+      Competitor d = comps_[j];
+      Eigen::Vector3d zt = z0;
+      std::string why;
+      if (!neutral_point(br_, a0, zt, &why) || !evaluate(d, at(a0, zt(2)))) {
+        curve_.message = "branch switch after " + along_name() + " = " + side_a0 + ": " + why;
+        return false;
+      }
+      vlo = d.value;
+    }
+    Eigen::Vector3d tl = z0, th = z1, ts = z1;
+    double as = a1;
+    int side = 0;
+    std::string why;
+    for (int it = 0; it < 80; ++it) {
+      const double m = (lo * vhi - hi * vlo) / (vhi - vlo);
+      const double t = (m - lo) / (hi - lo);
+      Eigen::Vector3d tm = tl + t * (th - tl);
+      Competitor d = c;
+      if (!neutral_point(br_, m, tm, &why) || !evaluate(d, at(m, tm(2)))) {
+        curve_.message = "branch switch at " + along_name() + " = " + std::to_string(m) + ": " + why;
+        return false;
+      }
+      c = d;
+      as = m, ts = tm;
+      if (std::abs(d.value) <= 1e-12 || hi - lo <= 1e-14 * std::max(1.0, std::abs(m))) break;
+      if (d.value > 0) {
+        hi = m, vhi = d.value, th = tm;
+        if (side == 1) vlo *= 0.5;
+        side = 1;
+      } else {
+        lo = m, vlo = d.value, tl = tm;
+        if (side == -1) vhi *= 0.5;
+        side = -1;
+      }
+    }
+    // The new branch's neutral point there: the competitor's (omega, K) at the traced mu,
+    // polished by its own bordered Newton.
+    Eigen::Vector3d zn(0, 0, ts(2));
+    if (!nb.long_wave()) {
+      nb.ns->set_borders(c.mode.right, c.mode.left);
+      zn = Eigen::Vector3d(c.mode.omega.imag(), c.mode.K, ts(2));
+    } else {
+      nb.lw = c.lw;
+    }
+    if (!neutral_point(nb, as, zn, &why)) {
+      curve_.message = "branch switch at " + along_name() + " = " + std::to_string(as) + ": the new branch: " + why;
+      return false;
+    }
+    cross_along_ = as;
+    cross_z_ = ts;
+    nb.z = zn;
+  }
+  // Record: the old branch's last row at the switch, the switch, the new branch's first row.
+  while (!curve_.points.empty() && curve_.points.back().branch == branch_id_ && curve_.points.back().along > cross_along_ &&
+         o_.to > o_.from)
+    curve_.points.pop_back();
+  while (!curve_.points.empty() && curve_.points.back().branch == branch_id_ && curve_.points.back().along < cross_along_ &&
+         o_.to < o_.from)
+    curve_.points.pop_back();
+  row(cross_along_, cross_z_);
+  BranchSwitch sw;
+  sw.along = cross_along_;
+  sw.from_branch = branch_id_;
+  sw.from_symmetry = br_.symmetry;
+  sw.K_from = cross_z_(1);
+  sw.long_wave_from = br_.long_wave();
+  br_.z = cross_z_;
+  Competitor old = demote(br_);
+  comps_.erase(comps_.begin() + j);
+  comps_.push_back(old);
+  br_ = std::move(nb);
+  ++branch_id_;
+  sw.mu = br_.z(2);
+  sw.to_branch = branch_id_;
+  sw.to_symmetry = br_.symmetry;
+  sw.K_to = br_.z(1);
+  sw.long_wave_to = br_.long_wave();
+  curve_.switches.push_back(sw);
+  std::ostringstream m;
+  m << "  branch switch at " << along_name() << " = " << sw.along << ": " << symmetry_code(sw.from_symmetry)
+    << (sw.long_wave_from ? " long-wave" : "") << " K = " << sw.K_from << " -> " << symmetry_code(sw.to_symmetry)
+    << (sw.long_wave_to ? " long-wave" : "") << " K = " << sw.K_to << ", " << mu_name() << " = " << sw.mu;
+  say(m.str());
+  along_ = cross_along_;
+  row(along_, br_.z);
+  // Competitors at the new point.
+  const auto p = at(along_, br_.z(2));
+  for (auto& cc : comps_) evaluate(cc, p);
+  return true;
+}
+
+// A full scan at coarse N just on the stable side of the last row: humps nobody follows join
+// the competitors. One already unstable means a switch was missed since an earlier audit: it
+// is followed back over the rows to the last audit where it was stable, the trace is restored
+// to that audit (rows, switches, branch, competitors) with the new competitor added, and
+// traced again from there. Returns false (message set) if no audit had it stable.
+bool Tracer::audit() {
+  const double mu = br_.z(2);
+  const auto found = humps(at(along_, mu * (1.0 - o_.stable_side)));
+  const auto p = at(along_, mu);
+  for (const auto& f : found) {
+    bool known = !br_.long_wave() && same_hump(FollowedMode{br_.symmetry, br_.z(1), cd(0, br_.z(0)), {}, {}}, f.symmetry, f.K);
+    for (const auto& c : comps_) known = known || (c.kind == Kind::FiniteK && same_hump(c.mode, f.symmetry, f.K));
+    if (known) continue;
+    Competitor c = finite_competitor(f);
+    if (!evaluate(c, p)) continue;
+    if (c.value <= 0) {
+      comps_.push_back(c);
+      continue;
+    }
+    // Missed: follow it back row by row to the last row where it is stable (or where it was
+    // born: a hump that does not exist further back), then restart from the latest audit
+    // before that row with it added, active from that row on.
+    Competitor back = c;
+    size_t k = curve_.points.size();
+    bool stable_found = false;
+    while (k > 0) {
+      const CurvePoint& q = curve_.points[k - 1];
+      Competitor trial = back;
+      if (!evaluate(trial, at(q.along, q.mu))) break;
+      back = trial;
+      --k;
+      if (back.value <= 0) {
+        stable_found = true;
+        break;
+      }
+    }
+    bool restored = false;
+    if (stable_found) {
+      const double from_along = curve_.points[k].along;
+      for (size_t s = snapshots_.size(); s-- > 0 && !restored;) {
+        const Snapshot& snap = snapshots_[s];
+        if (snap.rows > k + 1) continue;
+        curve_.points.resize(snap.rows);
+        curve_.switches.resize(snap.switches);
+        branch_id_ = snap.branch_id;
+        along_ = snap.along;
+        comps_ = snap.comps;
+        back.active_from = from_along;
+        comps_.push_back(back);
+        br_.kind = snap.kind;
+        br_.symmetry = snap.symmetry;
+        br_.z = snap.z;
+        br_.lw = snap.lw;
+        br_.ns.reset();
+        if (snap.kind == Kind::FiniteK) {
+          br_.ns = std::make_unique<NeutralSystem>(cache_, at(snap.along, snap.z(2)), o_.mu, snap.symmetry);
+          br_.ns->set_borders(snap.right, snap.left);
+        }
+        snapshots_.resize(s + 1);
+        restored = true;
+        std::ostringstream m;
+        m << "  audit at " << along_name() << " = " << along_ << ": a " << symmetry_code(f.symmetry) << " mode at K = " << f.K
+          << " unstable and unseen since " << along_name() << " = " << from_along << "; tracing again from " << along_name()
+          << " = " << snap.along;
+        say(m.str());
+      }
+    }
+    if (restored && ++restores_ > 8) {
+      curve_.message = "audit at " + along_name() + " = " + std::to_string(along_) + ": tracing again found the same missed mode";
+      return false;
+    }
+    if (!restored) {
+      curve_.message = "audit at " + along_name() + " = " + std::to_string(along_) + ": an unstable " +
+                       std::string(1, symmetry_code(f.symmetry)) + " mode at K = " + std::to_string(f.K) +
+                       (stable_found ? " that no audit before it had stable" : " born unstable (the boundary jumps there)");
+      return false;
+    }
+    return true;
+  }
+  snapshots_.push_back({along_, br_.kind, br_.symmetry, br_.z, br_.ns ? br_.ns->right_border() : Eigen::VectorXcd(),
+                        br_.ns ? br_.ns->left_border() : Eigen::VectorXcd(), br_.lw, comps_, curve_.points.size(),
+                        curve_.switches.size(), branch_id_});
+  return true;
+}
+
+NeutralCurve Tracer::run() {
+  try {
+    first_point();
+  } catch (const std::exception& e) {
+    curve_.message = std::string("no starting point: ") + e.what();
+    return curve_;
+  }
+  const double dir = o_.to > o_.from ? 1.0 : -1.0;
+  try {
+    if (!audit()) return curve_;
+    double next_audit = along_ + dir * o_.chunk;
+    while (dir * (o_.to - along_) > 1e-12) {
+      const double end = dir > 0 ? std::min({o_.to, next_audit}) : std::max({o_.to, next_audit});
+      if (trace_to(end)) {
+        along_ = end;
+        if (dir * (next_audit - along_) <= 1e-12) {
+          if (!audit()) return curve_;
+          next_audit = along_ + dir * o_.chunk;  // after a restore: from the audit restored to
+        }
+        continue;
+      }
+      if (crossing_ < 0) return curve_;  // failed; message set
+      if (!switch_between(along_, br_.z, cross_along_, cross_z_, crossing_)) return curve_;
+    }
+  } catch (const std::exception& e) {
+    std::ostringstream m;
+    m << "tracing stopped after " << along_name() << " = " << along_ << ": " << e.what();
+    curve_.message = m.str();
+    return curve_;
+  }
+  curve_.complete = true;
+  return curve_;
 }
 
 }  // namespace
 
 NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, std::vector<double> p,
-                                 const TraceOptions& o) {
-  NeutralCurve curve;
-  std::vector<std::unique_ptr<NeutralSystem>> systems;
-  NeutralSystem* ns = nullptr;
-  const double dir = o.to > o.from ? 1.0 : -1.0;
-  double along = o.from;
-  int branch_id = 0;
-  Branch br;
-  try {
-    br = start_branch(problem, grid, p, o, along, ns, systems);
-  } catch (const std::exception& e) {
-    curve.message = std::string("no starting point: ") + e.what();
-    return curve;
-  }
-  auto push = [&](double a, const Eigen::Vector3d& z) {
-    curve.points.push_back({a, z(2), z(1), z(0), br.symmetry, branch_id, br.long_wave});
-  };
-  push(along, br.z);
-  // A solve that throws on the way (a base state the grid cannot resolve in the safety net, say)
-  // ends the trace with its message; the points traced so far are kept, marked incomplete.
-  try {
-  while (dir * (o.to - along) > 1e-12) {
-    const double end = dir > 0 ? std::min(o.to, along + o.chunk) : std::max(o.to, along - o.chunk);
-    NeutralAdapter adapter(*ns, o.along, br.long_wave, br.z(1));
-    Eigen::VectorXd x0 = br.long_wave ? Eigen::VectorXd(Eigen::Vector2d(br.z(0), br.z(2))) : Eigen::VectorXd(br.z);
-    std::vector<double> pa = ns->parameters();
-    pa[o.along] = along;
-    ArclengthOptions ao;
-    ao.parameter = problem.parameters()[o.along].name;
-    ao.start = along;
-    ao.stop = end;
-    ao.initial_step = std::min(o.max_step, std::abs(end - along)) / 2;
-    ao.max_step = o.max_step;
-    ao.min_step = 1e-7;
-    ao.tolerance = br.long_wave ? 1e-7 : 1e-9;  // the long-wave rows are scaled by 1/K^2
-    adapter.set_trust(along, br.z(2), 2 * o.max_step);
-    ao.on_accept = [&](double a, const Eigen::VectorXd& x) {
-      adapter.set_trust(a, adapter.full(x)(2), 2 * o.max_step);
-      ns->set_parameter(o.along, a);
-      try {
-        const NeutralEvaluation e = ns->evaluate(adapter.full(x));
-        ns->set_borders(e.phi, e.psi);
-      } catch (const std::exception&) {
-        // the old borders still serve: they only need to keep the bordered matrix regular
-      }
-    };
-    const ArclengthResult r = continue_arclength(adapter, x0, pa, ao);
-    if (!r.finished) {
-      curve.message = "tracing stopped: " + r.message;
-      if (!adapter.last_refusal().empty()) curve.message += "; the last evaluation refused: " + adapter.last_refusal();
-      return curve;
-    }
-    const size_t first_new = curve.points.size();
-    for (size_t i = 1; i < r.points.size(); ++i) push(r.points[i].value, adapter.full(r.points[i].x));
-    const CurvePoint last = curve.points.back();
-    if (o.progress) {
-      std::ostringstream m;
-      m << "  " << problem.parameters()[o.along].name << " = " << last.along << ": " << problem.parameters()[o.mu].name
-        << " = " << last.mu << ", K = " << last.K << ", " << symmetry_code(br.symmetry) << (br.long_wave ? " long-wave" : "");
-      o.progress(m.str());
-    }
-    // Safety net at the chunk end: is anything unstable just on the stable side?
-    ++curve.safety_checks;
-    const DominantGrowth check = stable_side_check(problem, grid, ns->parameters(), o, last.along, last.mu);
-    const bool regular_goes_long = !br.long_wave && last.K < o.long_wave_K;
-    if (check.mode.growth() <= 0 && !regular_goes_long) {
-      along = last.along;
-      br.z = Eigen::Vector3d(last.omega, last.K, last.mu);
-      continue;
-    }
-    // Locate the switch by bisection between the chunk's start and end; `found` is the mode
-    // the safety net saw unstable at the upper end of the bracket.
-    double lo = along, hi = last.along;
-    DominantGrowth found = check;
-    CurvePoint at_hi = last;
-    auto mu_at = [&](double a) {  // the traced branch at `a`, interpolated between the chunk's points
-      for (size_t i = first_new; i < curve.points.size(); ++i) {
-        const CurvePoint &p0 = curve.points[i - 1], &p1 = curve.points[i];
-        if ((a - p0.along) * (a - p1.along) <= 0 && p1.along != p0.along) {
-          const double t = (a - p0.along) / (p1.along - p0.along);
-          CurvePoint q = p0;
-          q.along = a;
-          q.mu = p0.mu + t * (p1.mu - p0.mu);
-          q.K = p0.K + t * (p1.K - p0.K);
-          q.omega = p0.omega + t * (p1.omega - p0.omega);
-          return q;
-        }
-      }
-      return curve.points.back();
-    };
-    // Bisection in `along` to `tol` on whether the mode the safety net found unstable is
-    // unstable just on the stable side of the traced branch: that one mode followed (its class,
-    // K maximised near its K), a tenth of a full safety net per step. The full net then confirms
-    // at the bracket's end; if it disagrees, the followed mode misled and the bisection is
-    // redone with full nets. False (message set) if the traced branch's own neutral point is lost.
-    auto bisect = [&](double tol) {
-      const double lo0 = lo, hi0 = hi;
-      const DominantGrowth found0 = found;
-      const CurvePoint at_hi0 = at_hi;
-      CurvePoint at_lo;  // the traced branch's neutral point at lo, once the bisection moves lo
-      for (int pass = 0; pass < 2; ++pass) {
-        const bool cheap = pass == 0;
-        while (std::abs(hi - lo) > tol) {
-          const double mid = 0.5 * (lo + hi);
-          const CurvePoint near = mu_at(mid);
-          ns->set_parameter(o.along, mid);
-          const NeutralPoint np = ns->solve(Eigen::Vector3d(near.omega, near.K, near.mu));
-          if (!np.converged) {
-            curve.message = "locating a branch switch: the traced branch's neutral point at " +
-                            problem.parameters()[o.along].name + " = " + std::to_string(mid) + ": " + np.message;
-            return false;
-          }
-          CurvePoint here = near;
-          here.along = mid;
-          here.mu = np.mu, here.K = np.K, here.omega = np.omega;
-          DominantGrowth c;
-          if (cheap) {
-            c = followed_growth(problem, grid, stable_side(ns->parameters(), o, mid, here.mu), found);
-          } else {
-            ++curve.safety_checks;
-            c = stable_side_check(problem, grid, ns->parameters(), o, mid, here.mu);
-          }
-          if (c.mode.growth() > 0) hi = mid, found = c, at_hi = here;
-          else lo = mid, at_lo = here;
-        }
-        if (!cheap) return true;
-        // Confirm both ends with full nets: unstable at hi, stable at lo (lo0 was checked).
-        curve.safety_checks += lo == lo0 ? 1 : 2;
-        const DominantGrowth full = stable_side_check(problem, grid, ns->parameters(), o, hi, at_hi.mu);
-        const bool stable_lo =
-            lo == lo0 || stable_side_check(problem, grid, ns->parameters(), o, lo, at_lo.mu).mode.growth() <= 0;
-        if (full.mode.growth() > 0 && stable_lo) {
-          found = full;
-          return true;
-        }
-        lo = lo0, hi = hi0, found = found0, at_hi = at_hi0;
-      }
-      return true;
-    };
-    if (regular_goes_long) {
-      for (size_t i = first_new; i < curve.points.size(); ++i)
-        if (curve.points[i].K < o.long_wave_K) {
-          hi = curve.points[i].along;
-          at_hi = curve.points[i];
-          break;
-        }
-      found.mode.symmetry = br.symmetry;
-      found.mode.K = o.long_wave_probe;
-      found.refined = false;
-    }
-    // Where both branches are regular the codimension-2 secant below locates the switch, so the
-    // bisection only brackets it (to chunk / 16); if the secant fails, bisection goes on to
-    // switch_tolerance.
-    // A switch to or from a long-wave branch has no secant: the long-wave neutral width is
-    // steep there (figure 6: 65 -> 39 over 0.005 in nubar, and it may fold), so the bisection
-    // goes a hundred times further to keep the switch's width to about 1e-4.
-    const bool to_long_wave = !found.refined || found.mode.K < o.long_wave_K;
-    const bool secant_possible = !br.long_wave && !to_long_wave && !regular_goes_long;
-    double tolerance = secant_possible ? std::max(o.switch_tolerance, o.chunk / 16)
-                       : (br.long_wave || to_long_wave) ? 1e-2 * o.switch_tolerance
-                                                        : o.switch_tolerance;
-    BranchSwitch sw;
-    double a_switch = 0;
-    Branch next;
-    for (;;) {
-      if (!regular_goes_long && !bisect(tolerance)) return curve;
-      // Truncate the traced branch at the switch and start the new one there, on the mode found.
-      while (curve.points.size() > first_new && dir * (curve.points.back().along - hi) >= 0) curve.points.pop_back();
-      curve.points.push_back(at_hi);
-      const CurvePoint from = at_hi;
-      sw.from_branch = branch_id;
-      sw.from_symmetry = br.symmetry;
-      sw.K_from = from.K;
-      sw.long_wave_from = br.long_wave;
-      a_switch = from.along;
-      NeutralSystem* old_ns = ns;
-      try {
-        std::vector<double> pn = ns->parameters();
-        pn[o.mu] = from.mu;
-        next = start_on_mode(problem, grid, pn, o, a_switch, found.mode.symmetry, found.mode.K, !found.refined, ns, systems);
-      } catch (const std::exception& e) {
-        curve.message = "branch switch near " + std::to_string(a_switch) + ": " + e.what();
-        return curve;
-      }
-      // The codimension-2 point: both branches neutral at the same (along, mu). Secant in
-      // `along` on mu_old - mu_new, each mu from its own bordered Newton (warm), from the
-      // bisection's bracket; the bisection alone is biased by the safety net's stable-side offset.
-      if (!br.long_wave && !next.long_wave) {
-        Eigen::Vector3d z_old(from.omega, from.K, from.mu), z_new = next.z;
-        auto gap = [&](double a, Eigen::Vector3d& zo, Eigen::Vector3d& zn, bool& ok) {
-          old_ns->set_parameter(o.along, a);
-          ns->set_parameter(o.along, a);
-          const NeutralPoint po = old_ns->solve(zo), pn2 = ns->solve(zn);
-          ok = po.converged && pn2.converged;
-          if (ok) zo = Eigen::Vector3d(po.omega, po.K, po.mu), zn = Eigen::Vector3d(pn2.omega, pn2.K, pn2.mu);
-          return zo(2) - zn(2);
-        };
-        bool ok = true;
-        double a1 = a_switch, a0 = lo;
-        Eigen::Vector3d zo0 = z_old, zn0 = z_new;
-        double g1 = gap(a1, z_old, z_new, ok), g0 = ok ? gap(a0, zo0, zn0, ok) : 0;
-        for (int it = 0; ok && it < 20 && std::abs(g1) > 1e-10 * std::abs(z_old(2)); ++it) {
-          const double a2 = a1 - g1 * (a1 - a0) / (g1 - g0);
-          a0 = a1, g0 = g1;
-          a1 = a2;
-          g1 = gap(a1, z_old, z_new, ok);
-        }
-        if (ok && std::abs(g1) <= 1e-8 * std::abs(z_old(2))) {
-          curve.points.back() = {a1, z_old(2), z_old(1), z_old(0), br.symmetry, branch_id, br.long_wave};
-          while (curve.points.size() > first_new && dir * (curve.points[curve.points.size() - 2].along - a1) > 0)
-            curve.points.erase(curve.points.end() - 2);
-          sw.K_from = z_old(1);
-          next.z = z_new;
-          a_switch = a1;
-          break;
-        }
-        old_ns->set_parameter(o.along, a_switch);
-        ns->set_parameter(o.along, a_switch);
-      }
-      const double fine = (br.long_wave || next.long_wave) ? 1e-2 * o.switch_tolerance : o.switch_tolerance;
-      if (regular_goes_long || tolerance <= fine) break;
-      ns = old_ns;  // no secant, or it failed, on a coarse bracket: back to the traced branch, bisect on
-      systems.pop_back();
-      ns->set_parameter(o.along, lo);
-      tolerance = fine;
-    }
-    br = next;
-    ++branch_id;
-    sw.along = a_switch;
-    sw.mu = br.z(2);
-    sw.to_branch = branch_id;
-    sw.to_symmetry = br.symmetry;
-    sw.K_to = br.z(1);
-    sw.long_wave_to = br.long_wave;
-    curve.switches.push_back(sw);
-    if (o.progress) {
-      std::ostringstream m;
-      m << "  branch switch at " << problem.parameters()[o.along].name << " = " << a_switch << ": "
-        << symmetry_code(sw.from_symmetry) << (sw.long_wave_from ? " long-wave" : "") << " K = " << sw.K_from << " -> "
-        << symmetry_code(sw.to_symmetry) << (sw.long_wave_to ? " long-wave" : "") << " K = " << sw.K_to;
-      o.progress(m.str());
-    }
-    along = a_switch;
-    push(along, br.z);
-  }
-  } catch (const std::exception& e) {
-    std::ostringstream m;
-    m << "tracing stopped after " << problem.parameters()[o.along].name << " = " << along << ": " << e.what();
-    curve.message = m.str();
-    return curve;
-  }
-  curve.complete = true;
-  return curve;
+                                 const TraceOptions& options) {
+  Tracer t(problem, grid, std::move(p), options);
+  return t.run();
 }
 
 }  // namespace nc

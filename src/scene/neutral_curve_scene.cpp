@@ -45,7 +45,7 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       for (const auto& v : c.varying) csv << num(v.second) << ",";
       csv << num(pt.along) << "," << num(pt.mu);
       for (const auto& d : derived(pt.along, pt.mu)) csv << "," << num(d.second);
-      csv << "," << num(pt.K) << "," << num(pt.omega) << "," << num(-pt.omega / pt.K) << "," << symmetry_code(pt.symmetry)
+      csv << "," << num(pt.K) << "," << num(pt.omega) << "," << num(pt.speed) << "," << symmetry_code(pt.symmetry)
           << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "\n";
     }
     for (const auto& s : curve.switches) {

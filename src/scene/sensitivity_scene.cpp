@@ -151,7 +151,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       for (const auto& pt : c.points)
         families << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << ","
                  << num(d_over_delta(p, pt.along, pt.mu)) << "," << num(pt.K) << "," << num(pt.omega) << ","
-                 << num(-pt.omega / pt.K) << "," << symmetry_code(pt.symmetry) << "," << pt.branch << ","
+                 << num(pt.speed) << "," << symmetry_code(pt.symmetry) << "," << pt.branch << ","
                  << (pt.long_wave ? "long-wave" : "finite-K") << "\n";
       const Extreme e = most_stable(c);
       j["points"] = c.points.size();

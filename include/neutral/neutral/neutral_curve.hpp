@@ -3,15 +3,25 @@
 // in one parameter (`along`, e.g. nubar) by LOCA's pseudo-arclength Stepper on the bordered
 // system (omega, K, mu), mu the other parameter (e.g. the width), no contour map on the way.
 //
-// Where the optimal K falls below long_wave_K the onset is long-wave: the branch is then the
-// mass mode's Re Omega = 0 at a small fixed K (Omega = -i c1 K + a2 K^2 + ..., so this is
-// a2 = 0 to O(K^2)), traced the same way with unknowns (omega, mu), and its rows are labelled.
+// Competitors, not spectra. One scan at the start (dense spectra over a K grid at a coarse
+// resolution) finds every hump of Re Omega(K) per symmetry class; each becomes a competitor,
+// followed at every accepted point of the trace by its own small Newton (ModeFollower: its
+// eigenvalue from its warm eigenvectors, its K maximised), a few LU factorisations of the
+// pencil the traced point already has. The long-wave mass mode is a competitor too. When a
+// competitor's growth turns positive at a traced point, it is unstable first there: the switch
+// is solved, not bisected, as the point where both branches are neutral at the same (along,
+// mu), each at its own optimal K (a secant in `along` on the difference of their neutral mu,
+// each from its own bordered Newton), recorded, and the trace goes on along the new branch;
+// the old branch becomes a competitor.
 //
-// Branch switches: every check_period accepted steps, and at the end of every chunk, the
-// dominant growth over a K grid and both classes (full spectra, the safety net) is computed
-// just on the stable side of the traced point. A positive value means another mode (or the
-// same mode at another K) is unstable first: the switch is located by bisection in `along`,
-// recorded, and tracing continues along the new dominant branch from there.
+// Full spectra are an audit only, at a few points (every audit_every in `along`) at coarse N:
+// a hump no competitor follows joins them, and if it is already unstable, the stretch back to
+// the previous audit is re-checked with it and the switch solved where it crossed.
+//
+// The long-wave mass mode, Omega = -i c1 K + a2 K^2 + ... (its regular expansion in K,
+// long_wave.hpp), is a competitor whose value is a2 itself; a long-wave branch solves a2 = 0
+// exactly (unknown mu), and its rows carry K = 0, speed c1 and onset long-wave. A finite-K
+// branch whose optimal K falls below long_wave_K joins the long-wave branch there.
 #include <functional>
 #include <string>
 #include <vector>
@@ -24,7 +34,8 @@ struct CurvePoint {
   double along = 0, mu = 0, K = 0, omega = 0;
   Symmetry symmetry = Symmetry::Symmetric;
   int branch = 0;
-  bool long_wave = false;
+  bool long_wave = false;  // K = 0, omega = 0: the row solves a2 = 0 exactly
+  double speed = 0;        // -omega / K; the kinematic wave speed c1 on a long-wave row
 };
 
 struct BranchSwitch {
@@ -38,15 +49,14 @@ struct BranchSwitch {
 struct TraceOptions {
   int along = 0, mu = 0;            // parameter indices
   double from = 0, to = 0;          // range of `along`
-  double mu_min = 0, mu_max = 0;    // where to look for the first boundary point (brute force)
-  double chunk = 0.05;              // LOCA runs between safety-net checks, in `along`
+  double mu_min = 0, mu_max = 0;    // where to look for the first boundary point
+  double chunk = 0.05;              // audits every `chunk` in `along`
   double max_step = 0.01;
-  std::vector<double> K_grid;       // for the safety net and the first point
+  std::vector<double> K_grid;       // for the start scan and the audits
   double long_wave_K = 0.02;        // optimal K below this: long-wave onset
-  double long_wave_probe = 1e-2;    // the small K of the long-wave condition (error a4 K^2 in a2)
-  double stable_side = 1e-3;        // the safety net looks at mu (1 - stable_side)
-  double switch_tolerance = 1e-4;   // bisection in `along` to this
-  std::function<void(const std::string&)> progress;  // one line per chunk and per switch
+  double stable_side = 1e-3;        // audits look at mu (1 - stable_side)
+  int audit_N = 0;                  // resolution of scan and audits (0: half the grid's N, at least 24)
+  std::function<void(const std::string&)> progress;  // accepted rows (every few seconds) and switches
 };
 
 struct NeutralCurve {
@@ -54,7 +64,8 @@ struct NeutralCurve {
   std::vector<BranchSwitch> switches;
   bool complete = false;
   std::string message;
-  int safety_checks = 0;
+  int safety_checks = 0;            // full-spectrum scans and audits
+  int competitor_solves = 0;        // LU factorisations spent following competitors
 };
 
 NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, std::vector<double> p,

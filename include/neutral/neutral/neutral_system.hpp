@@ -13,14 +13,18 @@
 //
 //     F(z) = ( Re g, Im g, Re dOmega/dK ) = 0        (neutral, and K optimal).
 //
-// The base state is solved inside each evaluation, warm-started from the last one. g_omega and
-// g_K are exact (adjoint); g_mu and the third row are central differences of the same
-// evaluations. In mu the base state is moved along its tangent dx/dmu = -F_x^-1 F_mu
-// (implicit function theorem, AD for F_mu, the Jacobian factored once) instead of re-solved:
-// central differences along the tangent are second-order accurate.
-#include <map>
+// The base state is solved inside each evaluation, warm-started from the last one, and kept
+// with its pencil in a PencilCache that the tracer shares with the branch's competitors.
+// g_omega and g_K are exact (adjoint); the third row's omega and K columns are central
+// differences on the same pencil (an LU each, no assembly). A parameter's column (mu, or the
+// continuation parameter for LOCA) moves the base state along its tangent dx/dp = -F_x^-1 F_p
+// (implicit function theorem, AD for F_p, the base Jacobian factored once per point) instead
+// of re-solving it: one assembly of the moved pencil per parameter.
+#include <memory>
 #include <vector>
 
+#include "neutral/stability/bordered.hpp"
+#include "neutral/stability/pencil_cache.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 namespace nc {
@@ -44,6 +48,8 @@ struct NeutralPoint {
 class NeutralSystem {
  public:
   NeutralSystem(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index, Symmetry s);
+  // The same on a cache shared with other systems at the same points.
+  NeutralSystem(std::shared_ptr<PencilCache> cache, std::vector<double> p, int mu_index, Symmetry s);
 
   void set_parameter(int index, double value);   // another fixed parameter (e.g. nubar)
   const std::vector<double>& parameters() const { return p_; }
@@ -54,26 +60,28 @@ class NeutralSystem {
   // The same at the given class pencil (the base state already chosen).
   NeutralEvaluation evaluate_at(const Pencil& P, double omega, double K) const;
   Eigen::Matrix3d jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at);
+  // dF/dp_k at z (k any parameter, not a base unknown): the pencil moved along the base tangent.
+  Eigen::Vector3d parameter_column(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k);
+  // The parameters at z (mu set) and the cache holding its base state and pencils.
+  std::vector<double> parameters_at(double mu) const;
+  PencilCache& cache() { return *cache_; }
+  const Eigen::VectorXcd& right_border() const { return c_; }
+  const Eigen::VectorXcd& left_border() const { return b_; }
   // Newton from z0; on success the borders are updated to the converged eigenvectors.
   NeutralPoint solve(Eigen::Vector3d z0, double tol = 1e-10, int max_iterations = 25);
 
   Symmetry symmetry() const { return s_; }
   int mu_index() const { return mu_; }
-  const BaseSystem& system() const { return system_; }
+  const BaseSystem& system() const { return cache_->system(); }
 
  private:
-  const BaseState& base_at(double mu);
-  // Class pencils at x(mu) +- h dx/dmu, mu +- h.
-  std::pair<ClassPencil, ClassPencil> pencils_along_tangent(double mu, double h);
+  const Pencil& pencil_at(double mu);
+  std::shared_ptr<PencilCache> cache_;
   const PdeProblem& problem_;
-  BaseSystem system_;
   std::vector<double> p_;
   int mu_;
   Symmetry s_;
   Eigen::VectorXcd b_, c_;
-  BaseState warm_;
-  bool have_warm_ = false;
-  std::map<double, std::pair<BaseState, ClassPencil>> cache_;  // by mu, for the current p_
 };
 
 // The critical point of the branch of the least stable mode at the guess (p, K), in class

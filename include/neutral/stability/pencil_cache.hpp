@@ -1,0 +1,50 @@
+#pragma once
+// Base states and their stability pencils at the parameter points a continuation visits, kept
+// for the last few points and shared by every system that needs them there (the traced
+// branch, its competitors, the long-wave expansion): a point's base state is solved and its
+// pencil assembled once. Each new state is solved warm from the last one.
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "neutral/base/base_state.hpp"
+#include "neutral/stability/pencil.hpp"
+
+namespace nc {
+
+class PencilCache {
+ public:
+  PencilCache(const PdeProblem& problem, const Grid& grid);
+
+  struct Entry {
+    BaseState state;
+    Pencil full;
+    std::unique_ptr<ClassPencil> classes[2];
+    // The base Jacobian's LU and F_p (AD), once asked for: tangents cost one solve each.
+    std::unique_ptr<Eigen::PartialPivLU<Eigen::MatrixXd>> base_lu;
+    Eigen::MatrixXd dfdp;
+  };
+  // The base state and pencil at p; throws SolveError outside the parameters' ranges (at once,
+  // so that a predictor overshooting cuts its step instead of solving there) or if the warm
+  // Newton fails.
+  Entry& at(const std::vector<double>& p);
+  const ClassPencil& class_pencil(const std::vector<double>& p, Symmetry s);
+  // The class pencil of the base state moved along its tangent dx/dp_k = -F_x^-1 F_p_k
+  // (implicit function theorem: AD and one LU at p) by h in parameter k.
+  ClassPencil moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h);
+  Eigen::VectorXd tangent(const std::vector<double>& p, int k);
+
+  const BaseSystem& system() const { return system_; }
+  const PdeProblem& problem() const { return problem_; }
+
+ private:
+  const PdeProblem& problem_;
+  BaseSystem system_;
+  std::vector<double> key(const std::vector<double>& p) const;  // p without the base unknowns
+  std::map<std::vector<double>, Entry> entries_;
+  std::vector<std::vector<double>> order_;  // keys, oldest first: the oldest is evicted
+  BaseState warm_;
+  bool have_warm_ = false;
+};
+
+}  // namespace nc
