@@ -1,4 +1,5 @@
 #include "neutral/base/base_state.hpp"
+#include "neutral/core/work_counters.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -61,6 +62,7 @@ BaseState finish(const BaseSystem& system, Eigen::VectorXd x, const std::vector<
 }  // namespace
 
 BaseState solve_base_state_from(const BaseSystem& system, const std::vector<double>& p, const BaseState& warm) {
+  ++work_counters().base_solves;
   if (warm.p.size() != p.size()) throw std::invalid_argument("solve_base_state_from: the warm state has no parameters");
   // Natural continuation from the warm state to p along the straight line in parameter space,
   // each step started from the tangent predictor x + dx/dt dt, dx/dt = -F_x^-1 F_p (p - p_warm)
@@ -114,6 +116,7 @@ BaseState solve_base_state_from(const BaseSystem& system, const std::vector<doub
 }
 
 BaseState solve_base_state(const BaseSystem& system, const std::vector<double>& p) {
+  ++work_counters().base_solves;
   std::vector<double> pg = p;
   Eigen::VectorXd x = system.guess(pg);
   NewtonResult r = solve_newton(system, x, p);

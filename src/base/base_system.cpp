@@ -1,4 +1,5 @@
 #include "neutral/base/base_system.hpp"
+#include "neutral/core/work_counters.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -70,6 +71,7 @@ bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p
 
 bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd& J,
                           Eigen::MatrixXd* dfdp) const {
+  ++work_counters().base_jacobians;
   const int n = grid_.n_nodes();
   const int np = problem_.n_params();
   const int nd = 3 * n_base_ + np;  // per node: (value, d/dY, d2/dY2) of each base field, then parameters

@@ -8,6 +8,7 @@
 
 #include "kinds.hpp"
 #include "neutral/base/base_state.hpp"
+#include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 
 namespace nc {
@@ -70,6 +71,10 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
         << curve.switches.size() << " branch switches, largest critical " << m << " = " << std::setprecision(5) << top->mu
         << " at " << a << " = " << top->along << "\n";
   }
+  const WorkCounters& w = work_counters();
+  summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
+                     {"linearizations", w.linearizations.load()}, {"bordered_lus", w.bordered_lus.load()},
+                     {"dense_spectra", w.dense_spectra.load()}};
   out.write("neutral_curve.csv", csv.str());
   out.write("switches.csv", sw.str());
   out.write_json("summary.json", summary);

@@ -1,4 +1,5 @@
 #include "neutral/stability/bordered.hpp"
+#include "neutral/core/work_counters.hpp"
 
 namespace nc {
 
@@ -11,6 +12,7 @@ BorderedSolve bordered_solve(const Pencil& P, cd Omega, double K, const Eigen::V
   A.bottomLeftCorner(1, m) = c.adjoint();
   A(m, m) = 0.0;
   BorderedSolve s;
+  ++work_counters().bordered_lus;
   s.lu.compute(A);
   Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + 1);
   rhs(m) = 1.0;

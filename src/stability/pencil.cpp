@@ -1,4 +1,5 @@
 #include "neutral/stability/pencil.hpp"
+#include "neutral/core/work_counters.hpp"
 
 #include <type_traits>
 
@@ -7,6 +8,7 @@ namespace nc {
 char symmetry_code(Symmetry s) { return s == Symmetry::Symmetric ? 'S' : 'A'; }
 
 Pencil linearize(const BaseSystem& system, const BaseState& state, int variant) {
+  ++work_counters().linearizations;
   const PdeProblem& problem = system.problem();
   const Grid& g = system.grid();
   const int n = g.n_nodes(), nf = problem.n_fields(), size = nf * n;

@@ -1,4 +1,5 @@
 #include "neutral/stability/spectrum.hpp"
+#include "neutral/core/work_counters.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -11,6 +12,7 @@ extern "C" void zggev_(const char* jobvl, const char* jobvr, const int* n, std::
 namespace nc {
 
 std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen::MatrixXcd& B0, bool right, bool left) {
+  ++work_counters().dense_spectra;
   const int n = static_cast<int>(A0.rows());
   Eigen::MatrixXcd A = A0, B = B0;
   Eigen::VectorXcd alpha(n), beta(n);
