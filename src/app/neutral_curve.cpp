@@ -1,7 +1,9 @@
-// neutral_curve SCENE.yaml [--out DIR] [--set KEY=VALUE ...]
-// Exit status: 0 success, 1 a solve or continuation failed, 2 bad input.
+// neutral_curve SCENE.yaml [--out DIR] [--set KEY=VALUE ...] [--check] [--verbose]
+// Exit status: 0 success, 1 a solve or continuation failed, 2 bad input (scene or --out),
+// 128 + signal when stopped by SIGTERM, SIGINT or SIGHUP.
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -10,20 +12,46 @@
 #include "neutral/base/base_state.hpp"
 #include "neutral/scene/scene.hpp"
 
+namespace {
+
+// A message as one line: every run of whitespace (newlines included) one space.
+std::string one_line(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    const bool space = c == ' ' || c == '\n' || c == '\r' || c == '\t';
+    if (space) {
+      if (!out.empty() && out.back() != ' ') out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // First, before any thread exists: signals go to the watcher thread (see output.hpp).
+  nc::install_signal_handlers();
+  // Our own messages go through `err`; std::cerr is where LOCA and NOX print their warnings
+  // ("Step size reached minimum step size bound"), silenced during a run unless --verbose.
+  std::ostream err(std::cerr.rdbuf());
   std::string scene_path, out_dir;
   std::vector<std::string> sets;
-  bool show_schema = false;
+  bool show_schema = false, check_only = false, verbose = false;
   std::string kinds;
   for (const auto& k : nc::scene_kinds()) kinds += "  " + k.name + ": " + k.summary + "\n";
   CLI::App app{"neutral_curve: continuation and stability of channel flows (Wang, Jackson & Sundaresan 1997)"};
   app.footer("Scene kinds (the `scene:` key):\n" + kinds +
              "\nEvery key, its default, range and meaning: docs/scenes.md, or neutral_curve --keys.\n"
-             "Examples: yaml/*.yaml. Exit status: 0 done, 1 a solver failed, 2 bad input.");
+             "Examples: yaml/*.yaml. Exit status: 0 done, 1 a solver failed, 2 bad input, 128 + signal if stopped.");
   app.add_option("scene", scene_path, "scene file (YAML)");
   app.add_option("--out", out_dir, "output directory (default out/<scene file stem>/)");
   app.add_option("--set", sets, "replace the value at a dotted key path, e.g. --set wall.e_w=0.97")->take_all();
   app.add_flag("--keys", show_schema, "print every scene key with its default, range and help, and exit");
+  app.add_flag("--check", check_only, "check the scene, the overrides and --out, print the number of cases, compute nothing");
+  app.add_flag("--verbose", verbose, "let LOCA's and NOX's own warnings through to stderr");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,31 +63,56 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (scene_path.empty()) {
-    std::cerr << "error: no scene file given (neutral_curve --help)\n";
+    err << "error: no scene file given (neutral_curve --help)\n";
     return 2;
   }
   nc::SceneInput input;
   try {
     input = nc::read_scene(scene_path, sets);
-  } catch (const nc::ConfigError& e) {
-    std::cerr << e.what() << "\n";
+  } catch (const std::exception& e) {  // ConfigError; anything else is bad input too
+    err << one_line(e.what()) << "\n";
     return 2;
   }
-  if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(scene_path).stem().string();
-  const nc::OutputDir out(out_dir);
+  const bool default_out = out_dir.empty();
+  if (default_out) out_dir = "out/" + std::filesystem::path(scene_path).stem().string();
+  const std::string out_label = "--out " + out_dir + (default_out ? " (the default)" : "");
+  if (check_only) {
+    try {
+      nc::check_output_path(out_dir, out_label);
+    } catch (const nc::OutputError& e) {
+      err << one_line(e.what()) << "\n";
+      return 2;
+    }
+    std::cout << scene_path << ": ok: scene " << input.kind << ", " << input.cases.size() << " case"
+              << (input.cases.size() == 1 ? "" : "s") << "\n";
+    return 0;
+  }
+  // The output directory is checked (and the run's staging directory made in it) before any
+  // computation.
+  nc::OutputDir out(out_dir, out_label);
+  try {
+    out.open();
+  } catch (const std::exception& e) {
+    err << one_line(e.what()) << "\n";
+    return 2;
+  }
+  std::ostringstream chatter;
+  std::streambuf* const stderr_buf = std::cerr.rdbuf();
+  if (!verbose) std::cerr.rdbuf(chatter.rdbuf());
   const nc::SceneKind* kind = nc::find_scene_kind(input.kind);
   try {
     const int status = kind->run(input, out, std::cout);
+    out.commit();
+    std::cerr.rdbuf(stderr_buf);
     std::cout << "wrote";
     for (const auto& f : out.written())
       if (f.size() < 3 || f.substr(f.size() - 3) != ".gp") std::cout << " " << f;
     std::cout << "\n";
     return status;
-  } catch (const nc::SolveError& e) {
-    std::cerr << scene_path << ": failed: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << scene_path << ": failed: " << e.what() << "\n";
+  } catch (const std::exception& e) {  // SolveError, a failed plot, a file that cannot be written
+    out.discard();
+    std::cerr.rdbuf(stderr_buf);
+    err << scene_path << ": failed: " << one_line(e.what()) << " (nothing written to " << out_dir << ")\n";
     return 1;
   }
 }

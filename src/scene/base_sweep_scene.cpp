@@ -72,7 +72,8 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
     o.min_step = 1e-6 * max_step;
     o.tolerance = 1e-8;
     const ArclengthResult r = continue_arclength(system, start.x, start.p, o);
-    if (!r.finished) throw SolveError("base_sweep at " + c.label() + ": " + r.message);
+    if (!r.finished)
+      throw SolveError("base_sweep" + (c.varying.empty() ? std::string() : " at " + c.label()) + ": " + r.message);
     std::vector<std::vector<double>> rows;
     for (const auto& pt : r.points) {
       BaseState st;
@@ -152,6 +153,7 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
 }
 
 void check_sweep(const SceneInput& in) {
+  check_parameter_key(in, "sweep.parameter", "nubar");
   const std::string par = in.file.string("sweep.parameter", "nubar");
   const auto params = in.problem->parameters();
   const int ip = in.problem->param_index(par);

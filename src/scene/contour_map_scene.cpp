@@ -29,6 +29,15 @@ std::vector<KeySpec> map_keys() {
           integer_key("map.threads", "2", 1, 10000, "worker threads")};
 }
 
+void check_contour_map(const SceneInput& in) {
+  for (const char* name : {"nubar", "width"}) {
+    bool found = false;
+    for (const auto& p : in.problem->parameters()) found = found || p.name == name;
+    if (!found) in.file.fail("problem", "a contour map needs a problem with parameters nubar and width");
+  }
+  if (in.cases.size() != 1) in.file.fail("", "a contour map takes single parameter values");
+}
+
 int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto& f = in.file;
   const double a0 = f.number("map.nubar_min", 0.05), a1 = f.number("map.nubar_max", 0.6);
@@ -70,14 +79,14 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
       const size_t n = ++done;
       if (tty) {
         std::lock_guard<std::mutex> lock(io);
-        std::cerr << "\r  contour map: " << n << "/" << cells.size() << " points" << std::flush;
+        std::clog << "\r  contour map: " << n << "/" << cells.size() << " points" << std::flush;
       }
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (tty) std::cerr << "\n";
+  if (tty) std::clog << "\n";
   for (const auto& c : cells)
     if (!c.error.empty())
       throw SolveError("contour map at nubar = " + num(c.nubar) + ", width = " + num(c.width) + ": " + c.error);
@@ -123,7 +132,8 @@ SceneKind contour_map_scene() {
   return {"contour_map",
           "dominant growth rate on a (nubar, d/Delta) grid by brute force (contour_map.csv, summary.json, "
           "contour_map.png); figure 6 the paper's way",
-          map_keys, nullptr, run_contour_map};
+          map_keys, check_contour_map, run_contour_map,
+          [](const SceneFile& f) { return static_cast<double>(f.integer("map.n_nubar", 12)) * f.integer("map.n_d", 9); }};
 }
 
 }  // namespace nc

@@ -43,6 +43,11 @@ std::vector<KeySpec> convergence_keys() {
   return {mu, k, cheb, fd, orders, ref};
 }
 
+void check_convergence(const SceneInput& in) {
+  check_parameter_key(in, "convergence.solve_for", "");
+  if (in.cases.size() != 1) in.file.fail("", "a convergence scene takes single parameter values");
+}
+
 int run_convergence(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto& f = in.file;
   const int imu = in.problem->param_index(f.string("convergence.solve_for", ""));
@@ -107,7 +112,7 @@ int run_convergence(const SceneInput& in, const OutputDir& out, std::ostream& lo
 
 SceneKind convergence_scene() {
   return {"convergence", "critical point at increasing N per discretisation, with wall times (convergence.csv, convergence.png)",
-          convergence_keys, nullptr, run_convergence};
+          convergence_keys, check_convergence, run_convergence};
 }
 
 }  // namespace nc

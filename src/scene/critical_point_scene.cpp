@@ -24,6 +24,11 @@ std::vector<KeySpec> critical_keys() {
   return {mu, k, s};
 }
 
+void check_critical_point(const SceneInput& in) {
+  check_parameter_key(in, "critical.solve_for", "");
+  if (in.cases.size() != 1) in.file.fail("", "a critical_point scene takes single parameter values");
+}
+
 int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto& f = in.file;
   const int imu = in.problem->param_index(f.string("critical.solve_for", ""));
@@ -63,7 +68,7 @@ nlohmann::json critical_point_json(const PdeProblem& problem, const Grid& grid, 
 
 SceneKind critical_point_scene() {
   return {"critical_point", "the neutral point with optimal wavenumber by the bordered system (critical.json)",
-          critical_keys, nullptr, run_critical_point};
+          critical_keys, check_critical_point, run_critical_point};
 }
 
 }  // namespace nc

@@ -18,9 +18,14 @@ SceneKind convergence_scene();
 SceneKind wavenumber_curve_scene();
 SceneKind sensitivity_scene();
 
+// Refuses `key` (default `fallback`) unless it names a parameter of the scene's problem.
+void check_parameter_key(const SceneInput& in, const std::string& key, const std::string& fallback);
+
 // The `neutral:` keys shared by the boundary-tracing scenes, and the options they set.
 std::vector<KeySpec> neutral_trace_keys();
 TraceOptions read_trace_options(const SceneInput& in);
+// Their cross-key rules: along and solve_for parameters of the problem, and distinct.
+void check_trace_keys(const SceneInput& in);
 
 // critical.json of a critical point: mu, K and the speed under the problem's own names (Re,
 // alpha, c), the frequency, class, N, Newton residuals and the other parameters.

@@ -99,13 +99,15 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   return 0;
 }
 
+void check_neutral_curve(const SceneInput& in) { check_trace_keys(in); }
+
 }  // namespace
 
 SceneKind neutral_curve_scene() {
   return {"neutral_curve",
           "the stability boundary traced by bordered continuation with branch switches (neutral_curve.csv, "
           "switches.csv, summary.json, neutral_curve.png); figure 6",
-          neutral_trace_keys, nullptr, run_neutral_curve};
+          neutral_trace_keys, check_neutral_curve, run_neutral_curve};
 }
 
 }  // namespace nc

@@ -60,6 +60,10 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
   keys.push_back(method);
   keys.push_back(integer_key("discretization.N", "48", 8, 2000, "number of grid intervals across the channel (even; N+1 nodes)"));
   keys.push_back(integer_key("discretization.fd_order", "4", 2, 8, "order of the finite differences (even), method fd only"));
+  KeySpec limit = integer_key("limits.max_cases", "1000", 1, 1000000000,
+                              "the most cases a scene may ask for (the product of the lengths of its parameter lists, "
+                              "times the grid points of a contour_map); counted before any run");
+  keys.push_back(limit);
   KeySpec plot{"output.plot", KeyType::Bool};
   plot.default_text = "true";
   plot.help = "draw the result with gnuplot (PNG)";
@@ -67,7 +71,9 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
   return keys;
 }
 
-SceneInput read_scene(const std::string& path, const std::vector<std::string>& overrides) {
+namespace {
+
+SceneInput read_scene_checked(const std::string& path, const std::vector<std::string>& overrides) {
   SceneInput in;
   in.file = load_scene_file(path, overrides);
   const SceneFile& f = in.file;
@@ -75,16 +81,25 @@ SceneInput read_scene(const std::string& path, const std::vector<std::string>& o
   auto scene_node = f.find("scene");
   if (!scene_node) f.fail("", "missing required key 'scene' (one of the kinds listed by neutral_curve --help)");
   if (!scene_node->IsScalar()) f.fail("scene", "'scene' must be the name of a scene kind");
-  in.kind = scene_node->as<std::string>();
+  in.kind = scene_node->Scalar();
   const SceneKind* kind = find_scene_kind(in.kind);
   if (!kind) {
     std::string names;
-    for (const auto& k : scene_kinds()) names += (names.empty() ? "" : ", ") + k.name;
-    f.fail("scene", "unknown scene kind '" + in.kind + "' (one of " + names + ")");
+    std::vector<std::string> list;
+    for (const auto& k : scene_kinds()) names += (names.empty() ? "" : ", ") + k.name, list.push_back(k.name);
+    const std::string hint = did_you_mean(in.kind, list);
+    f.fail("scene", "unknown scene kind '" + in.kind + "'" + (hint.empty() ? " (one of " + names + ")" : hint));
   }
-  const std::string problem_name = f.find("problem") && f.find("problem")->IsScalar() ? f.string("problem", "") : "granular_channel";
+  const auto problem_node = f.find("problem");
+  if (problem_node && !problem_node->IsScalar()) f.fail("problem", "'problem' must be the name of a registered problem");
+  const std::string problem_name = problem_node ? problem_node->Scalar() : "granular_channel";
   in.problem = make_problem(problem_name);
-  if (!in.problem) f.fail("problem", "unknown problem '" + problem_name + "'");
+  if (!in.problem) {
+    std::string names;
+    for (const auto& n : problem_names()) names += (names.empty() ? "" : ", ") + n;
+    const std::string hint = did_you_mean(problem_name, problem_names());
+    f.fail("problem", "unknown problem '" + problem_name + "'" + (hint.empty() ? " (one of " + names + ")" : hint));
+  }
   std::vector<KeySpec> schema = common_keys(*in.problem);
   for (auto& k : kind->keys()) schema.push_back(k);
   validate(f, schema);
@@ -98,22 +113,47 @@ SceneInput read_scene(const std::string& path, const std::vector<std::string>& o
     f.fail("discretization.N", "'discretization.N' must be at least fd_order + 2 for finite differences");
   in.plot = f.boolean("output.plot", true);
 
-  // Cases: the Cartesian product of every parameter given as a list.
+  // The work bound, counted before any case is built.
   const auto params = in.problem->parameters();
+  double count = 1;
+  std::string lists, first_list;
+  for (const auto& info : params) {
+    if (info.yaml_path.empty()) continue;
+    const auto node = f.find(info.yaml_path);
+    if (node && node->IsSequence() && node->size() > 1) {
+      count *= static_cast<double>(node->size());
+      lists += (lists.empty() ? "" : " x ") + std::to_string(node->size()) + " (" + info.yaml_path + ")";
+      if (first_list.empty()) first_list = info.yaml_path;
+    }
+  }
+  const double points = kind->points_per_case ? kind->points_per_case(f) : 1;
+  const double work = count * points;
+  const int limit = f.integer("limits.max_cases", 1000);
+  if (work > limit) {
+    std::ostringstream o;
+    o.precision(15);
+    o << "the scene asks for " << work << " cases (";
+    if (!lists.empty()) o << "parameter lists " << lists;
+    if (points != 1) o << (lists.empty() ? "" : ", ") << (lists.empty() ? "" : "each ") << "a grid of " << points << " points";
+    o << "), more than limits.max_cases = " << limit << "; raise limits.max_cases to run them";
+    f.fail(first_list.empty() ? std::string("limits.max_cases") : first_list, o.str());
+  }
+
+  // Cases: the Cartesian product of every parameter given as a list.
   std::vector<double> base(params.size());
-  std::vector<std::pair<int, std::vector<double>>> lists;
+  std::vector<std::pair<int, std::vector<double>>> plists;
   for (size_t k = 0; k < params.size(); ++k) {
     base[k] = params[k].default_value;
     if (params[k].yaml_path.empty()) continue;
     const auto values = f.numbers(params[k].yaml_path, {params[k].default_value});
     base[k] = values.front();
     if (values.size() > 1) {
-      lists.push_back({static_cast<int>(k), values});
+      plists.push_back({static_cast<int>(k), values});
       in.varying_names.push_back(params[k].name);
     }
   }
   in.cases.push_back({base, {}});
-  for (const auto& [k, values] : lists) {
+  for (const auto& [k, values] : plists) {
     std::vector<Case> next;
     for (const auto& c : in.cases)
       for (double v : values) {
@@ -135,6 +175,30 @@ SceneInput read_scene(const std::string& path, const std::vector<std::string>& o
   }
   if (kind->check) kind->check(in);
   return in;
+}
+
+}  // namespace
+
+SceneInput read_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  // Whatever a check throws (a yaml-cpp conversion, a parameter a problem lacks) is bad input.
+  try {
+    return read_scene_checked(path, overrides);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ConfigError(path + ": error: " + e.what());
+  }
+}
+
+void check_parameter_key(const SceneInput& in, const std::string& key, const std::string& fallback) {
+  const std::string name = in.file.string(key, fallback);
+  for (const auto& p : in.problem->parameters())
+    if (p.name == name && !p.yaml_path.empty()) return;
+  std::vector<std::string> names;
+  std::string list;
+  for (const auto& p : in.problem->parameters())
+    if (!p.yaml_path.empty()) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
+  in.file.fail(key, "'" + key + "' = " + name + " is not a parameter of problem " + in.problem->name() + " (one of " + list + ")");
 }
 
 std::string describe_schema() {

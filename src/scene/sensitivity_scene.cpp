@@ -48,6 +48,13 @@ std::vector<KeySpec> sensitivity_keys() {
 
 // The coefficients vary under sensitivity:, so the parameters themselves must be single values.
 void check_sensitivity(const SceneInput& in) {
+  check_trace_keys(in);
+  for (const std::string coef : {"e_p", "e_w"}) {
+    if (in.file.numbers("sensitivity." + coef, {}).empty()) continue;
+    bool found = false;
+    for (const auto& p : in.problem->parameters()) found = found || p.name == coef;
+    if (!found) in.file.fail("sensitivity." + coef, "problem " + in.problem->name() + " has no parameter " + coef);
+  }
   if (in.cases.size() <= 1) return;
   for (const auto& info : in.problem->parameters())
     if (info.name == in.varying_names.at(0))
@@ -140,7 +147,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
           summary["families"].push_back(j);
           continue;
         }
-        throw SolveError("sensitivity, " + coef + " = " + std::to_string(v) + ": " + c.message);
+        throw SolveError("sensitivity, " + coef + " = " + num(v) + ": " + c.message);
       }
       // A curve that stops part-way (a branch the tracer cannot follow) is kept as far as it
       // was traced, and the reason is reported with it.
@@ -199,8 +206,8 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       if (!e.found) {
         const double g = growth_at_top(p, o);
         if (g >= 0)
-          throw SolveError("sensitivity: no boundary traced at " + coef + " = " + std::to_string(v) +
-                           " although the flow is unstable at " + m + " = " + std::to_string(o.mu_max));
+          throw SolveError("sensitivity: no boundary traced at " + coef + " = " + num(v) +
+                           " although the flow is unstable at " + m + " = " + num(o.mu_max));
         log << "most stable point at " << coef << " = " << v << ": none below " << m << " = " << o.mu_max
             << " (stable, largest dominant growth there " << g << ")\n";
         sens << coef << "," << num(v) << ",,,,,,stable\n";
@@ -227,9 +234,17 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     g << "set terminal pngcairo noenhanced size 800,560 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
       << "set grid\nset key top right\nset xlabel '" << a << "'\nset ylabel 'd/Delta'\n"
       << "set title 'neutral curves for each restitution coefficient: stable above, unstable below'\n"
-      << "plot for [c in 'e_p e_w'] for [v in system(\"awk -F, 'NR>1 && $1==\\\"\".c.\"\\\" {print $2}' families.csv | sort -u\")] "
-      << "'families.csv' every ::1 using 3:((strcol(1) eq c && strcol(2) eq v) ? $5 : NaN) with lines lw 2 title c.' = '.v\n";
-    out.plot("families.png", g.str());
+      << "plot ";
+    // One line per family with traced points, named as families.csv names it (no shell).
+    int drawn = 0;
+    for (const auto& fam : summary["families"]) {
+      if (!fam.contains("points") || fam["points"].get<size_t>() == 0) continue;
+      const std::string c = fam["parameter"].get<std::string>(), v = num(fam["value"].get<double>());
+      g << (drawn++ ? ", " : "") << "'families.csv' every ::1 using 3:((strcol(1) eq '" << c << "' && strcol(2) eq '" << v
+        << "') ? $5 : NaN) with lines lw 2 title '" << c << " = " << v << "'";
+    }
+    g << "\n";
+    if (drawn) out.plot("families.png", g.str());
     std::ostringstream h;
     h << "set terminal pngcairo noenhanced size 800,560 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
       << "set grid\nset key top left\nset xlabel 'restitution coefficient'\nset ylabel 'largest stable " << m << "'\n"

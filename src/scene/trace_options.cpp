@@ -30,6 +30,13 @@ std::vector<KeySpec> neutral_trace_keys() {
           positive_key("neutral.long_wave_K", "0.02", "an optimal K below this is a long-wave onset")};
 }
 
+void check_trace_keys(const SceneInput& in) {
+  check_parameter_key(in, "neutral.along", "nubar");
+  check_parameter_key(in, "neutral.solve_for", "width");
+  if (in.file.string("neutral.along", "nubar") == in.file.string("neutral.solve_for", "width"))
+    in.file.fail("neutral.solve_for", "'neutral.solve_for' must differ from 'neutral.along'");
+}
+
 TraceOptions read_trace_options(const SceneInput& in) {
   TraceOptions o;
   const auto& f = in.file;

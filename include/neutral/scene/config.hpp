@@ -61,8 +61,25 @@ struct SceneFile {
   std::vector<double> numbers(const std::string& path, const std::vector<double>& fallback) const;
 };
 
-// Reads the file and applies the overrides ("a.b.c=value", value in YAML syntax).
+// Reads the file and applies the overrides ("a.b.c=value", value in YAML syntax). Refused
+// (ConfigError, with line and column): a file that is not a regular file or pipe or is larger
+// than 1 MiB, malformed YAML, a second YAML document, a key that is not a plain name (a list
+// or map as key, an empty key, a key with a '.': write nested maps), a key given twice in one
+// map, nesting deeper than 16 levels, more than 100000 values (aliases counted each time).
+// An override whose path runs through a value (--set wall.e_w.0=1), has an empty part or an
+// unusable value is refused naming the --set argument.
 SceneFile load_scene_file(const std::string& path, const std::vector<std::string>& overrides);
+
+// The scalar readings every key uses, in validation and in the run alike (so what validates
+// is what runs). An integer is decimal digits with an optional sign and no leading zero
+// ("48", "-3", "0"; not "48.0", "1e2", "064", "0x30"); a number is what yaml-cpp reads as a
+// finite double.
+bool parse_integer(const std::string& text, long long& value);
+bool parse_number(const YAML::Node& node, double& value);
+
+// " (did you mean 'x'?)" for the candidate closest to `word` if it is close (edit distance
+// small against the length, or the same last dotted part), else "".
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
 
 // Checks every key in the tree against the schema: declared, typed, in range.
 void validate(const SceneFile& file, const std::vector<KeySpec>& schema);

@@ -1,6 +1,15 @@
 #pragma once
-// Result files are written whole or not at all: each goes to a temporary name in the output
-// directory and is renamed into place, so a failed run never leaves a half-written file.
+// Result files of one run, written as a set.
+//
+// open() checks the output directory before any computation (created if missing; refused if
+// it is not a directory or not writable) and makes a private staging directory inside it,
+// DIR/.neutral_curve-run.XXXXXX (mkdtemp: concurrent runs into one DIR never share a name).
+// Every file of the run, and gnuplot's picture, is written there under its final name.
+// commit() moves them into DIR under an exclusive lock of DIR and removes the files of the
+// previous run that this one did not write (DIR/.neutral_curve.manifest lists the files of
+// the last committed run), so DIR holds the files of one run, never a mix. discard() (a
+// failed run, or a signal) removes the staging directory and leaves DIR as it was.
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -8,24 +17,58 @@
 
 namespace nc {
 
+// An unusable output directory (exit status 2): the message names --out.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class OutputDir {
  public:
-  explicit OutputDir(std::string dir) : dir_(std::move(dir)) {}
+  // `label` names the directory in messages, e.g. "--out out/x".
+  explicit OutputDir(std::string dir, std::string label = "");
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+
   const std::string& path() const { return dir_; }
-  // Writes `content` to DIR/name atomically (creating DIR on first use).
+  // Creates DIR if needed and the staging directory in it; throws OutputError.
+  void open();
+  // Writes `content` to the staging directory as `name` (a plain file name).
   void write(const std::string& name, const std::string& content) const;
   // The same for a JSON document, refusing (std::runtime_error naming the key) any non-finite
   // number in it: nlohmann would write NaN as null.
   void write_json(const std::string& name, const nlohmann::json& j) const;
-  // Runs gnuplot on `script` (which must write to the file named by the variable OUT) and
-  // renames the picture to DIR/picture. Returns false with a warning if gnuplot is missing.
+  // Runs gnuplot (argument vector, no shell, its working directory the staging directory) on
+  // `script`, which must write to the file named by the variable OUT, and stages the picture
+  // as `picture`; the script is staged as NAME.gp. Returns false with a warning if gnuplot is
+  // not installed; throws std::runtime_error with gnuplot's message if it fails.
   bool plot(const std::string& picture, const std::string& script) const;
-  std::vector<std::string> written() const { return written_; }
+  // Moves the staged files into DIR as the new result set (see above).
+  void commit();
+  // Removes the staging directory, and DIR itself if open() created it and it is still empty.
+  void discard() noexcept;
+  // Final paths (DIR/name) of the files written, in order.
+  std::vector<std::string> written() const;
+
+  static constexpr const char* kManifest = ".neutral_curve.manifest";
+  static constexpr const char* kStagingPrefix = ".neutral_curve-run.";
 
  private:
-  std::string dir_;
-  mutable std::vector<std::string> written_;
+  std::string dir_, label_, staging_;
+  std::vector<std::string> created_;  // directories open() created, outermost first
+  mutable std::vector<std::string> names_;
+  bool committed_ = false;
 };
+
+// Checks DIR without creating anything (neutral_curve --check): it must be a writable
+// directory, or not exist below a writable directory. Throws OutputError.
+void check_output_path(const std::string& dir, const std::string& label);
+
+// SIGTERM, SIGINT and SIGHUP: blocked in every thread and taken by a watcher thread, which
+// ends a running gnuplot, removes the open staging directory and exits 128 + signal at once.
+// Call at the start of main, before any thread is created.
+void install_signal_handlers();
 
 // Number formatting for CSV/JSON: full double precision, and a refusal to write NaN.
 std::string num(double v);

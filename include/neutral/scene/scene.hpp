@@ -47,6 +47,9 @@ struct SceneKind {
   std::function<void(const SceneInput&)> check;
   // Computes and writes; returns the process exit status. Throws SolveError on a failed solve.
   std::function<int(const SceneInput&, const OutputDir&, std::ostream&)> run;
+  // Optional: parameter points each case computes (a contour map's grid), for the work bound;
+  // read from the validated file. Null: one.
+  std::function<double(const SceneFile&)> points_per_case = nullptr;
 };
 
 const std::vector<SceneKind>& scene_kinds();
@@ -55,7 +58,10 @@ const SceneKind* find_scene_kind(const std::string& name);
 // Keys every scene has: scene, problem, the problem's parameters, discretization, output.
 std::vector<KeySpec> common_keys(const PdeProblem& problem);
 
-// Reads, validates and expands a scene file; throws ConfigError naming file:line:col.
+// Reads, validates and expands a scene file; throws ConfigError naming file:line:col (or the
+// --set argument), never anything else. The number of cases (the product of the parameter
+// lists, times points_per_case) is counted before they are built and refused above
+// limits.max_cases.
 SceneInput read_scene(const std::string& path, const std::vector<std::string>& overrides);
 
 // The annotated schema, for --help and docs/scenes.md.
