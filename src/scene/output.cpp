@@ -203,7 +203,9 @@ bool OutputDir::plot(const std::string& picture, const std::string& script) cons
   for (int s : {SIGTERM, SIGINT, SIGHUP, SIGPIPE}) sigaddset(&defaults, s);
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  // Its own process group, so that ending it ends whatever it started too.
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   std::string arg0 = "gnuplot", arg1 = gp;
   char* argv[] = {arg0.data(), arg1.data(), nullptr};
   pid_t pid = 0;
@@ -317,6 +319,10 @@ void install_signal_handlers() {
   static bool installed = false;
   if (installed) return;
   installed = true;
+  // A SIGTERM or SIGINT ignored by whoever started us (a shell's background job) is taken
+  // all the same; an ignored SIGHUP (nohup) stays ignored.
+  ::signal(SIGTERM, SIG_DFL);
+  ::signal(SIGINT, SIG_DFL);
   sigset_t set;
   sigemptyset(&set);
   for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&set, s);
@@ -329,11 +335,11 @@ void install_signal_handlers() {
     Live& l = live();
     l.mutex.lock();  // kept: no write, plot or commit starts after this
     if (l.child > 0) {
-      ::kill(l.child, SIGTERM);
+      ::kill(-l.child, SIGTERM);
       const auto t0 = std::chrono::steady_clock::now();
       while (::waitpid(l.child, nullptr, WNOHANG) == 0) {
         if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(300)) {
-          ::kill(l.child, SIGKILL);
+          ::kill(-l.child, SIGKILL);
           ::waitpid(l.child, nullptr, 0);
           break;
         }
