@@ -46,7 +46,7 @@ std::string profile_plot(const SceneInput& in) {
     g << "set xlabel 'Y'\nset ylabel '" << fields[pf[j]].name << "'\nplot ";
     for (size_t c = 0; c < in.cases.size(); ++c) {
       std::string cond = "1";
-      for (int v = 0; v < lead; ++v) cond += " && abs($" + std::to_string(v + 1) + " - (" + std::to_string(in.cases[c].varying[v].second) + ")) < 1e-12";
+      for (int v = 0; v < lead; ++v) cond += " && abs($" + std::to_string(v + 1) + " - (" + num(in.cases[c].varying[v].second) + ")) < 1e-12";
       g << (c ? ", " : "") << "'profile.csv' every ::1 using ($" << lead + 1 << "):((" << cond << ") ? $"
         << lead + 2 + static_cast<int>(j) << " : NaN) with lines lw 2 dt " << dash[c % 5] << " lc rgb 'black' title '"
         << (in.cases[c].varying.empty() ? fields[pf[j]].name : in.cases[c].label()) << "'";

@@ -49,7 +49,7 @@ std::vector<Panel> read_panels(const SceneInput& in) {
     bool has_k = false;
     std::ostringstream title;
     for (auto it = e.begin(); it != e.end(); ++it) {
-      const std::string key = it->first.as<std::string>();
+      const std::string key = it->first.Scalar();  // load_scene_file refused non-scalar keys
       const YAML::Node v = it->second;
       if (key == "symmetry") {
         const std::string s = v.IsScalar() ? v.as<std::string>() : "";

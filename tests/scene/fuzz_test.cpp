@@ -298,7 +298,10 @@ TEST(Fuzz, MutatedScenesEndCleanly) {
   }
   run_all(runs);
   int ran_ok = 0;
-  for (const auto& r : runs) ran_ok += r.run.code == 0;
+  for (const auto& r : runs) {
+    ran_ok += r.run.code == 0;
+    if (r.run.code != 0) std::cout << "  " << r.label << " [" << shown(r.what) << "] exit " << r.run.code << ": " << shown(r.run.err) << "\n";
+  }
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "fuzz: " << checks.size() << " mutations of " << scenes.size() << " scenes checked (" << accepted
