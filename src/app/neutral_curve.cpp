@@ -54,9 +54,12 @@ int main(int argc, char** argv) {
   app.add_flag("--verbose", verbose, "let LOCA's and NOX's own warnings through to stderr");
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);
+    err << "error: " << one_line(e.what()) << " (neutral_curve --help)\n";
+    return 2;
   }
   if (show_schema) {
     std::cout << nc::describe_schema();

@@ -307,7 +307,7 @@ SceneFile load_scene_file(const std::string& path, const std::vector<std::string
   });
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
-    const std::string arg = "--set " + o;
+    const std::string arg = "--set " + shown(o);  // in messages: one line, cut when long
     if (eq == std::string::npos || eq == 0) throw ConfigError(arg + ": error: expected --set KEY=VALUE");
     const std::string key = o.substr(0, eq);
     auto parts = split_path(key);
