@@ -29,8 +29,11 @@ std::string first_line(const fs::path& p) {
 // Runs a scene through the executable; returns the output directory.
 // Reduced size: base scenes at N = 32; stability scenes keep their N (point C needs 64 for its
 // antisymmetric mode to pass the 1.5 N check) and scan fewer wavenumbers.
+// Each test has its own directory: tests run in parallel (ctest -j2), and two of them running
+// one scene into one directory would remove each other's files.
 fs::path run_scene(const std::string& stem, const std::string& extra = "") {
-  const fs::path out = fs::temp_directory_path() / ("neutral_scene_" + stem);
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const fs::path out = fs::temp_directory_path() / ("neutral_scene_" + stem + "_" + test + (extra.empty() ? "" : "_set"));
   fs::remove_all(out);
   const std::string yaml = std::string(NEUTRAL_SOURCE_DIR) + "/yaml/" + stem + ".yaml";
   const std::string kind = read_scene(yaml, {}).kind;
