@@ -124,6 +124,7 @@ bool parse_number(const YAML::Node& node, double& value) {
 }
 
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  if (word.size() > 100) return "";  // nothing is that long; and the distance is quadratic
   std::string best;
   size_t best_score = std::string::npos;
   for (const auto& c : candidates) {
@@ -412,8 +413,13 @@ void walk(const SceneFile& f, const YAML::Node& node, const std::string& prefix,
       if (!value.IsMap()) f.fail(path, "'" + path + "' is a group of keys, not a value");
       walk(f, value, path, schema);
     } else {
+      // Candidates: every key path, and every group (stat -> state).
       std::vector<std::string> paths;
-      for (const auto& s : schema) paths.push_back(s.path);
+      for (const auto& s : schema) {
+        paths.push_back(s.path);
+        for (size_t dot = s.path.find('.'); dot != std::string::npos; dot = s.path.find('.', dot + 1))
+          if (std::find(paths.begin(), paths.end(), s.path.substr(0, dot)) == paths.end()) paths.push_back(s.path.substr(0, dot));
+      }
       const std::string hint = did_you_mean(path, paths);
       std::string known;
       for (const auto& s : schema)

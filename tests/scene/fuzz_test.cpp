@@ -3,7 +3,9 @@
 // types, keys deleted, duplicated and misspelled (a '.' put into one too), numbers replaced
 // by values at and beyond their ranges and in other notations (064, 1e2, 48.0, .nan, 1e309),
 // bytes corrupted, the text truncated, and structures appended (a second document, a flat
-// dotted key, a list as key, deep nesting). Each mutant is run as
+// dotted key, a list as key, deep nesting). 60 more runs give figure2.yaml one to three
+// hostile --set arguments (paths misspelled, cut, run through values; values of every kind).
+// Each mutant is run as
 //   neutral_curve MUTANT --check --out DIR
 // (validation only: --check reads, validates and counts the cases, computes nothing), and
 // the mutants of the base_state scenes that validate are also run for real at
@@ -283,13 +285,45 @@ TEST(Fuzz, MutatedScenesEndCleanly) {
   }
   run_all(checks);
 
+  // Hostile overrides of one scene: a key path from the schema, misspelled, extended or cut,
+  // with a value of any kind.
+  {
+    static const std::vector<std::string> paths = {
+        "state.nubar", "state.width", "wall.e_w", "material.e_p", "discretization.N", "discretization.method",
+        "output.plot", "limits.max_cases", "scene", "problem", "state", "wall.e_w.0", "scene.x", ".", "..", "a..b",
+        "state.", ".state", "state.nubar.x", "discretization.N.N", "state.nubr", "stat.nubar", "x", "panels.0.K"};
+    static const std::vector<std::string> values = {
+        "", "0.2", "[0.1, 0.2]", "{nubar: 0.2}", "{nubar: 0.1, nubar: 0.2}", "064", "1e2", "48.0", "16", "-16", "true",
+        "chebyshev", "fd", "base_state", "dispersion", "[", "{", "'", "\"", "a: b: c", "--- a\n--- b", "? [a]\n: 1",
+        "*x", "&x [1, *x]", "[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]", ".nan", "1e309", "~", std::string(300, '9')};
+    std::mt19937 rng(4242);
+    const std::string fig2 = (fs::path(NEUTRAL_SOURCE_DIR) / "yaml" / "figure2.yaml").string();
+    std::vector<Job> sets;
+    for (int m = 0; m < 60; ++m) {
+      Job j;
+      j.label = "set_" + std::to_string(m);
+      j.out = work / ("out_" + j.label);
+      j.args = {fig2, "--check", "--out", j.out.string()};
+      const int n = 1 + static_cast<int>(rng() % 3);
+      for (int k = 0; k < n; ++k) {
+        const std::string arg = pick(paths, rng) + "=" + pick(values, rng);
+        j.args.push_back("--set");
+        j.args.push_back(arg);
+        j.what += "--set " + arg + " ";
+      }
+      sets.push_back(j);
+    }
+    run_all(sets);
+    checks.insert(checks.end(), sets.begin(), sets.end());
+  }
+
   // The base_state mutants that validate, run for real.
   std::vector<Job> runs;
   int accepted = 0, refused = 0;
   for (const auto& c : checks) {
     if (c.run.code == 0) ++accepted;
     if (c.run.code == 2) ++refused;
-    if (c.run.code != 0 || c.run.out.find("scene base_state,") == std::string::npos) continue;
+    if (c.run.code != 0 || c.run.out.find("scene base_state,") == std::string::npos || c.label.rfind("set_", 0) == 0) continue;
     Job j = c;
     j.check = false;
     j.label += " (run)";
@@ -304,7 +338,8 @@ TEST(Fuzz, MutatedScenesEndCleanly) {
   }
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "fuzz: " << checks.size() << " mutations of " << scenes.size() << " scenes checked (" << accepted
+  std::cout << "fuzz: " << checks.size() << " mutations (" << kMutationsPerScene << " of each of " << scenes.size()
+            << " scenes, 60 of figure2's --set arguments) checked (" << accepted
             << " valid, " << refused << " refused with exit 2), " << runs.size() << " valid base_state mutants run ("
             << ran_ok << " exit 0), " << seconds << " s\n";
   RecordProperty("mutations", static_cast<int>(checks.size()));
