@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {  // SolveError, a failed plot, a file that cannot be written
     out.discard();
     std::cerr.rdbuf(stderr_buf);
-    err << scene_path << ": failed: " << one_line(e.what()) << " (nothing written to " << out_dir << ")\n";
+    err << scene_path << ": failed: " << one_line(e.what())
+        << (out.committed() ? "" : " (nothing written to " + out_dir + ")") << "\n";
     return 1;
   }
 }

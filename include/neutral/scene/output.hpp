@@ -48,6 +48,7 @@ class OutputDir {
   void commit();
   // Removes the staging directory, and DIR itself if open() created it and it is still empty.
   void discard() noexcept;
+  bool committed() const { return committed_; }
   // Final paths (DIR/name) of the files written, in order.
   std::vector<std::string> written() const;
 
