@@ -56,6 +56,13 @@ class LocaInterface : public LOCA::LAPACK::Interface {
     if (stop_when_ && stop_when_(value, result_.points.back().x)) stop_requested_ = true;
   }
   const LOCA::ParameterVector& params() const { return params_; }
+  // dF/dp for parameter id k (ids are the parameters' indices) at x, if the system has it.
+  bool parameter_derivative(const NOX::LAPACK::Vector& x, int k, NOX::LAPACK::Vector& out) {
+    Eigen::VectorXd d;
+    if (!system_.parameter_derivative(to_eigen(x), p_, k, d) || d.size() != out.length() || !d.allFinite()) return false;
+    for (int i = 0; i < out.length(); ++i) out(i) = d(i);
+    return true;
+  }
   void set_bounds(double lo, double hi) {
     lo_ = lo;
     hi_ = hi;
@@ -88,6 +95,35 @@ class LocaInterface : public LOCA::LAPACK::Interface {
   std::function<bool(double, const Eigen::VectorXd&)> stop_when_;
   double lo_ = 0, hi_ = 0;
   bool stop_requested_ = false;
+};
+
+// LOCA's dense group, taking dF/dp from the system where it has it (one tangent solve instead
+// of a second residual evaluation, which for a bordered system is a base-state re-solve).
+class Group : public LOCA::LAPACK::Group {
+ public:
+  Group(const Teuchos::RCP<LOCA::GlobalData>& gd, LocaInterface& i) : LOCA::LAPACK::Group(gd, i), iface_(i) {}
+  Group(const Group& source, NOX::CopyType type) : LOCA::LAPACK::Group(source, type), iface_(source.iface_) {}
+  Teuchos::RCP<NOX::Abstract::Group> clone(NOX::CopyType type = NOX::DeepCopy) const override {
+    return Teuchos::rcp(new Group(*this, type));
+  }
+  NOX::Abstract::Group::ReturnType computeDfDpMulti(const std::vector<int>& ids, NOX::Abstract::MultiVector& dfdp,
+                                                    bool isValidF) override {
+    if (!isValidF) {
+      const auto status = computeF();
+      if (status != NOX::Abstract::Group::Ok) return status;
+      dfdp[0] = getF();
+    }
+    iface_.setParams(getParams());
+    const auto& x = dynamic_cast<const NOX::LAPACK::Vector&>(getX());
+    for (size_t i = 0; i < ids.size(); ++i) {
+      auto& col = dynamic_cast<NOX::LAPACK::Vector&>(dfdp[static_cast<int>(i) + 1]);
+      if (!iface_.parameter_derivative(x, ids[i], col)) return LOCA::LAPACK::Group::computeDfDpMulti(ids, dfdp, true);
+    }
+    return NOX::Abstract::Group::Ok;
+  }
+
+ private:
+  LocaInterface& iface_;
 };
 
 // The Stepper's end test. Given one, LOCA's Stepper consults it instead of its own bound and
@@ -155,7 +191,7 @@ ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen
   auto gd = LOCA::createGlobalData(pl);
   auto iface = Teuchos::rcp(new LocaInterface(system, x0, p, result, o));
   iface->set_bounds(lo, hi);
-  auto grp = Teuchos::rcp(new LOCA::LAPACK::Group(gd, *iface));
+  auto grp = Teuchos::rcp(new Group(gd, *iface));
   grp->setParams(iface->params());
   // Converged: F at the tolerance, or F small and the Newton update at round-off (wide channels
   // have residual rows of size width^2, whose round-off floor lies above a fixed tolerance).

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "neutral/continuation/arclength.hpp"
+#include "neutral/core/work_counters.hpp"
 #include "neutral/stability/long_wave.hpp"
 #include "neutral/stability/mode_follower.hpp"
 
@@ -85,6 +86,18 @@ class NeutralAdapter : public TracedAdapter {
       return false;
     }
   }
+  bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      ns_.set_parameter(along_, p[along_]);
+      const Eigen::Vector3d z = full(x);
+      d = ns_.parameter_column(z, ns_.evaluate(z), k);
+      return d.allFinite();
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
 
  private:
   NeutralSystem& ns_;
@@ -108,11 +121,17 @@ struct LongWaveState {
 
 // The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
 // mode's growth, by its regular expansion in K): x = (mu). da2/dmu moves the base state along
-// its tangent (one assembly).
+// its tangent (one assembly). F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
+// F is then the relative error of mu, and a tolerance on it one on the width (a2 itself has a
+// round-off floor near 1e-8 at width 60, where da2/dmu = 0.33: 5e-10 in mu relative).
 class LongWaveAdapter : public TracedAdapter {
  public:
   LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state)
-      : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state) {}
+      : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state) {
+    Eigen::VectorXd d;
+    if (parameter_derivative(Eigen::VectorXd::Constant(1, p_[mu_]), p_, mu_, d) && d(0) != 0)
+      scale_ = std::abs(d(0) * p_[mu_]) * scale_;
+  }
   int size() const override { return 1; }
   Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return Eigen::Vector3d(0, 0, x(0)); }
   Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return Eigen::VectorXd::Constant(1, z(2)); }
@@ -120,7 +139,7 @@ class LongWaveAdapter : public TracedAdapter {
     if (!trusted(x, p)) return false;
     try {
       f.resize(1);
-      f(0) = state_.expand(cache_.class_pencil(at(p, x(0)), Symmetry::Symmetric).pencil).a2;
+      f(0) = state_.expand(cache_.class_pencil(at(p, x(0)), Symmetry::Symmetric).pencil).a2 / scale_;
       return std::isfinite(f(0));
     } catch (const std::exception& ex) {
       last_refusal_ = ex.what();
@@ -128,16 +147,22 @@ class LongWaveAdapter : public TracedAdapter {
     }
   }
   bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override {
+    Eigen::VectorXd d;
+    if (!parameter_derivative(x, p, mu_, d)) return false;
+    J = d;
+    return true;
+  }
+  // da2/dp_k: the base state moved along its tangent in p_k (one assembly), one-sided.
+  bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override {
     if (!trusted(x, p)) return false;
     try {
       const std::vector<double> q = at(p, x(0));
       const double a2 = state_.expand(cache_.class_pencil(q, Symmetry::Symmetric).pencil).a2;
-      const double h = 1e-7 * std::max(1.0, std::abs(x(0)));
+      const double h = 1e-7 * std::max(1.0, std::abs(q[k]));
       LongWaveState probe = state_;
-      const double a2h = probe.expand(cache_.moved_class_pencil(q, Symmetry::Symmetric, mu_, h).pencil).a2;
-      J.resize(1, 1);
-      J(0, 0) = (a2h - a2) / h;
-      return J.allFinite();
+      const double a2h = probe.expand(cache_.moved_class_pencil(q, Symmetry::Symmetric, k, h).pencil).a2;
+      d = Eigen::VectorXd::Constant(1, (a2h - a2) / h / scale_);
+      return std::isfinite(d(0));
     } catch (const std::exception& ex) {
       last_refusal_ = ex.what();
       return false;
@@ -155,6 +180,7 @@ class LongWaveAdapter : public TracedAdapter {
   std::vector<double> p_;
   int mu_;
   LongWaveState& state_;
+  double scale_ = 1;
 };
 
 // A branch that is not traced: followed at every traced point by its own small Newton.
@@ -327,7 +353,9 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
 std::vector<FollowedMode> Tracer::humps(const std::vector<double>& p, bool fine_only) {
   if (!fine_only) {
     try {
-      return humps_on(audit_grid_, p);
+      auto h = humps_on(audit_grid_, p);
+      if (!h.empty()) return h;
+      // nothing resolved at the coarse resolution (a wide channel): the fine grid decides
     } catch (const SolveError&) {
       // unresolved at the coarse resolution: the fine grid decides
     }
@@ -404,7 +432,7 @@ bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::str
   }
   LongWaveAdapter lw(*cache_, at(along, z(2)), o_.along, o_.mu, b.lw);
   Eigen::VectorXd x = lw.reduced(z);
-  const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-11, 1e-8, 30});
+  const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-10, 1e-8, 30});
   if (!r.converged) {
     if (why) *why = "long-wave neutral point (a2 = 0): " + r.message + (lw.last_refusal().empty() ? "" : " (" + lw.last_refusal() + ")");
     return false;
@@ -447,7 +475,7 @@ Competitor Tracer::demote(const Branch& b) const {
 void Tracer::row(double along, const Eigen::Vector3d& z) {
   curve_.points.push_back({along, z(2), z(1), z(0), br_.symmetry, branch_id_, br_.long_wave(),
                            br_.long_wave() ? br_.lw.c1 : -z(0) / z(1)});
-  if (std::getenv("NC_TRACE_ALL") || std::chrono::steady_clock::now() - last_line_ > std::chrono::seconds(2)) {
+  if (std::chrono::steady_clock::now() - last_line_ > std::chrono::seconds(2)) {
     std::ostringstream m;
     m << "  " << along_name() << " = " << along << ": " << mu_name() << " = " << z(2) << ", K = " << z(1) << ", "
       << symmetry_code(br_.symmetry) << (br_.long_wave() ? " long-wave" : "");
@@ -576,7 +604,7 @@ bool Tracer::trace_to(double end) {
   ao.initial_step = std::min(o_.max_step, std::abs(end - along_)) / 2;
   ao.max_step = o_.max_step;
   ao.min_step = 1e-7;
-  ao.tolerance = 1e-9;
+  ao.tolerance = br_.long_wave() ? 2e-9 : 1e-9;  // long wave: relative in mu, above a2's round-off
   adapter.set_trust(along_, br_.z(2), 2 * o_.max_step);
   bool first = true, stop = false;
   ao.on_accept = [&](double a, const Eigen::VectorXd& x) {

@@ -40,12 +40,12 @@ NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, doub
 }
 
 Eigen::Vector3d NeutralSystem::parameter_column(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
-  // Central along the tangent (second order): h = 1e-6 relative.
-  (void)at;
+  // One-sided along the tangent from the evaluation `at`: h = 1e-7 relative keeps truncation
+  // (1e-7 relative) and round-off (1e-9) below what Newton and LOCA's predictor notice.
   const std::vector<double> p = parameters_at(z(2));
-  const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
-  const ClassPencil plus = cache_->moved_class_pencil(p, s_, k, h), minus = cache_->moved_class_pencil(p, s_, k, -h);
-  return (evaluate_at(plus.pencil, z(0), z(1)).F - evaluate_at(minus.pencil, z(0), z(1)).F) / (2 * h);
+  const double h = 1e-7 * std::max(1.0, std::abs(p[k]));
+  const ClassPencil moved = cache_->moved_class_pencil(p, s_, k, h);
+  return (evaluate_at(moved.pencil, z(0), z(1)).F - at.F) / h;
 }
 
 Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {

@@ -7,7 +7,7 @@ namespace nc {
 
 char symmetry_code(Symmetry s) { return s == Symmetry::Symmetric ? 'S' : 'A'; }
 
-Pencil linearize(const BaseSystem& system, const BaseState& state, int variant) {
+Pencil linearize(const BaseSystem& system, const BaseState& state, int variant, int first_node) {
   ++work_counters().linearizations;
   const PdeProblem& problem = system.problem();
   const Grid& g = system.grid();
@@ -32,7 +32,7 @@ Pencil linearize(const BaseSystem& system, const BaseState& state, int variant) 
   const cd I(0, 1);
   std::vector<Jet<Fad>> q(nf);
   std::vector<Fad> qt(nf), r(nf), rw(nf);
-  for (int i = 0; i < n; ++i) {
+  for (int i = first_node; i < n; ++i) {
     for (int f = 0; f < nf; ++f) {
       const Jet<double>& b = base[i][f];
       q[f] = Jet<Fad>(Fad(nd, kDirs * f + V, b.v), Fad(nd, kDirs * f + X, 0.0), Fad(nd, kDirs * f + Y, b.y),

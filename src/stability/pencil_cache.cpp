@@ -1,5 +1,7 @@
 #include "neutral/stability/pencil_cache.hpp"
 
+#include "neutral/core/work_counters.hpp"
+
 namespace nc {
 
 PencilCache::PencilCache(const PdeProblem& problem, const Grid& grid) : problem_(problem), system_(problem, grid) {}
@@ -25,18 +27,78 @@ PencilCache::Entry& PencilCache::at(const std::vector<double>& p) {
   if (!joint.first.empty()) throw SolveError("outside the parameters' joint range: " + joint.second);
   // From the last solved state only: a warm start that fails means the trial point is far,
   // and the caller cuts its step; a cold homotopy there would cost more than the whole step.
-  BaseState st = have_warm_ ? solve_base_state_from(system_, p, warm_) : solve_base_state(system_, p);
-  warm_ = st;
-  have_warm_ = true;
+  BaseState st = have_warm_ ? warm_solve(p) : solve_base_state(system_, p);
   if (order_.size() >= 12) {
     entries_.erase(order_.front());
     order_.erase(order_.begin());
   }
   order_.push_back(kp);
   Entry& e = entries_[kp];
-  e.full = linearize(system_, st);
+  e.full = linearize(system_, st, 0, system_.grid().N / 2);  // only ever restricted to a class
   e.state = std::move(st);
+  factor(e);
+  warm_ = e.state;
+  warm_lu_ = *e.base_lu;
+  warm_dfdp_ = e.dfdp;
+  have_warm_ = true;
   return e;
+}
+
+void PencilCache::factor(Entry& e) {
+  if (e.base_lu) return;
+  Eigen::MatrixXd J;
+  system_.jacobian(e.state.x, e.state.p, J, &e.dfdp);
+  e.base_lu = std::make_unique<Eigen::PartialPivLU<Eigen::MatrixXd>>(J);
+}
+
+// The tangent predictor x + dx/dp (p - p_warm) and chord iterations with the warm state's
+// factored Jacobian: residuals only, no assembly (a step of a continuation moves the state
+// little, so the chord contracts fast). If it does not settle in a few iterations, the full
+// warm Newton (solve_base_state_from) decides.
+BaseState PencilCache::warm_solve(const std::vector<double>& p) {
+  ++work_counters().base_solves;
+  Eigen::VectorXd dp = Eigen::VectorXd::Zero(static_cast<int>(p.size()));
+  std::vector<bool> unknown(p.size(), false);
+  for (const auto& c : system_.constraints()) unknown[c.unknown_param] = true;
+  for (size_t k = 0; k < p.size(); ++k)
+    if (!unknown[k]) dp(k) = p[k] - warm_.p[k];
+  Eigen::VectorXd x = warm_.x + warm_lu_.solve(-(warm_dfdp_ * dp));
+  Eigen::VectorXd f;
+  const Eigen::PartialPivLU<Eigen::MatrixXd>* lu = &warm_lu_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> fresh;
+  double previous = HUGE_VAL, first = HUGE_VAL;
+  int refreshed = 0;
+  for (int it = 0; it < 20 && x.allFinite(); ++it) {
+    if (!system_.residual(x, p, f)) break;
+    const double r = f.lpNorm<Eigen::Infinity>();
+    // Converged: to round-off (what the base state feeds, a2 above all, differentiates it
+    // four times in K: a state converged only to 1e-10 gives a2 to 1e-9), i.e. below 1e-13 or
+    // where the iteration stops contracting below 1e-8 (rows of size width^2 put the floor
+    // above a fixed tolerance). Chord iterations cost a residual each.
+    if (r < 1e-13 || (r < 1e-8 && r > 0.5 * previous)) {
+      BaseState st;
+      st.x = x;
+      st.p = system_.with_unknowns(x, p);
+      st.residual = r;
+      st.newton.converged = true;
+      st.newton.iterations = it;
+      st.newton.residual = r;
+      return st;
+    }
+    if (it == 0) first = r;
+    if (!(r < 1e3 * first)) break;  // diverging: the damped Newton below
+    if (r > 0.5 * previous && r >= 1e-8) {
+      // Contracting too slowly for the old Jacobian (a long step): one new one, at x.
+      if (++refreshed > 2) break;
+      Eigen::MatrixXd J;
+      if (!system_.jacobian(x, p, J)) break;
+      fresh.compute(J);
+      lu = &fresh;
+    }
+    previous = r;
+    x -= lu->solve(f);
+  }
+  return solve_base_state_from(system_, p, warm_);
 }
 
 const ClassPencil& PencilCache::class_pencil(const std::vector<double>& p, Symmetry s) {
@@ -48,11 +110,7 @@ const ClassPencil& PencilCache::class_pencil(const std::vector<double>& p, Symme
 
 Eigen::VectorXd PencilCache::tangent(const std::vector<double>& p, int k) {
   Entry& e = at(p);
-  if (!e.base_lu) {
-    Eigen::MatrixXd J;
-    system_.jacobian(e.state.x, e.state.p, J, &e.dfdp);
-    e.base_lu = std::make_unique<Eigen::PartialPivLU<Eigen::MatrixXd>>(J);
-  }
+  factor(e);
   return e.base_lu->solve(-e.dfdp.col(k));
 }
 
@@ -63,7 +121,7 @@ ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmet
   moved.x = st.x + h * t;
   moved.p[k] += h;
   moved.p = system_.with_unknowns(moved.x, moved.p);
-  return restrict_to_class(linearize(system_, moved), problem_, system_.grid().N, s);
+  return restrict_to_class(linearize(system_, moved, 0, system_.grid().N / 2), problem_, system_.grid().N, s);
 }
 
 }  // namespace nc

@@ -23,6 +23,12 @@ class ParametrizedSystem {
   // p holds every parameter; returns false if F cannot be evaluated there (out of domain).
   virtual bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const = 0;
   virtual bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const = 0;
+  // dF/dp_k at (x, p), where the system has it cheaper or more exactly than a difference of
+  // residuals (false: the continuation differences F itself).
+  virtual bool parameter_derivative(const Eigen::VectorXd& /*x*/, const std::vector<double>& /*p*/, int /*k*/,
+                                    Eigen::VectorXd& /*dfdp*/) const {
+    return false;
+  }
 };
 
 class BaseSystem : public ParametrizedSystem {

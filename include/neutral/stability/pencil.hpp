@@ -30,8 +30,11 @@ struct Pencil {
   int size() const { return static_cast<int>(B.rows()); }
 };
 
-// variant: which of the problem's wall_row_variants() places the wall conditions.
-Pencil linearize(const BaseSystem& system, const BaseState& state, int variant = 0);
+// variant: which of the problem's wall_row_variants() places the wall conditions. Rows of
+// nodes below first_node are left zero: the symmetry classes (restrict_to_class) read only
+// the rows of nodes N/2..N, so first_node = N/2 halves the cost of a pencil that is only
+// restricted.
+Pencil linearize(const BaseSystem& system, const BaseState& state, int variant = 0, int first_node = 0);
 
 // Symmetry classes under Y -> -Y: Symmetric (fields with their declared parity, e.g. the
 // symmetric density waves of granular flow: u, nu, T even, v odd) and Antisymmetric (all

@@ -18,7 +18,7 @@ class PencilCache {
 
   struct Entry {
     BaseState state;
-    Pencil full;
+    Pencil full;  // rows of nodes N/2..N only (linearize's first_node): read through class_pencil
     std::unique_ptr<ClassPencil> classes[2];
     // The base Jacobian's LU and F_p (AD), once asked for: tangents cost one solve each.
     std::unique_ptr<Eigen::PartialPivLU<Eigen::MatrixXd>> base_lu;
@@ -41,9 +41,13 @@ class PencilCache {
   const PdeProblem& problem_;
   BaseSystem system_;
   std::vector<double> key(const std::vector<double>& p) const;  // p without the base unknowns
+  void factor(Entry& e);
+  BaseState warm_solve(const std::vector<double>& p);
   std::map<std::vector<double>, Entry> entries_;
   std::vector<std::vector<double>> order_;  // keys, oldest first: the oldest is evicted
-  BaseState warm_;
+  BaseState warm_;  // the last state solved, its Jacobian's LU and F_p: the next predictor and chord
+  Eigen::PartialPivLU<Eigen::MatrixXd> warm_lu_;
+  Eigen::MatrixXd warm_dfdp_;
   bool have_warm_ = false;
 };
 
