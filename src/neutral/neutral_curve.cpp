@@ -233,7 +233,9 @@ class Tracer {
  public:
   Tracer(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o)
       : problem_(problem), grid_(grid), p_(std::move(p)), o_(o), cache_(std::make_shared<PencilCache>(problem, grid)) {
-    int Na = o.audit_N > 0 ? o.audit_N : std::max(24, grid.N / 2);
+    // Half the grid's N did not resolve the antisymmetric hump near K = 5 at (0.235, 45) of
+    // figure 6 (N = 64): three quarters did.
+    int Na = o.audit_N > 0 ? o.audit_N : std::max(24, 3 * grid.N / 4);
     Na += Na % 2;
     audit_grid_ = grid.method == Method::Chebyshev ? make_chebyshev_grid(Na) : make_fd_grid(Na, grid.fd_order);
   }
@@ -376,7 +378,8 @@ Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
   for (const auto& m : modes)
     if (!mass || std::abs(m.omega) < std::abs(mass->omega)) mass = &m;
   if (!mass || std::abs(mass->omega) > 1e3 * K) throw SolveError("no mass mode (Omega -> 0 as K -> 0) among the resolved symmetric modes");
-  const Eigenpair& e = nearest_eigenpair(pt.dispersion().raw(K, Symmetry::Symmetric, true), mass->omega);
+  const auto raw = pt.dispersion().raw(K, Symmetry::Symmetric, true);
+  const Eigenpair& e = nearest_eigenpair(raw, mass->omega);
   c.lw.q0 = e.right;
   c.value = c.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a2;
   return c;
@@ -533,8 +536,19 @@ void Tracer::first_point() {
     }
     const auto p = at(along_, mu);
     std::vector<Competitor> kept;
-    for (auto& c : comps_)
+    bool lost = false;
+    for (auto& c : comps_) {
       if (evaluate(c, p)) kept.push_back(c);
+      else lost = lost || c.kind == Kind::FiniteK;
+    }
+    if (lost) {
+      // A hump not followed across the step (it moved or merged): the humps here, by a scan.
+      std::vector<Competitor> rescanned;
+      for (const auto& c : kept)
+        if (c.kind == Kind::LongWave) rescanned.push_back(c);
+      for (const auto& f : humps(p)) rescanned.push_back(finite_competitor(f));
+      kept = rescanned;
+    }
     comps_ = kept;
     if (!any_unstable()) break;
   }
@@ -545,14 +559,21 @@ void Tracer::first_point() {
   Branch best_branch;
   for (size_t j = 0; j < upper.size(); ++j) {
     if (upper[j].value <= 0) continue;
+    // Followed down from mu_hi in steps of at most 4% (halved where it is not followed)
+    // until it is stable: its own bracket.
     Competitor c = upper[j];
-    double lo = mu, hi = mu_hi, flo = -1, fhi = c.value;
-    {
+    double hi = mu_hi, fhi = c.value, lo = hi, flo = fhi, step = 0.04 * hi;
+    while (flo > 0 && lo > mu && step > 1e-4 * hi) {
       Competitor d = c;
-      if (!evaluate(d, at(along_, lo))) continue;
-      flo = d.value;
+      const double next = std::max(mu, lo - step);
+      if (!evaluate(d, at(along_, next))) {
+        step *= 0.5;
+        continue;
+      }
+      hi = lo, fhi = flo, c = d;
+      lo = next, flo = d.value;
     }
-    if (flo > 0) continue;
+    if (!(flo <= 0)) continue;
     int side = 0;
     for (int it = 0; it < 40 && hi - lo > 1e-4 * hi; ++it) {
       const double m = (lo * fhi - hi * flo) / (fhi - flo);
@@ -578,13 +599,20 @@ void Tracer::first_point() {
   if (best_j < 0) throw SolveError("no competitor's neutral point converged between " + mu_name() + " = " +
                                    std::to_string(mu) + " and " + std::to_string(mu_hi));
   br_ = std::move(best_branch);
-  // The others at the boundary point.
+  // The others at the boundary point, each followed down from mu_hi in steps of at most 4%.
   std::vector<Competitor> rest;
-  const auto p = at(along_, br_.z(2));
   for (size_t j = 0; j < upper.size(); ++j) {
     if (static_cast<int>(j) == best_j) continue;
     Competitor c = upper[j];
-    if (evaluate(c, p)) rest.push_back(c);
+    double m = mu_hi, step = 0.04 * mu_hi;
+    bool ok = true;
+    while (ok && m > br_.z(2)) {
+      Competitor d = c;
+      const double next = std::max(br_.z(2), m - step);
+      if (evaluate(d, at(along_, next))) c = d, m = next;
+      else if ((step *= 0.5) < 1e-4 * mu_hi) ok = false;
+    }
+    if (ok) rest.push_back(c);
   }
   comps_ = rest;
   row(along_, br_.z);
@@ -623,12 +651,18 @@ bool Tracer::trace_to(double end) {
         // the old borders still serve: they only need to keep the bordered matrix regular
       }
     }
-    // Competitors at the accepted point: the first one unstable there ends the run.
+    // Competitors at the accepted point: one unstable there ends the run; of several, the one
+    // whose growth crossed zero first between the last row and this one (linear in `along`).
     const auto p = at(a, z(2));
-    for (size_t j = 0; j < comps_.size() && !stop; ++j) {
-      if (std::isfinite(comps_[j].active_from) && (o_.to - o_.from) * (a - comps_[j].active_from) < 0) continue;
-      if (!evaluate(comps_[j], p)) continue;  // lost; the next audit finds it again if it matters
-      if (comps_[j].value > 0) stop = true, crossing_ = static_cast<int>(j);
+    double first_cross = HUGE_VAL;
+    for (size_t j = 0; j < comps_.size(); ++j) {
+      Competitor& c = comps_[j];
+      if (std::isfinite(c.active_from) && (o_.to - o_.from) * (a - c.active_from) < 0) continue;
+      const double before = c.value;
+      if (!evaluate(c, p)) continue;  // lost; the next audit finds it again if it matters
+      if (c.value <= 0) continue;
+      const double t = before < 0 ? before / (before - c.value) : 0.0;
+      if (t < first_cross) first_cross = t, stop = true, crossing_ = static_cast<int>(j);
     }
     if (!stop && br_.kind == Kind::FiniteK && z(1) < o_.long_wave_K) {
       for (size_t j = 0; j < comps_.size(); ++j)
@@ -689,6 +723,13 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
         return false;
       }
       vlo = d.value;
+    }
+    if (!(vlo <= 0 && vhi > 0)) {
+      std::ostringstream m;
+      m << "branch switch between " << along_name() << " = " << a0 << " and " << a1 << ": the competitor's growth "
+        << vlo << ", " << vhi << " does not change sign there";
+      curve_.message = m.str();
+      return false;
     }
     Eigen::Vector3d tl = z0, th = z1, ts = z1;
     double as = a1;

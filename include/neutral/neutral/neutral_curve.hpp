@@ -55,7 +55,7 @@ struct TraceOptions {
   std::vector<double> K_grid;       // for the start scan and the audits
   double long_wave_K = 0.02;        // optimal K below this: long-wave onset
   double stable_side = 1e-3;        // audits look at mu (1 - stable_side)
-  int audit_N = 0;                  // resolution of scan and audits (0: half the grid's N, at least 24)
+  int audit_N = 0;                  // resolution of scan and audits (0: 3/4 of the grid's N, at least 24)
   std::function<void(const std::string&)> progress;  // accepted rows (every few seconds) and switches
 };
 
