@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "neutral/continuation/arclength.hpp"
 #include "neutral/core/work_counters.hpp"
@@ -302,22 +303,42 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
   const DispersionRelation& d = pt.dispersion();
   const auto& Ks = o_.K_grid;
   const size_t n = Ks.size();
+  // The two classes on the two cores: each its own spectra over the K grid (the dispersion
+  // relation is read-only here).
+  struct ClassScan {
+    std::vector<Mode> best;
+    std::vector<double> gr;
+    Mode unresolved;
+  };
+  ClassScan scans[2];
+  auto scan = [&](int c) {
+    const Symmetry s = c ? Symmetry::Antisymmetric : Symmetry::Symmetric;
+    ClassScan& sc = scans[c];
+    sc.best.resize(n);
+    sc.gr.assign(n, -HUGE_VAL);
+    sc.unresolved.omega = cd(-HUGE_VAL, 0);
+    for (size_t k = 0; k < n; ++k) {
+      const auto m = d.modes(Ks[k], s, 1, false, &sc.unresolved);
+      if (!m.empty()) sc.best[k] = m[0], sc.gr[k] = m[0].growth();
+    }
+  };
+  std::thread other(scan, 1);
+  scan(0);
+  other.join();
   std::vector<std::pair<Symmetry, Mode>> found;
   Mode unresolved;
   unresolved.omega = cd(-HUGE_VAL, 0);
   double top = -HUGE_VAL;
-  for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
-    std::vector<Mode> best(n);
-    std::vector<double> gr(n, -HUGE_VAL);
-    for (size_t k = 0; k < n; ++k) {
-      const auto m = d.modes(Ks[k], s, 1, false, &unresolved);
-      if (!m.empty()) best[k] = m[0], gr[k] = m[0].growth(), top = std::max(top, gr[k]);
-    }
+  for (int c = 0; c < 2; ++c) {
+    const Symmetry s = c ? Symmetry::Antisymmetric : Symmetry::Symmetric;
+    const auto& gr = scans[c].gr;
+    if (scans[c].unresolved.growth() > unresolved.growth()) unresolved = scans[c].unresolved;
+    for (size_t k = 0; k < n; ++k) top = std::max(top, gr[k]);
     for (size_t k = 0; k < n; ++k) {
       if (!std::isfinite(gr[k])) continue;
       const bool interior = k > 0 && k + 1 < n && gr[k] >= gr[k - 1] && gr[k] >= gr[k + 1];
       const bool high_end = k + 1 == n && n > 1 && gr[k] > gr[k - 1];
-      if (interior || high_end) found.push_back({s, best[k]});
+      if (interior || high_end) found.push_back({s, scans[c].best[k]});
     }
   }
   // A growing physical mode the grid resolves only to 1e-2 and that grows faster than every
