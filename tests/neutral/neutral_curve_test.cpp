@@ -64,11 +64,13 @@ TEST(NeutralCurve, TracedBoundaryMatchesBruteForceBisection) {
   }
 }
 
-// Across the symmetric -> antisymmetric switch of figure 6 (near nubar = 0.248 at N = 64): one
+// Across the symmetric -> antisymmetric switch of figure 6 (nubar = 0.2451 at N = 64): one
 // switch is recorded, at the codimension-2 point where both branches are neutral: the largest
 // growth of each class, maximised in K near the recorded K, within 1e-6 of zero, and the two
-// branches' widths equal to 1e-6 relative there (secant on the width difference, each width
-// from its own bordered Newton, after the bisection of the safety net brackets it).
+// branches' widths equal to 1e-6 relative there. The antisymmetric hump near K = 5 is born
+// between nubar 0.235 and 0.241 (no competitor at the start): the audit at 0.26 finds it
+// unstable, and the trace restarts from the audit at 0.235 with it (regula falsi on its growth
+// at the traced point).
 TEST(NeutralCurve, SwitchPointHasBothModesNeutral) {
   const Grid g = make_chebyshev_grid(64);
   // 40 K (spacing factor 1.19): with 20 the antisymmetric hump near K = 4.95 falls between
@@ -89,4 +91,44 @@ TEST(NeutralCurve, SwitchPointHasBothModesNeutral) {
   for (const auto& pt2 : curve.points)
     if (std::abs(pt2.along - sw.along) < 1e-12 && pt2.branch == sw.from_branch)
       EXPECT_NEAR(pt2.mu, sw.mu, 1e-6 * sw.mu);
+}
+
+// The A -> long-wave switch of figure 6 (N = 64), solved as the codimension-2 point where the
+// antisymmetric hump is neutral at its optimal K and the mass mode's a2 = 0. Checked
+// independently of the tracer's own conditions: the A hump's largest growth by Brent on QZ
+// spectra (resolution-checked) within 1e-6 of zero, and a2 from the dense mass-mode eigenvalue
+// at two tiny K (Richardson on Re Omega / K^2 = a2 + a4 K^2: a4 is -7e4 there, which is why the
+// old probe at K = 0.01 put the switch at 0.3065, where a2 = 7.1) within 1e-4 of zero.
+TEST(NeutralCurve, LongWaveSwitchIsWhereA2VanishesWithTheHumpNeutral) {
+  const Grid g = make_chebyshev_grid(64);
+  const TraceOptions o = nubar_trace(0.30, 0.31, 50, 75, 0.01, 0.005, 40);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, granular_params(0.30, 60, 0.5), o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_EQ(curve.switches.size(), 1u);
+  const BranchSwitch& sw = curve.switches[0];
+  EXPECT_EQ(sw.from_symmetry, Symmetry::Antisymmetric);
+  EXPECT_TRUE(sw.long_wave_to);
+  std::cout << "A -> long-wave switch at nubar " << sw.along << ", width " << sw.mu << "\n";
+  const StabilityPoint pt(problem, g, granular_params(sw.along, sw.mu, 0.5));
+  const Maximum m = maximise_growth(pt.dispersion(), Symmetry::Antisymmetric, 0.8 * sw.K_from, sw.K_from, 1.25 * sw.K_from, 1e-7);
+  EXPECT_LT(std::abs(m.mode.growth()), 1e-6) << "A hump growth " << m.mode.growth();
+  double f[2];
+  int k = 0;
+  for (double K : {2.5e-4, 5e-4}) {
+    const auto modes = pt.dispersion().modes(K, Symmetry::Symmetric, 8);
+    ASSERT_FALSE(modes.empty());
+    const Mode* mass = &modes[0];
+    for (const auto& x : modes)
+      if (std::abs(x.omega) < std::abs(mass->omega)) mass = &x;
+    f[k++] = mass->omega.real() / (K * K);
+  }
+  const double a2 = (4 * f[0] - f[1]) / 3;
+  std::cout << "dense a2 at the switch: " << a2 << " (Re Omega/K^2: " << f[0] << ", " << f[1] << ")\n";
+  EXPECT_LT(std::abs(a2), 1e-4);  // measured -2.4e-5: the a6 K^4 remainder of the Richardson step
+  // The long-wave rows carry K = 0 and the kinematic wave speed.
+  for (const auto& p : curve.points)
+    if (p.long_wave) {
+      EXPECT_EQ(p.K, 0.0);
+      EXPECT_TRUE(std::isfinite(p.speed));
+    }
 }
