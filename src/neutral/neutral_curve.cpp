@@ -17,6 +17,7 @@ namespace nc {
 namespace {
 
 enum class Kind { FiniteK, LongWave };
+constexpr int kHumpLeavesZero = -2;  // crossing_: a4 turned positive on the long-wave branch
 
 // What LOCA traces, with the guards every traced system shares. LOCA scales the arclength so
 // that the parameter's share stays near one half, so a step can move `along` much further
@@ -121,7 +122,11 @@ struct LongWaveState {
 };
 
 // The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
-// mode's growth, by its regular expansion in K): x = (mu). da2/dmu moves the base state along
+// mode's growth, by its regular expansion in K): x = (ln mu), traced with the plain Euclidean
+// arclength in (ln mu, along) (LOCA's arclength scaling degenerates with one unknown where
+// dmu/dalong = 0: on the source wall the trace stalled at the width minimum near nubar
+// 0.0737), and ln mu makes the steep stretch near a switch (65 -> 39 over 0.005 in nubar) as
+// long as the rest. da2/dmu moves the base state along
 // its tangent (one assembly). F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
 // F is then the relative error of mu, and a tolerance on it one on the width (a2 itself has a
 // round-off floor near 1e-8 at width 60, where da2/dmu = 0.33: 5e-10 in mu relative).
@@ -130,17 +135,17 @@ class LongWaveAdapter : public TracedAdapter {
   LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state)
       : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state) {
     Eigen::VectorXd d;
-    if (parameter_derivative(Eigen::VectorXd::Constant(1, p_[mu_]), p_, mu_, d) && d(0) != 0)
+    if (parameter_derivative(reduced(Eigen::Vector3d(0, 0, p_[mu_])), p_, mu_, d) && d(0) != 0)
       scale_ = std::abs(d(0) * p_[mu_]) * scale_;
   }
   int size() const override { return 1; }
-  Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return Eigen::Vector3d(0, 0, x(0)); }
-  Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return Eigen::VectorXd::Constant(1, z(2)); }
+  Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return Eigen::Vector3d(0, 0, std::exp(x(0))); }
+  Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return Eigen::VectorXd::Constant(1, std::log(z(2))); }
   bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override {
     if (!trusted(x, p)) return false;
     try {
       f.resize(1);
-      f(0) = state_.expand(cache_.class_pencil(at(p, x(0)), Symmetry::Symmetric).pencil).a2 / scale_;
+      f(0) = state_.expand(cache_.class_pencil(at(p, full(x)(2)), Symmetry::Symmetric).pencil).a2 / scale_;
       return std::isfinite(f(0));
     } catch (const std::exception& ex) {
       last_refusal_ = ex.what();
@@ -150,14 +155,14 @@ class LongWaveAdapter : public TracedAdapter {
   bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override {
     Eigen::VectorXd d;
     if (!parameter_derivative(x, p, mu_, d)) return false;
-    J = d;
+    J = d * full(x)(2);  // dF/d(ln mu)
     return true;
   }
   // da2/dp_k: the base state moved along its tangent in p_k (one assembly), one-sided.
   bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override {
     if (!trusted(x, p)) return false;
     try {
-      const std::vector<double> q = at(p, x(0));
+      const std::vector<double> q = at(p, full(x)(2));
       const double a2 = state_.expand(cache_.class_pencil(q, Symmetry::Symmetric).pencil).a2;
       const double h = 1e-7 * std::max(1.0, std::abs(q[k]));
       LongWaveState probe = state_;
@@ -267,6 +272,7 @@ class Tracer {
   // failure (curve_.message set).
   bool trace_to(double end);
   bool switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j);
+  bool hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1);
   bool audit();
   void row(double along, const Eigen::Vector3d& z);
   void say(const std::string& line) {
@@ -654,6 +660,7 @@ bool Tracer::trace_to(double end) {
   ao.max_step = o_.max_step;
   ao.min_step = 1e-7;
   ao.tolerance = br_.long_wave() ? 2e-9 : 1e-9;  // long wave: relative in mu, above a2's round-off
+  ao.scale_arclength = !br_.long_wave();
   adapter.set_trust(along_, br_.z(2), 2 * o_.max_step);
   bool first = true, stop = false;
   ao.on_accept = [&](double a, const Eigen::VectorXd& x) {
@@ -684,6 +691,15 @@ bool Tracer::trace_to(double end) {
       if (c.value <= 0) continue;
       const double t = before < 0 ? before / (before - c.value) : 0.0;
       if (t < first_cross) first_cross = t, stop = true, crossing_ = static_cast<int>(j);
+    }
+    if (!stop && br_.long_wave()) {
+      // a4 > 0 on the long-wave branch: Re Omega = a4 K^4 > 0 at a2 = 0, a finite-K hump has
+      // left K = 0 and is unstable first.
+      try {
+        if (br_.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a4 > 0) stop = true, crossing_ = kHumpLeavesZero;
+      } catch (const std::exception&) {
+        // the expansion at the accepted point was just computed; a failure here is caught there
+      }
     }
     if (!stop && br_.kind == Kind::FiniteK && z(1) < o_.long_wave_K) {
       for (size_t j = 0; j < comps_.size(); ++j)
@@ -834,6 +850,111 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
   return true;
 }
 
+// The long-wave branch's a4 changes sign between rows a0 (negative) and a1 (positive): the
+// codimension-2 point a2 = a4 = 0, where a finite-K hump leaves K = 0, solved by regula falsi
+// on a4 along the long-wave branch. The new branch (the symmetric hump) starts at a1, its
+// maximum over K found from the mass mode's eigenvalue on a few small K and followed.
+bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1) {
+  auto a4_at = [&](double a, Eigen::Vector3d& z, std::string& why) {
+    if (!neutral_point(br_, a, z, &why)) return static_cast<double>(NAN);
+    return br_.lw.expand(cache_->class_pencil(at(a, z(2)), Symmetry::Symmetric).pencil).a4;
+  };
+  std::string why;
+  Eigen::Vector3d zl = z0, zh = z1;
+  double lo = a0, hi = a1, flo = a4_at(a0, zl, why), fhi = a4_at(a1, zh, why);
+  if (!(flo <= 0 && fhi > 0)) {
+    curve_.message = "long-wave branch near " + along_name() + " = " + std::to_string(a1) + ": a4 does not change sign (" + why + ")";
+    return false;
+  }
+  double as = a1;
+  Eigen::Vector3d zs = zh;
+  int side = 0;
+  for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+    const double m = (lo * fhi - hi * flo) / (fhi - flo);
+    Eigen::Vector3d zm = zl + (m - lo) / (hi - lo) * (zh - zl);
+    const double fm = a4_at(m, zm, why);
+    if (!std::isfinite(fm)) {
+      curve_.message = "long-wave branch at " + along_name() + " = " + std::to_string(m) + ": " + why;
+      return false;
+    }
+    as = m, zs = zm;
+    if (std::abs(fm) < 1e-10) break;
+    if (fm > 0) {
+      hi = m, fhi = fm, zh = zm;
+      if (side == 1) flo *= 0.5;
+      side = 1;
+    } else {
+      lo = m, flo = fm, zl = zm;
+      if (side == -1) fhi *= 0.5;
+      side = -1;
+    }
+  }
+  // The hump at a1: the mass mode continued to a few small K (nearest the expansion's
+  // eigenvalue), the largest growth followed to its maximum.
+  Eigen::Vector3d z1n = z1;
+  if (!neutral_point(br_, a1, z1n, &why)) {
+    curve_.message = "long-wave branch at " + along_name() + " = " + std::to_string(a1) + ": " + why;
+    return false;
+  }
+  const auto p1 = at(a1, z1n(2));
+  const ClassPencil& cp = cache_->class_pencil(p1, Symmetry::Symmetric);
+  const LongWaveExpansion e = br_.lw.expand(cp.pencil);
+  FollowedMode best;
+  double top = -HUGE_VAL;
+  for (double K : {0.02, 0.05, 0.1, 0.2, 0.4}) {
+    const auto raw = generalized_eigen(cp.pencil.L(K), cp.pencil.B.cast<cd>(), true, true);
+    if (raw.empty()) continue;
+    const Eigenpair& ep = nearest_eigenpair(raw, long_wave_omega(e, K));
+    if (ep.omega.real() > top) {
+      top = ep.omega.real();
+      best.symmetry = Symmetry::Symmetric;
+      best.K = K;
+      best.omega = ep.omega;
+      best.right = ep.right;
+      best.left = ep.left;
+    }
+  }
+  const FollowResult r = follow_to_maximum(cp.pencil, best, 1e-10, 40, 1e-4);
+  curve_.competitor_solves += r.solves;
+  if (!r.converged) {
+    curve_.message = "the hump leaving K = 0 near " + along_name() + " = " + std::to_string(as) + ": " + r.message;
+    return false;
+  }
+  Branch nb = promote(finite_competitor(best), a1, Eigen::Vector3d(best.omega.imag(), best.K, z1n(2)));
+  Eigen::Vector3d zn = nb.z;
+  if (!neutral_point(nb, a1, zn, &why)) {
+    curve_.message = "the hump leaving K = 0 near " + along_name() + " = " + std::to_string(as) + ": " + why;
+    return false;
+  }
+  nb.z = zn;
+  row(as, zs);
+  BranchSwitch sw;
+  sw.along = as;
+  sw.mu = zs(2);
+  sw.from_branch = branch_id_;
+  sw.from_symmetry = br_.symmetry;
+  sw.K_from = 0;
+  sw.long_wave_from = true;
+  br_.z = zs;
+  comps_.push_back(demote(br_));
+  br_ = std::move(nb);
+  ++branch_id_;
+  sw.to_branch = branch_id_;
+  sw.to_symmetry = br_.symmetry;
+  sw.K_to = 0;  // the hump leaves K = 0 there; its K at the next row is the first row's
+  sw.long_wave_to = false;
+  curve_.switches.push_back(sw);
+  std::ostringstream m;
+  m << "  branch switch at " << along_name() << " = " << sw.along << ": S long-wave -> S finite K (a4 = 0, the hump leaves K = 0), "
+    << mu_name() << " = " << sw.mu;
+  say(m.str());
+  along_ = a1;
+  row(along_, br_.z);
+  const auto p = at(along_, br_.z(2));
+  for (auto& cc : comps_) evaluate(cc, p);
+  return true;
+}
+
 // A full scan at coarse N just on the stable side of the last row: humps nobody follows join
 // the competitors. One already unstable means a switch was missed since an earlier audit: it
 // is followed back over the rows to the last audit where it was stable, the trace is restored
@@ -938,6 +1059,10 @@ NeutralCurve Tracer::run() {
           if (!audit()) return curve_;
           next_audit = along_ + dir * o_.chunk;  // after a restore: from the audit restored to
         }
+        continue;
+      }
+      if (crossing_ == kHumpLeavesZero) {
+        if (!hump_leaves_zero(along_, br_.z, cross_along_, cross_z_)) return curve_;
         continue;
       }
       if (crossing_ < 0) return curve_;  // failed; message set

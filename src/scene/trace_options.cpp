@@ -19,14 +19,14 @@ std::vector<KeySpec> neutral_trace_keys() {
   from.help = "start of the range of `along`";
   KeySpec to{"neutral.to", KeyType::Number};
   to.help = "end of the range of `along`";
-  const KeySpec nk = integer_key("neutral.n_K", "24", 5, 1000, "wavenumbers of the safety-net spectra (geometric from K_min to K_max)");
+  const KeySpec nk = integer_key("neutral.n_K", "24", 5, 1000, "wavenumbers of the start scan and the audits (geometric from K_min to K_max)");
   return {along, mu, from, to,
           positive_key("neutral.mu_min", "5", "lower end of the bracket for the first critical value"),
           positive_key("neutral.mu_max", "60", "upper end of the bracket for the first critical value"),
-          positive_key("neutral.chunk", "0.05", "LOCA runs between two safety-net checks, in units of `along`"),
+          positive_key("neutral.chunk", "0.05", "audits (full spectra at 3/4 N) every chunk in `along`"),
           positive_key("neutral.max_step", "0.02", "largest arclength step"),
-          positive_key("neutral.K_min", "0.01", "smallest K of the safety net"),
-          positive_key("neutral.K_max", "8", "largest K of the safety net"), nk,
+          positive_key("neutral.K_min", "0.01", "smallest K of the scan and the audits"),
+          positive_key("neutral.K_max", "8", "largest K of the scan and the audits"), nk,
           positive_key("neutral.long_wave_K", "0.02", "an optimal K below this is a long-wave onset")};
 }
 
