@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "base_fixture.hpp"
+#include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/brute_force.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
@@ -84,13 +85,21 @@ void OrrSommerfeldCriticalPoint(benchmark::State& state) {
 }
 BENCHMARK(OrrSommerfeldCriticalPoint)->Unit(benchmark::kMillisecond);
 
-// yaml/figure6.yaml's whole boundary: nubar 0.05 -> 0.6, N = 64, safety net 40 K (one run).
-TraceOptions figure6_options() { return nc::testing::nubar_trace(0.05, 0.6, 8, 60, 0.05, 0.02, 40); }
+// yaml/figure6.yaml's whole boundary: nubar 0.05 -> 0.6, N = 64, audits every 0.1 over 40 K
+// (one run); counters: rows, and the work of the run (work_counters()).
+TraceOptions figure6_options() { return nc::testing::nubar_trace(0.05, 0.6, 8, 60, 0.1, 0.02, 40); }
 void Figure6Boundary(benchmark::State& state) {
   const Grid g = make_chebyshev_grid(64);
   for (auto _ : state) {
+    const WorkCounters& w = work_counters();
+    const long l0 = w.linearizations, b0 = w.bordered_lus, d0 = w.dense_spectra, s0 = w.base_solves;
     const NeutralCurve c = trace_neutral_curve(problem, g, nc::testing::granular_params(0.05, 33.3, 0.5), figure6_options());
     state.counters["points"] = static_cast<double>(c.points.size());
+    state.counters["audits"] = c.safety_checks;
+    state.counters["linearizations"] = static_cast<double>(w.linearizations - l0);
+    state.counters["bordered_lus"] = static_cast<double>(w.bordered_lus - b0);
+    state.counters["dense_spectra"] = static_cast<double>(w.dense_spectra - d0);
+    state.counters["base_solves"] = static_cast<double>(w.base_solves - s0);
     if (!c.complete) state.SkipWithError(c.message.c_str());
   }
 }
