@@ -210,6 +210,28 @@ struct Branch {
   bool long_wave() const { return kind == Kind::LongWave; }
 };
 
+// Illinois regula falsi on a root bracketed by f(lo) <= 0 < f(hi): one evaluation a step, the
+// end kept twice in a row has its value halved (superlinear, and it never stalls on one side).
+struct IllinoisBracket {
+  double lo, hi, flo, fhi;
+  int side = 0;
+  double next() const { return (lo * fhi - hi * flo) / (fhi - flo); }
+  double fraction(double m) const { return (m - lo) / (hi - lo); }
+  // True if m replaced hi.
+  bool update(double m, double fm) {
+    if (fm > 0) {
+      hi = m, fhi = fm;
+      if (side == 1) flo *= 0.5;
+      side = 1;
+      return true;
+    }
+    lo = m, flo = fm;
+    if (side == -1) fhi *= 0.5;
+    side = -1;
+    return false;
+  }
+};
+
 Competitor finite_competitor(const FollowedMode& f) {
   Competitor c;
   c.mode = f;
@@ -601,20 +623,13 @@ void Tracer::first_point() {
       lo = next, flo = d.value;
     }
     if (!(flo <= 0)) continue;
-    int side = 0;
-    for (int it = 0; it < 40 && hi - lo > 1e-4 * hi; ++it) {
-      const double m = (lo * fhi - hi * flo) / (fhi - flo);
+    IllinoisBracket br{lo, hi, flo, fhi};
+    for (int it = 0; it < 40 && br.hi - br.lo > 1e-4 * br.hi; ++it) {
+      const double m = br.next();
       if (!evaluate(c, at(along_, m))) break;
-      if (c.value > 0) {
-        hi = m, fhi = c.value;
-        if (side == 1) flo *= 0.5;
-        side = 1;
-      } else {
-        lo = m, flo = c.value;
-        if (side == -1) fhi *= 0.5;
-        side = -1;
-      }
+      br.update(m, c.value);
     }
+    lo = br.lo, hi = br.hi, flo = br.flo, fhi = br.fhi;
     const double guess_mu = lo - flo * (hi - lo) / (fhi - flo);
     Eigen::Vector3d z(c.mode.omega.imag(), c.mode.K, guess_mu);
     if (!evaluate(c, at(along_, guess_mu))) continue;
@@ -770,12 +785,11 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
     }
     Eigen::Vector3d tl = z0, th = z1, ts = z1;
     double as = a1;
-    int side = 0;
     std::string why;
+    IllinoisBracket br{lo, hi, vlo, vhi};
     for (int it = 0; it < 80; ++it) {
-      const double m = (lo * vhi - hi * vlo) / (vhi - vlo);
-      const double t = (m - lo) / (hi - lo);
-      Eigen::Vector3d tm = tl + t * (th - tl);
+      const double m = br.next();
+      Eigen::Vector3d tm = tl + br.fraction(m) * (th - tl);
       Competitor d = c;
       if (!neutral_point(br_, m, tm, &why) || !evaluate(d, at(m, tm(2)))) {
         curve_.message = "branch switch at " + along_name() + " = " + std::to_string(m) + ": " + why;
@@ -783,16 +797,8 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
       }
       c = d;
       as = m, ts = tm;
-      if (std::abs(d.value) <= 1e-12 || hi - lo <= 1e-14 * std::max(1.0, std::abs(m))) break;
-      if (d.value > 0) {
-        hi = m, vhi = d.value, th = tm;
-        if (side == 1) vlo *= 0.5;
-        side = 1;
-      } else {
-        lo = m, vlo = d.value, tl = tm;
-        if (side == -1) vhi *= 0.5;
-        side = -1;
-      }
+      if (std::abs(d.value) <= 1e-12 || br.hi - br.lo <= 1e-14 * std::max(1.0, std::abs(m))) break;
+      (br.update(m, d.value) ? th : tl) = tm;
     }
     // The new branch's neutral point there: the competitor's (omega, K) at the traced mu,
     // polished by its own bordered Newton.
@@ -868,10 +874,10 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
   }
   double as = a1;
   Eigen::Vector3d zs = zh;
-  int side = 0;
-  for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
-    const double m = (lo * fhi - hi * flo) / (fhi - flo);
-    Eigen::Vector3d zm = zl + (m - lo) / (hi - lo) * (zh - zl);
+  IllinoisBracket br{lo, hi, flo, fhi};
+  for (int it = 0; it < 60 && br.hi - br.lo > 1e-12; ++it) {
+    const double m = br.next();
+    Eigen::Vector3d zm = zl + br.fraction(m) * (zh - zl);
     const double fm = a4_at(m, zm, why);
     if (!std::isfinite(fm)) {
       curve_.message = "long-wave branch at " + along_name() + " = " + std::to_string(m) + ": " + why;
@@ -879,15 +885,7 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
     }
     as = m, zs = zm;
     if (std::abs(fm) < 1e-10) break;
-    if (fm > 0) {
-      hi = m, fhi = fm, zh = zm;
-      if (side == 1) flo *= 0.5;
-      side = 1;
-    } else {
-      lo = m, flo = fm, zl = zm;
-      if (side == -1) fhi *= 0.5;
-      side = -1;
-    }
+    (br.update(m, fm) ? zh : zl) = zm;
   }
   // The hump at a1: the mass mode continued to a few small K (nearest the expansion's
   // eigenvalue), the largest growth followed to its maximum.
