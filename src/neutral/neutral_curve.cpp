@@ -868,14 +868,21 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
   std::string why;
   Eigen::Vector3d zl = z0, zh = z1;
   double lo = a0, hi = a1, flo = a4_at(a0, zl, why), fhi = a4_at(a1, zh, why);
-  if (!(flo <= 0 && fhi > 0)) {
-    curve_.message = "long-wave branch near " + along_name() + " = " + std::to_string(a1) + ": a4 does not change sign (" + why + ")";
-    return false;
-  }
   double as = a1;
   Eigen::Vector3d zs = zh;
+  if (flo > 0 && fhi > 0) {
+    // a4 > 0 already at the row the run started from (the start of a branch, or of a run
+    // after an audit): the hump leaves from there.
+    as = a0, zs = zl;
+  } else if (!(flo <= 0 && fhi > 0)) {
+    std::ostringstream m;
+    m << "long-wave branch between " << along_name() << " = " << a0 << " and " << a1 << ": a4 does not change sign ("
+      << flo << ", " << fhi << (why.empty() ? "" : "; " + why) << ")";
+    curve_.message = m.str();
+    return false;
+  }
   IllinoisBracket br{lo, hi, flo, fhi};
-  for (int it = 0; it < 60 && br.hi - br.lo > 1e-12; ++it) {
+  for (int it = 0; it < 60 && flo <= 0 && br.hi - br.lo > 1e-12; ++it) {
     const double m = br.next();
     Eigen::Vector3d zm = zl + br.fraction(m) * (zh - zl);
     const double fm = a4_at(m, zm, why);

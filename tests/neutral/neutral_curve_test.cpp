@@ -132,3 +132,4 @@ TEST(NeutralCurve, LongWaveSwitchIsWhereA2VanishesWithTheHumpNeutral) {
       EXPECT_TRUE(std::isfinite(p.speed));
     }
 }
+
