@@ -3,9 +3,8 @@
 # the dominant branch (bordered system in omega, K, width) followed in nubar by LOCA's
 # arclength Stepper, every competing hump and the long-wave mass mode followed at each row,
 # switches solved as codimension-2 points, audits (full spectra at N = 48) every 0.1 in nubar.
-# Long-wave rows solve a2 = 0 exactly. The source wall (--set wall.e_w=0.97) does not complete
-# yet: it stops near nubar 0.12 where the long-wave onset turns into a finite-K one (see
-# docs/validation.md).
+# Long-wave rows solve a2 = 0 exactly. --set wall.e_w=0.97 gives the source wall's boundary
+# (its long-wave onset turns into a finite-K one at nubar 0.1092, where a4 = 0).
 # Expect (paper): stable for narrow channels (large d/Delta), unstable for wide ones, at every
 # nubar; the stable range largest near nubar = 0.3; three branches; points A (0.15, 33.3),
 # B (0.40, 33.3) and C (0.15, 66) unstable.
