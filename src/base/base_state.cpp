@@ -25,6 +25,16 @@ std::string describe(const BaseSystem& s, const std::vector<double>& p) {
 // grid is the likely cause.
 constexpr double kUnresolved = 1e-6;
 
+// "last residual 3.2e-07 (backward error 1.1e-15)": the max-norm of F and, once a Jacobian was
+// formed, the residual relative to the row scale |J| |x| that the Newton tolerance is set on.
+std::string residual_text(const NewtonResult& r) {
+  std::ostringstream o;
+  o.precision(2);
+  o << "last residual " << r.residual;
+  if (std::isfinite(r.relative_residual)) o << " (backward error " << r.relative_residual << ")";
+  return o.str();
+}
+
 std::string resolution_note(const BaseSystem& s, const Eigen::VectorXd& x, const std::vector<double>& p,
                             const std::string& where) {
   BaseState st;
@@ -88,8 +98,8 @@ BaseState solve_base_state_from(const BaseSystem& system, const std::vector<doub
   if (dp.lpNorm<Eigen::Infinity>() == 0) {
     r = solve_newton(system, x, p);
     if (!r.converged)
-      throw SolveError("base state: Newton failed (" + r.message + ") at " + describe(system, p) + ", last residual " +
-                       std::to_string(r.residual) + resolution_note(system, warm.x, warm.p, "the warm start"));
+      throw SolveError("base state: Newton failed (" + r.message + ") at " + describe(system, p) + ", " + residual_text(r) +
+                       resolution_note(system, warm.x, warm.p, "the warm start"));
     return finish(system, x, p, r);
   }
   while (t < 1.0) {
@@ -108,8 +118,8 @@ BaseState solve_base_state_from(const BaseSystem& system, const std::vector<doub
       dt = std::min(1.0, 2 * dt);
     } else if ((dt *= 0.5) < 1.0 / 64) {
       throw SolveError("base state: Newton failed (" + r.message + ") at " + describe(system, q) +
-                       " continuing from a solved state at " + describe(system, warm.p) + ", last residual " +
-                       std::to_string(r.residual) + resolution_note(system, x, params_at(t), "the last converged state"));
+                       " continuing from a solved state at " + describe(system, warm.p) + ", " + residual_text(r) +
+                       resolution_note(system, x, params_at(t), "the last converged state"));
     }
   }
   return finish(system, x, p, r);
@@ -129,8 +139,8 @@ BaseState solve_base_state(const BaseSystem& system, const std::vector<double>& 
   Eigen::VectorXd y = system.guess(q);
   NewtonResult r0 = solve_newton(system, y, q);
   if (!r0.converged)
-    throw SolveError("base state: Newton failed from the guess (" + r.message + ", last residual " +
-                     std::to_string(r.residual) + ") and at the defaults, at " + describe(system, p));
+    throw SolveError("base state: Newton failed from the guess (" + r.message + ", " + residual_text(r) +
+                     ") and at the defaults, at " + describe(system, p));
   for (size_t k = 0; k < info.size(); ++k) {
     if (info[k].yaml_path.empty() || q[k] == p[k]) continue;
     ArclengthOptions o;
@@ -157,7 +167,7 @@ BaseState solve_base_state(const BaseSystem& system, const std::vector<double>& 
   r = solve_newton(system, y, p);
   if (!r.converged)
     throw SolveError("base state: Newton failed after continuation (" + r.message + ") at " + describe(system, p) +
-                     ", last residual " + std::to_string(r.residual) + resolution_note(system, continued, q, "the end of the continuation"));
+                     ", " + residual_text(r) + resolution_note(system, continued, q, "the end of the continuation"));
   return finish(system, y, p, r);
 }
 

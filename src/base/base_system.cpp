@@ -148,11 +148,26 @@ std::vector<std::vector<Jet<double>>> BaseSystem::full_state(const Eigen::Vector
   return out;
 }
 
+namespace {
+// max_i |F_i| / (|J| |x|)_i: the componentwise (Oettli-Prager) backward error of x, each row
+// measured against the size of the terms it sums. A row whose terms all vanish counts only if
+// F vanishes there too.
+double backward_error(const Eigen::VectorXd& f, const Eigen::VectorXd& row_scale) {
+  double worst = 0;
+  for (Eigen::Index i = 0; i < f.size(); ++i) {
+    const double a = std::abs(f(i));
+    if (a == 0) continue;
+    worst = std::max(worst, row_scale(i) > 0 ? a / row_scale(i) : HUGE_VAL);
+  }
+  return worst;
+}
+}  // namespace
+
 NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, const std::vector<double>& p,
                           const NewtonOptions& options) {
   NewtonResult res;
   Eigen::VectorXd f, trial_f;
-  Eigen::MatrixXd J;
+  Eigen::MatrixXd J, absJ;
   if (!system.residual(x, p, f)) {
     res.message = "residual not finite at the starting point";
     res.residual = HUGE_VAL;
@@ -160,13 +175,23 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
   }
   double norm = f.lpNorm<Eigen::Infinity>();
   res.residual_history.push_back(norm);
+  // Converged: F below the absolute tolerance, or (once a Jacobian is known) the backward error
+  // below the relative one. The second is what a fine grid can reach: rows of D2 grow like N^4,
+  // so the absolute round-off floor of F grows with N while the backward error stays at 1e-16.
+  auto relative = [&] { return absJ.size() ? backward_error(f, absJ * x.cwiseAbs()) : HUGE_VAL; };
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (norm < options.tolerance) {
+    if (norm < options.tolerance || res.relative_residual < options.relative_tolerance) {
       res.converged = true;
       break;
     }
     if (!system.jacobian(x, p, J)) {
       res.message = "Jacobian not finite";
+      break;
+    }
+    absJ = J.cwiseAbs();
+    res.relative_residual = relative();
+    if (res.relative_residual < options.relative_tolerance) {
+      res.converged = true;
       break;
     }
     Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
@@ -186,23 +211,25 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
     res.iterations = it + 1;
     if (!accepted) {
       // No decrease is possible once F is at round-off: that is convergence, not failure.
-      if (norm < options.roundoff_tolerance) res.converged = true;
+      if (norm < options.roundoff_tolerance || res.relative_residual < options.relative_roundoff_tolerance)
+        res.converged = true;
       else res.message = "line search failed";
       break;
     }
     const double previous = norm;
     norm = f.lpNorm<Eigen::Infinity>();
     res.residual_history.push_back(norm);
+    res.relative_residual = relative();
     // At the round-off floor (rows of size width^2 put it above a fixed tolerance) Newton
     // stops contracting: a full step that no longer reduces F fourfold there is convergence.
-    if (t == 1.0 && norm < options.roundoff_tolerance &&
+    if (t == 1.0 && (norm < options.roundoff_tolerance || res.relative_residual < options.relative_roundoff_tolerance) &&
         (norm > 0.25 * previous || dx.lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()))) {
       res.converged = true;
       break;
     }
   }
   res.residual = norm;
-  if (norm < options.tolerance) res.converged = true;
+  if (norm < options.tolerance || res.relative_residual < options.relative_tolerance) res.converged = true;
   if (!res.converged && res.message.empty()) {
     std::ostringstream m;
     m << "no convergence in " << options.max_iterations << " iterations";

@@ -58,7 +58,12 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
   method.default_text = "chebyshev";
   method.help = "Chebyshev collocation (spectral) or finite differences";
   keys.push_back(method);
-  keys.push_back(integer_key("discretization.N", "48", 8, 2000, "number of grid intervals across the channel (even; N+1 nodes)"));
+  keys.push_back(integer_key("discretization.N", "48", 8, 2000,
+                             "number of grid intervals across the channel (even; N+1 nodes). Base states converge over the "
+                             "whole range, Chebyshev and fd (Newton stops on the backward error relative to each row's scale, "
+                             "since the round-off of D2 grows like N^4); what limits N is cost: dense Jacobians (30 s for a base "
+                             "state at N = 2000) and dense QZ spectra, O(N^3) (4 s per K and class at N = 300, with the check "
+                             "grid 1.5 N)"));
   keys.push_back(integer_key("discretization.fd_order", "4", 2, 8, "order of the finite differences (even), method fd only"));
   KeySpec limit = integer_key("limits.max_cases", "1000", 1, 1000000000,
                               "the most cases a scene may ask for (the product of the lengths of its parameter lists, "

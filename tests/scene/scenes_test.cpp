@@ -110,6 +110,20 @@ TEST(Scenes, BaseStateOutputsMatchTheLibrary) {
   EXPECT_DOUBLE_EQ(j["e_w"].get<double>(), 0.97);
 }
 
+// Issue 10, item 4: discretization.N = 500 is inside the documented range (8..2000) and runs:
+// before the Newton tolerance became relative to the row scale, every Chebyshev N >= 300 failed
+// with "last residual 0.000000". The A it writes is N = 160's to 1e-9 (measured 6e-11).
+TEST(Scenes, FigureTwoRunsAtN500) {
+  const fs::path out = run_scene("figure2", "--set discretization.N=500 --set wall.e_w=0.97 --set output.plot=false");
+  nlohmann::json j;
+  std::ifstream(out / "summary.json") >> j;
+  EXPECT_EQ(j["N"], 500);
+  granular::GranularChannel problem;
+  const BaseSystem s(problem, make_chebyshev_grid(160));
+  const BaseState st = solve_base_state(s, nc::testing::granular_params(0.15, 33.3, 0.97));
+  EXPECT_NEAR(j["A"].get<double>(), st.p[granular::kA], 1e-9 * st.p[granular::kA]);
+}
+
 TEST(Scenes, SweepHeader) {
   const fs::path out = run_scene("figure5");
   EXPECT_EQ(first_line(out / "sweep.csv"), "width,nubar,A,ubar,flux");

@@ -4,6 +4,7 @@
 // parameters]; rows: the problem's base_rows at interior nodes, its wall rows at the walls,
 // then one integral constraint per base unknown parameter. The Jacobian and dF/dp come from
 // automatic differentiation of the problem's residual: nothing is differentiated by hand.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -65,12 +66,20 @@ struct NewtonOptions {
   double tolerance = 1e-10;           // on the max-norm of F
   double roundoff_tolerance = 1e-7;   // F below this and a negligible full step also count as converged
   int max_iterations = 30;
+  // On the componentwise backward error max_i |F_i| / (|J| |x|)_i (J from the last step): the
+  // residual relative to the size of the terms that make up each row. Round-off leaves about
+  // 1e-16 of it whatever the row scale; the absolute F of a Chebyshev grid does not fall below
+  // about 1e-16 max |D2| |x|, 1e-7 at N = 300 and 1e-6 at N = 500 (docs/accuracy.md).
+  double relative_tolerance = 1e-13;
+  // A line search that fails with the backward error below this is at the round-off floor.
+  double relative_roundoff_tolerance = 1e-11;
 };
 
 struct NewtonResult {
   bool converged = false;
   int iterations = 0;
   double residual = 0;                  // last max-norm of F
+  double relative_residual = HUGE_VAL;  // last max_i |F_i| / (|J| |x|)_i (HUGE_VAL before any Jacobian)
   std::vector<double> residual_history; // max-norm of F before each step and at the end
   std::string message;
 };

@@ -141,3 +141,29 @@ TEST(GranularBaseState, PaperStatements) {
   const BaseState c = solve_base_state(s, granular_params(0.15, 66, 0.5));
   EXPECT_NEAR(u_at(c, 0.05), 12.2, 1.22);                // section 4, point C
 }
+
+// Issue 10, item 4: fine Chebyshev grids. The round-off floor of F grows like max |D2| |x|, i.e.
+// like N^4 (measured max |F| at convergence: 6e-7 at N = 300, 9e-6 at N = 500, 1e-3 at 2000),
+// above any absolute tolerance, so Newton stops on the backward error max |F_i| / (|J| |x|)_i
+// (1e-13; measured 2e-16 to 9e-14 at convergence). N = 300 and 500 must then agree with
+// N = 160 on every summary value: measured at most 5.8e-11 relative (e_w = 0.97, width 33.3,
+// N = 500) over points A and C, both walls; asserted to 1e-9. Before the change every N >= 300
+// failed ("line search failed, last residual 0.000000").
+TEST(GranularBaseState, FineChebyshevGridsAgreeWithN160) {
+  const BaseSystem ref_system(problem, make_chebyshev_grid(160));
+  for (double width : {33.3, 66.0})
+    for (double e_w : {0.5, 0.97}) {
+      const auto p = granular_params(0.15, width, e_w);
+      const BaseState ref = solve_base_state(ref_system, p);
+      for (int N : {300, 500}) {
+        const BaseSystem s(problem, make_chebyshev_grid(N));
+        const BaseState st = solve_base_state(s, p);
+        ASSERT_TRUE(st.newton.converged);
+        EXPECT_LT(st.newton.relative_residual, 1e-13) << "N = " << N;
+        for (const auto& [name, value] : summarize(s, st)) {
+          const double r = summary_value(ref_system, ref, name);
+          EXPECT_LT(std::abs(value - r), 1e-9 * std::abs(r)) << name << " at N = " << N << ", width " << width << ", e_w " << e_w;
+        }
+      }
+    }
+}
