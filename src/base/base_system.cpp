@@ -175,12 +175,12 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
   }
   double norm = f.lpNorm<Eigen::Infinity>();
   res.residual_history.push_back(norm);
-  // Converged: F below the absolute tolerance, or (once a Jacobian is known) the backward error
-  // below the relative one. The second is what a fine grid can reach: rows of D2 grow like N^4,
-  // so the absolute round-off floor of F grows with N while the backward error stays at 1e-16.
+  // Converged: F below the absolute tolerance, or Newton stalled at the round-off floor, which
+  // on a fine grid lies above any absolute tolerance (rows of D2 grow like N^4): the floor is
+  // recognised by the backward error, which stays near 1e-16 whatever N.
   auto relative = [&] { return absJ.size() ? backward_error(f, absJ * x.cwiseAbs()) : HUGE_VAL; };
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (norm < options.tolerance || res.relative_residual < options.relative_tolerance) {
+    if (norm < options.tolerance) {
       res.converged = true;
       break;
     }
@@ -190,10 +190,6 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
     }
     absJ = J.cwiseAbs();
     res.relative_residual = relative();
-    if (res.relative_residual < options.relative_tolerance) {
-      res.converged = true;
-      break;
-    }
     Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
     const Eigen::VectorXd dx = lu.solve(-f);
     // Backtrack until the residual decreases (or the step leaves the domain no longer).
@@ -222,14 +218,16 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
     res.relative_residual = relative();
     // At the round-off floor (rows of size width^2 put it above a fixed tolerance) Newton
     // stops contracting: a full step that no longer reduces F fourfold there is convergence.
-    if (t == 1.0 && (norm < options.roundoff_tolerance || res.relative_residual < options.relative_roundoff_tolerance) &&
-        (norm > 0.25 * previous || dx.lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()))) {
+    // With the backward error at the floor, a damped step (the line search finding noise) is too.
+    const bool stalled = norm > 0.25 * previous || dx.lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>());
+    if ((t == 1.0 && norm < options.roundoff_tolerance && stalled) ||
+        (res.relative_residual < options.relative_roundoff_tolerance && (stalled || t < 1.0))) {
       res.converged = true;
       break;
     }
   }
   res.residual = norm;
-  if (norm < options.tolerance || res.relative_residual < options.relative_tolerance) res.converged = true;
+  if (norm < options.tolerance) res.converged = true;
   if (!res.converged && res.message.empty()) {
     std::ostringstream m;
     m << "no convergence in " << options.max_iterations << " iterations";

@@ -30,10 +30,13 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
   const int nk = in.file.integer("dispersion.n_K", 100), nmodes = in.file.integer("dispersion.modes", 3);
   std::ostringstream csv;
   for (const auto& n : in.varying_names) csv << n << ",";
-  csv << "K,symmetry,rank,growth,frequency,speed\n";
+  csv << "K,symmetry,rank,growth,frequency,speed,error,confirmed\n";
   nlohmann::json dominant = nlohmann::json::array();
+  double largest_error = 0;
   for (const auto& c : in.cases) {
-    const StabilityPoint point(*in.problem, in.grid.make(), c.p);
+    // Modes the checks reproduce only roughly are kept and flagged, not dropped: a coarse grid
+    // must not lose the dominant mode without a word (issue 10, item 3).
+    const StabilityPoint point(*in.problem, in.grid.make(), c.p, true);
     const DispersionRelation& d = point.dispersion();
     std::vector<double> Ks(nk);
     std::vector<std::pair<double, Symmetry>> best(nk, {-HUGE_VAL, Symmetry::Symmetric});
@@ -44,7 +47,8 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
         for (size_t r = 0; r < modes.size(); ++r) {
           for (const auto& v : c.varying) csv << num(v.second) << ",";
           csv << num(Ks[k]) << "," << symmetry_code(s) << "," << r << "," << num(modes[r].growth()) << ","
-              << num(modes[r].frequency()) << "," << num(modes[r].speed()) << "\n";
+              << num(modes[r].frequency()) << "," << num(modes[r].speed()) << "," << num(modes[r].error) << ","
+              << (modes[r].confirmed ? 1 : 0) << "\n";
         }
         if (!modes.empty() && modes[0].growth() > best[k].first) best[k] = {modes[0].growth(), s};
       }
@@ -56,6 +60,18 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
       throw SolveError("dispersion at " + (c.varying.empty() ? std::string("this point") : c.label()) + ": " + e.what() +
                        " (dispersion.K_min, dispersion.K_max)");
     }
+    const std::string where = c.varying.empty() ? std::string("this point") : c.label();
+    const MaximumErrors err = maximum_errors(d, m.mode);
+    // A verdict never rests on a mode the grid cannot resolve: if the dominant mode's growth is
+    // not known to its sign, refuse, naming the grid.
+    if (err.growth_absolute >= std::abs(m.mode.growth()))
+      throw SolveError("dispersion at " + where + ": the dominant mode (K = " + num(m.mode.K) + ", growth " +
+                       num(m.mode.growth()) + ") is not resolved on " + point.system().grid().describe() +
+                       ": its growth moves by " + num(err.growth_absolute) + " against the check grid N = " +
+                       std::to_string(check_resolution(in.grid.N)) + ", more than itself; increase discretization.N");
+    if (!m.mode.confirmed)
+      log << "warning: at " << where << " the dominant mode is not confirmed by the checks to 1e-4 (error "
+          << std::setprecision(2) << m.mode.error << " of |Omega|): increase discretization.N\n";
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
     j["K"] = m.mode.K;
@@ -65,13 +81,23 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
     j["symmetry"] = std::string(1, symmetry_code(m.mode.symmetry));
     j["N"] = in.grid.N;
     j["N_check"] = check_resolution(in.grid.N);
+    j["confirmed"] = m.mode.confirmed;
+    j["K_error"] = err.K;
+    j["growth_error"] = err.growth;
+    j["growth_error_absolute"] = err.growth_absolute;
+    j["frequency_error"] = err.frequency;
+    j["speed_error"] = err.speed;
+    j["error"] = err.largest();
+    largest_error = std::max(largest_error, err.largest());
     dominant.push_back(j);
     log << (c.varying.empty() ? std::string("dominant mode") : c.label()) << ": K = " << std::setprecision(5) << m.mode.K
         << ", growth = " << m.mode.growth() << ", speed = " << m.mode.speed() << ", class "
-        << symmetry_code(m.mode.symmetry) << "\n";
+        << symmetry_code(m.mode.symmetry) << " (relative errors: K " << std::setprecision(2) << err.K << ", growth "
+        << err.growth << ", speed " << err.speed << ")\n";
   }
   nlohmann::json summary = dominant.size() == 1 ? dominant[0] : nlohmann::json::object();
   summary["cases"] = dominant;
+  summary["error"] = largest_error;
   out.write("dispersion.csv", csv.str());
   out.write_json("dominant.json", summary);
   if (in.plot) {

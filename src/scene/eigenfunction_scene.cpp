@@ -1,6 +1,7 @@
 // Scene eigenfunction: the density perturbation Re(nu(Y) exp(i K X)) of the least stable mode
 // on an (X, Y) grid, as the shaded contour maps of figures 8, 10, 12 and 14 of Wang, Jackson &
 // Sundaresan (1997). Each panel is one parameter point and wavenumber.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <ostream>
@@ -106,9 +107,10 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
   const bool many = panels.size() > 1;
   csv << (many ? "panel," : "") << "X,Y,nu\n";
   nlohmann::json modes = nlohmann::json::array();
+  double largest_error = 0;
   for (size_t pi = 0; pi < panels.size(); ++pi) {
     const Panel& panel = panels[pi];
-    const StabilityPoint point(*in.problem, in.grid.make(), panel.p);
+    const StabilityPoint point(*in.problem, in.grid.make(), panel.p, true);  // unconfirmed modes kept, flagged
     const Symmetry sym = panel.symmetry == 1 ? Symmetry::Antisymmetric : Symmetry::Symmetric;
     const Mode m = least_stable(point.dispersion(), panel.K, panel.symmetry < 0 ? nullptr : &sym, true);
     const Grid& g = point.system().grid();
@@ -134,6 +136,17 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
     j["growth"] = m.growth();
     j["speed"] = m.speed();
     j["symmetry"] = std::string(1, symmetry_code(m.symmetry));
+    // Relative errors from the check grid's eigenvalue (K is given, so exact): growth and
+    // speed to m.error |Omega| absolute.
+    const double abs_err = m.error * std::abs(m.omega);
+    j["growth_error"] = abs_err / std::max(std::abs(m.growth()), 1e-300);
+    j["speed_error"] = abs_err / panel.K / std::max(std::abs(m.speed()), 1e-300);
+    j["error"] = std::max(j["growth_error"].get<double>(), j["speed_error"].get<double>());
+    j["confirmed"] = m.confirmed;
+    largest_error = std::max(largest_error, j["error"].get<double>());
+    if (!m.confirmed)
+      log << "warning: panel " << pi << ": the mode is not confirmed by the checks to 1e-4 (error " << std::setprecision(2)
+          << m.error << " of |Omega|): increase discretization.N\n";
     modes.push_back(j);
     log << "panel " << pi << " (" << panel.title << "): class " << symmetry_code(m.symmetry) << ", growth "
         << std::setprecision(5) << m.growth() << ", speed " << m.speed() << "\n";
@@ -141,6 +154,7 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
   out.write("eigenfunction.csv", csv.str());
   nlohmann::json summary;
   summary["panels"] = modes;
+  summary["error"] = largest_error;
   out.write_json("modes.json", summary);
   if (in.plot) {
     const int cols = panels.size() > 1 ? 2 : 1, rows = static_cast<int>((panels.size() + cols - 1) / cols);

@@ -18,9 +18,17 @@ int check_resolution(int N) {
   return n2 + (n2 % 2);
 }
 
+double error_factor(const Grid& g) {
+  if (g.method == Method::Chebyshev) return 2.0;
+  return std::max(2.0, 1.0 / (1.0 - std::pow(1.5, -0.5 * g.fd_order)));
+}
+
+double base_state_floor(const Grid& g) { return 1e-15 * g.N * g.N; }
+double eigenvalue_floor(const Grid& g) { return 1e-14 * g.N * g.N; }
+
 DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& state, const BaseSystem& check,
-                                       const BaseState& check_state, double tol)
-    : base_(base), state_(state), tol_(tol) {
+                                       const BaseState& check_state, double tol, bool keep_unconfirmed)
+    : base_(base), state_(state), tol_(tol), keep_unconfirmed_(keep_unconfirmed) {
   const PdeProblem& pr = base.problem();
   const Pencil p = linearize(base, state, 0);
   sym_ = restrict_to_class(p, pr, base.grid().N, Symmetry::Symmetric);
@@ -36,18 +44,17 @@ DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& 
 }
 
 namespace {
-// The distance from sigma to the pencil's eigenvalue nearest it, relative to |sigma| (with an
-// absolute floor of 1e-10): shift-invert iteration from sigma converges to that eigenvalue
-// (one LU, a few solves). Cheaper than a second full QZ.
-double relative_distance_to_eigenvalue(const Pencil& P, double K, cd sigma, double tol) {
+// The pencil's eigenvalue nearest sigma: shift-invert iteration from sigma converges to it
+// (one LU, a few solves). Cheaper than a second full QZ. HUGE_VAL if the iteration breaks down.
+cd nearest_eigenvalue(const Pencil& P, double K, cd sigma, double tol, int iterations = 6) {
   const Eigen::MatrixXcd B = P.B.cast<cd>();
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(P.L(K) - sigma * B);
   Eigen::VectorXcd x = Eigen::VectorXcd::Ones(B.rows());
   cd lambda = sigma;
-  for (int it = 0; it < 6; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     const Eigen::VectorXcd y = lu.solve(B * x);
     const cd mu = x.dot(y) / x.squaredNorm();  // approximates 1/(lambda - sigma)
-    if (std::abs(mu) == 0.0 || !std::isfinite(std::abs(mu))) return HUGE_VAL;
+    if (std::abs(mu) == 0.0 || !std::isfinite(std::abs(mu))) return cd(HUGE_VAL, 0);
     const cd next = sigma + 1.0 / mu;
     x = y / y.norm();
     if (std::abs(next - lambda) <= 1e-3 * tol * std::abs(sigma) + 1e-13) {
@@ -56,9 +63,26 @@ double relative_distance_to_eigenvalue(const Pencil& P, double K, cd sigma, doub
     }
     lambda = next;
   }
+  return lambda;
+}
+
+// The distance from sigma to the pencil's eigenvalue nearest it, relative to |sigma| (with an
+// absolute floor of 1e-10).
+double relative_distance_to_eigenvalue(const Pencil& P, double K, cd sigma, double tol) {
+  const cd lambda = nearest_eigenvalue(P, K, sigma, tol);
+  if (!std::isfinite(lambda.real())) return HUGE_VAL;
   return std::max(0.0, std::abs(lambda - sigma) - 1e-10) / std::max(std::abs(sigma), 1e-300);
 }
 }  // namespace
+
+cd DispersionRelation::check_eigenvalue(double K, Symmetry s, cd sigma) const {
+  // To round-off: these values are differenced for error estimates.
+  return nearest_eigenvalue((s == Symmetry::Symmetric ? sym_checks_ : anti_checks_).front().pencil, K, sigma, 1e-11, 40);
+}
+
+cd DispersionRelation::eigenvalue_near(double K, Symmetry s, cd sigma) const {
+  return nearest_eigenvalue(pencil(s).pencil, K, sigma, 1e-11, 40);
+}
 
 std::vector<Eigenpair> DispersionRelation::raw(double K, Symmetry s, bool vectors) const {
   const ClassPencil& c = pencil(s);
@@ -78,8 +102,12 @@ std::vector<Mode> DispersionRelation::modes(double K, Symmetry s, int n, bool ve
   std::vector<Mode> out;
   for (const auto& e : fine) {
     double worst = 0;
-    for (const ClassPencil& cc : checks) worst = std::max(worst, relative_distance_to_eigenvalue(cc.pencil, K, e.omega, tol_));
-    if (worst > tol_) {
+    for (const ClassPencil& cc : checks) {
+      worst = std::max(worst, relative_distance_to_eigenvalue(cc.pencil, K, e.omega, tol_));
+      if (worst > kSpuriousDistance) break;  // proved spurious: the other checks cannot save it
+    }
+    const bool confirmed = worst <= tol_;
+    if (!confirmed && (!keep_unconfirmed_ || worst > kSpuriousDistance)) {
       // A growing mode above every accepted one that every other computation reproduces, but
       // only to within 1e-2: a physical mode the grid does not resolve to the tolerance (the
       // base state too coarse, e.g. a near-packed core), not a spurious one (those move at
@@ -95,6 +123,8 @@ std::vector<Mode> DispersionRelation::modes(double K, Symmetry s, int n, bool ve
     m.omega = e.omega;
     m.symmetry = s;
     m.K = K;
+    m.confirmed = confirmed;
+    m.error = std::max(error_factor(base_.grid()) * worst, eigenvalue_floor(base_.grid()));
     if (vectors) {
       m.q = pencil(s).expand.cast<cd>() * e.right;
       m.left = e.left;

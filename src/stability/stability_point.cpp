@@ -1,5 +1,6 @@
 #include "neutral/stability/stability_point.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,7 +11,8 @@ Grid check_grid(const Grid& g) {
   return g.method == Method::Chebyshev ? make_chebyshev_grid(n2) : make_fd_grid(n2, g.fd_order);
 }
 
-StabilityPoint::StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p)
+StabilityPoint::StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                               bool keep_unconfirmed)
     : fine_(problem, grid),
       check_(problem, check_grid(grid)),
       fine_state_(solve_base_state(fine_, p)),
@@ -27,7 +29,7 @@ StabilityPoint::StabilityPoint(const PdeProblem& problem, const Grid& grid, cons
         warm.p = fine_state_.p;
         return warm;
       }())),
-      relation_(std::make_unique<DispersionRelation>(fine_, fine_state_, check_, check_state_)) {}
+      relation_(std::make_unique<DispersionRelation>(fine_, fine_state_, check_, check_state_, 1e-4, keep_unconfirmed)) {}
 
 Mode least_stable(const DispersionRelation& d, double K, const Symmetry* only, bool vectors) {
   Mode best;
@@ -113,6 +115,37 @@ Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& 
   }
   throw std::runtime_error("the largest growth lies at the edge of the K range searched (K = " + std::to_string(end) +
                            "); widen the range");
+}
+
+double MaximumErrors::largest() const { return std::max({K, growth, frequency, speed}); }
+
+MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m) {
+  const Grid& g = d.base().grid();
+  const double factor = error_factor(g), floor = eigenvalue_floor(g), h = 0.02 * m.K;
+  const double Ks[3] = {m.K - h, m.K, m.K + h};
+  cd fine[3], check[3];
+  for (int j = 0; j < 3; ++j) {
+    fine[j] = j == 1 ? m.omega : d.eigenvalue_near(Ks[j], m.symmetry, m.omega);
+    check[j] = d.check_eigenvalue(Ks[j], m.symmetry, fine[j]);
+  }
+  // The vertex of the parabola through three equally spaced growths.
+  auto vertex = [&](const cd* w) {
+    const double a = w[0].real(), b = w[1].real(), c = w[2].real(), curv = a - 2 * b + c;
+    return curv < 0 ? m.K + 0.5 * h * (a - c) / curv : m.K;
+  };
+  MaximumErrors e;
+  const double dOmega = std::abs(fine[1] - check[1]);
+  const double dK = std::abs(vertex(fine) - vertex(check));
+  e.K = std::max(factor * dK / m.K, floor);
+  e.growth_absolute = std::max(factor * dOmega, m.error * std::abs(m.omega));
+  e.growth = e.growth_absolute / std::max(std::abs(m.growth()), 1e-300);
+  e.frequency = std::max(factor * std::abs((fine[1] - check[1]).imag()), m.error * std::abs(m.omega)) /
+                std::max(std::abs(m.frequency()), 1e-300);
+  // speed = -Im(Omega)/K at the optimum: its own change, and the change from K's error.
+  const double dspeed_dK = (-fine[2].imag() / Ks[2] + fine[0].imag() / Ks[0]) / (2 * h);
+  const double speed_abs = factor * std::abs((fine[1] - check[1]).imag()) / m.K + std::abs(dspeed_dK) * e.K * m.K;
+  e.speed = std::max(speed_abs / std::max(std::abs(m.speed()), 1e-300), floor);
+  return e;
 }
 
 Maximum dominant_mode(const DispersionRelation& d, const std::vector<double>& Ks) {

@@ -133,10 +133,14 @@ TEST(Scenes, SweepHeader) {
 // inside the scanned range and matches the stability layer called directly.
 TEST(Scenes, DispersionOutputs) {
   const fs::path out = run_scene("figure7", "--set wall.e_w=0.5");
-  EXPECT_EQ(first_line(out / "dispersion.csv"), "K,symmetry,rank,growth,frequency,speed");
+  EXPECT_EQ(first_line(out / "dispersion.csv"), "K,symmetry,rank,growth,frequency,speed,error,confirmed");
   nlohmann::json j;
   std::ifstream(out / "dominant.json") >> j;
-  for (const char* key : {"K", "growth", "frequency", "speed", "symmetry"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"K", "growth", "frequency", "speed", "symmetry", "error", "K_error", "growth_error", "speed_error",
+                          "confirmed"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["confirmed"].get<bool>());
+  EXPECT_LT(j["error"].get<double>(), 1e-6);  // Chebyshev N = 64 at point A: measured below 1e-7
   EXPECT_EQ(j["symmetry"], "S");
   // The scene's refined optimum is the stability layer's, called directly at the scene's N.
   granular::GranularChannel problem;

@@ -16,7 +16,7 @@ const GranularChannel problem;
 
 FollowedMode from_dense(const DispersionRelation& d, double K, Symmetry s) {
   const Mode top = d.modes(K, s, 1)[0];
-  const Eigenpair& e = nearest_eigenpair(d.raw(K, s, true), top.omega);
+  const Eigenpair e = nearest_eigenpair(d.raw(K, s, true), top.omega);  // a copy: raw() returns a temporary
   FollowedMode m;
   m.symmetry = s;
   m.K = K;

@@ -66,12 +66,12 @@ struct NewtonOptions {
   double tolerance = 1e-10;           // on the max-norm of F
   double roundoff_tolerance = 1e-7;   // F below this and a negligible full step also count as converged
   int max_iterations = 30;
-  // On the componentwise backward error max_i |F_i| / (|J| |x|)_i (J from the last step): the
-  // residual relative to the size of the terms that make up each row. Round-off leaves about
-  // 1e-16 of it whatever the row scale; the absolute F of a Chebyshev grid does not fall below
-  // about 1e-16 max |D2| |x|, 1e-7 at N = 300 and 1e-6 at N = 500 (docs/accuracy.md).
-  double relative_tolerance = 1e-13;
-  // A line search that fails with the backward error below this is at the round-off floor.
+  // The round-off floor measured by the componentwise backward error max_i |F_i| / (|J| |x|)_i
+  // (J from the last step): the residual relative to the size of the terms that make up each
+  // row. Round-off leaves about 1e-16 of it whatever the row scale, while the absolute F of a
+  // Chebyshev grid does not fall below about 1e-16 max |D2| |x|: 6e-7 at N = 300, 1e-5 at
+  // N = 500 (docs/accuracy.md). Below this, a stalled full step or a failed line search is
+  // convergence, as F < roundoff_tolerance is.
   double relative_roundoff_tolerance = 1e-11;
 };
 

@@ -5,6 +5,14 @@
 // kept only if every other computation has one within match_tolerance * |Omega| + 1e-10.
 // Modes that move with N or with the wall-row choice are discretisation artefacts
 // (unresolved or spurious wall modes); the physical ones converge and do not depend on it.
+//
+// Three verdicts (issue 10, item 3): confirmed (every check within match_tolerance), spurious
+// (some check has no eigenvalue within kSpuriousDistance = 10% of |Omega|: the mode moves at
+// O(1) with N or with the wall row, which no converging mode does), and unconfirmed (between
+// the two: a physical mode the grid may resolve only roughly, or a spurious one moving slowly).
+// By default unconfirmed modes are dropped, as before; with keep_unconfirmed they are kept,
+// flagged (Mode::confirmed = false) and carry the distance as their error, so that a coarse
+// grid can no longer lose the dominant mode without a word.
 #include <vector>
 
 #include "neutral/base/base_state.hpp"
@@ -19,6 +27,11 @@ struct Mode {
   double K;
   Eigen::VectorXcd q;     // right eigenvector on the whole grid (fine grid N), if asked
   Eigen::VectorXcd left;  // left eigenvector in the class (fine grid N), if asked
+  // Estimated relative error of omega, |Omega_N - Omega| / |Omega|: the largest distance to the
+  // checks (grid 1.5 N, other wall rows) times mode_error_factor(grid), at least the round-off
+  // floor eigenvalue_floor(N). growth and frequency are good to error * |omega| (absolute).
+  double error = 0;
+  bool confirmed = true;  // false: kept although the checks reproduce it only to 10% (see above)
   double growth() const { return omega.real(); }
   double frequency() const { return omega.imag(); }
   double speed() const { return -omega.imag() / K; }
@@ -28,13 +41,18 @@ class DispersionRelation {
  public:
   // base and check are the same parameter point solved on the grids N and N2.
   DispersionRelation(const BaseSystem& base, const BaseState& state, const BaseSystem& check, const BaseState& check_state,
-                     double match_tolerance = 1e-4);
+                     double match_tolerance = 1e-4, bool keep_unconfirmed = false);
 
   // The n least stable physical modes of a class at K, by decreasing growth. If `unresolved`
   // is given, a growing mode above every accepted one that the checks reproduce only to 1e-2
   // (physical, but not resolved to the tolerance) is stored there when it grows faster than
   // the one already stored (initialise its omega to -inf).
+  // Spurious modes are always dropped; unconfirmed ones unless keep_unconfirmed.
   std::vector<Mode> modes(double K, Symmetry s, int n, bool vectors = false, Mode* unresolved = nullptr) const;
+  // The eigenvalue nearest sigma of class s at K on the check grid (1.5 N), by shift-invert.
+  cd check_eigenvalue(double K, Symmetry s, cd sigma) const;
+  // The same on the main grid (N).
+  cd eigenvalue_near(double K, Symmetry s, cd sigma) const;
   // Every finite eigenvalue on the main grid, unfiltered (for diagnostics and tests).
   std::vector<Eigenpair> raw(double K, Symmetry s, bool vectors = false) const;
   // dOmega/dK of an eigenpair of class s at K from its left and right eigenvectors:
@@ -51,6 +69,7 @@ class DispersionRelation {
   ClassPencil sym_, anti_;
   std::vector<ClassPencil> sym_checks_, anti_checks_;
   double tol_;
+  bool keep_unconfirmed_ = false;
 };
 
 // The eigenpair of `pairs` whose eigenvalue is nearest `target`; throws if there is none.
@@ -58,5 +77,19 @@ const Eigenpair& nearest_eigenpair(const std::vector<Eigenpair>& pairs, cd targe
 
 // The even N2 used for the spurious-mode check of grid N: round(1.5 N) made even.
 int check_resolution(int N);
+
+// A distance to a check farther than this fraction of |Omega| proves a mode spurious.
+constexpr double kSpuriousDistance = 0.1;
+
+// From the difference d between a quantity on grid N and on check_grid(N) to an estimate of the
+// error on N: Chebyshev 2 d (spectral: the 1.5 N value is far better, the 2 covers the part
+// it still misses); fd of order p, d / (1 - 1.5^(-p/2)), at least 2 d: Richardson with half the
+// nominal order, since the Simpson weights and one-sided wall stencils keep coarse grids below
+// it (measured 2.6 for order 4 at N = 64, point A; docs/accuracy.md).
+double error_factor(const Grid& grid);
+// Round-off floors of relative errors on grid N (measured, docs/accuracy.md): base-state
+// summaries 1e-15 N^2, eigenvalues 1e-14 N^2 (the conditioning of D2 grows like N^4).
+double base_state_floor(const Grid& grid);
+double eigenvalue_floor(const Grid& grid);
 
 }  // namespace nc

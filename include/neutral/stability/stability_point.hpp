@@ -12,7 +12,11 @@ Grid check_grid(const Grid& g);
 
 class StabilityPoint {
  public:
-  StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p);
+  // keep_unconfirmed: see DispersionRelation (modes the checks reproduce only to 10% are kept
+  // and flagged rather than dropped).
+  StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, bool keep_unconfirmed = false);
+  const BaseSystem& check_system() const { return check_; }
+  const BaseState& check_state() const { return check_state_; }
   const DispersionRelation& dispersion() const { return *relation_; }
   const BaseSystem& system() const { return fine_; }
   const BaseState& state() const { return fine_state_; }
@@ -41,6 +45,17 @@ Maximum maximise_growth(const DispersionRelation& d, Symmetry s, double a, doubl
 // refined; if the end itself stays highest, the maximum is not bracketed and
 // std::runtime_error asks for a wider range.
 Maximum dominant_mode(const DispersionRelation& d, const std::vector<double>& Ks);
+
+// Error estimates of a dominant mode m (a maximum of the growth over K), from the main grid and
+// the check grid (1.5 N) evaluated at m.K and m.K (1 +- 0.02) by shift-invert: the growth's
+// vertex on each grid gives K's error, the eigenvalue's distance Omega's. Relative, each times
+// error_factor(grid), at least the round-off floor.
+struct MaximumErrors {
+  double K = 0, growth = 0, frequency = 0, speed = 0;  // relative to |K|, |growth|, |frequency|, |speed|
+  double growth_absolute = 0;                          // on Re(Omega)
+  double largest() const;
+};
+MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m);
 
 // The same from a scan already made: best[k] = (growth, class) of the least stable mode at Ks[k].
 Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& Ks,

@@ -144,8 +144,9 @@ TEST(GranularBaseState, PaperStatements) {
 
 // Issue 10, item 4: fine Chebyshev grids. The round-off floor of F grows like max |D2| |x|, i.e.
 // like N^4 (measured max |F| at convergence: 6e-7 at N = 300, 9e-6 at N = 500, 1e-3 at 2000),
-// above any absolute tolerance, so Newton stops on the backward error max |F_i| / (|J| |x|)_i
-// (1e-13; measured 2e-16 to 9e-14 at convergence). N = 300 and 500 must then agree with
+// above any absolute tolerance, so Newton recognises that floor by the backward error
+// max |F_i| / (|J| |x|)_i (below 1e-11 and no longer contracting; measured 2e-16 to 9e-14 at
+// convergence). N = 300 and 500 must then agree with
 // N = 160 on every summary value: measured at most 5.8e-11 relative (e_w = 0.97, width 33.3,
 // N = 500) over points A and C, both walls; asserted to 1e-9. Before the change every N >= 300
 // failed ("line search failed, last residual 0.000000").
@@ -159,7 +160,7 @@ TEST(GranularBaseState, FineChebyshevGridsAgreeWithN160) {
         const BaseSystem s(problem, make_chebyshev_grid(N));
         const BaseState st = solve_base_state(s, p);
         ASSERT_TRUE(st.newton.converged);
-        EXPECT_LT(st.newton.relative_residual, 1e-13) << "N = " << N;
+        EXPECT_LT(st.newton.relative_residual, 1e-11) << "N = " << N;
         for (const auto& [name, value] : summarize(s, st)) {
           const double r = summary_value(ref_system, ref, name);
           EXPECT_LT(std::abs(value - r), 1e-9 * std::abs(r)) << name << " at N = " << N << ", width " << width << ", e_w " << e_w;

@@ -158,3 +158,33 @@ TEST(GranularStability, PointASwitchesClassNearK22) {
   }
   EXPECT_NEAR(lo, 2.2, 0.15 * 2.2);
 }
+
+// Issue 10, item 3: no mode lost silently. fd (order 4) at N = 64, point A, e_w = 0.5: the
+// dominant mode's eigenvalue moves by 1.6e-4 of |Omega| against the check grid N = 96, above the
+// 1e-4 confirmation tolerance, so the old filter dropped it and every mode below K = 1.26 (14
+// rows of 240, a stable verdict: growth -0.0020 at K = 1.24). Now it is kept, flagged
+// unconfirmed, and carries its error; it must agree with Chebyshev N = 64 (growth 0.0800095 at
+// K = 0.6818, speed 7.1726, to 1e-9 there) within that error, and the error must stay within a
+// factor 100 of the true one (measured: growth 0.079638 +- 1.6e-3 against a true 3.7e-4; K
+// 0.68001 +- 2.8e-3 against 1.8e-3).
+TEST(GranularStability, CoarseFdKeepsTheDominantModeWithinItsError) {
+  const auto p = granular_params(0.15, 33.3, 0.5);
+  const auto Ks = k_grid(0.05, 4, 40);  // figure7.yaml's scan
+  const StabilityPoint fd(problem, make_fd_grid(64, 4), p, true);
+  const StabilityPoint cheb(problem, make_chebyshev_grid(64), p);
+  const Mode a = dominant_mode(fd.dispersion(), Ks).mode, b = dominant_mode(cheb.dispersion(), Ks).mode;
+  const MaximumErrors e = maximum_errors(fd.dispersion(), a);
+  EXPECT_EQ(a.symmetry, Symmetry::Symmetric);
+  EXPECT_EQ(b.symmetry, Symmetry::Symmetric);
+  EXPECT_FALSE(a.confirmed);
+  EXPECT_TRUE(b.confirmed);
+  const double dg = std::abs(a.growth() - b.growth()), dK = std::abs(a.K - b.K), ds = std::abs(a.speed() - b.speed());
+  EXPECT_LE(dg, e.growth_absolute) << a.growth() << " against " << b.growth();
+  EXPECT_LE(dK, e.K * a.K) << a.K << " against " << b.K;
+  EXPECT_LE(ds, e.speed * a.speed()) << a.speed() << " against " << b.speed();
+  EXPECT_LT(e.growth_absolute, 100 * dg);
+  EXPECT_LT(e.K * a.K, 100 * dK);
+  // Every K of the scan has modes in both classes again (the old filter left none below 1.26).
+  for (double K : Ks)
+    for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) EXPECT_FALSE(fd.dispersion().modes(K, s, 3).empty()) << K;
+}
