@@ -1,6 +1,7 @@
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/work_counters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -169,6 +170,33 @@ BaseState solve_base_state(const BaseSystem& system, const std::vector<double>& 
     throw SolveError("base state: Newton failed after continuation (" + r.message + ") at " + describe(system, p) +
                      ", " + residual_text(r) + resolution_note(system, continued, q, "the end of the continuation"));
   return finish(system, y, p, r);
+}
+
+BaseState interpolate_state(const BaseSystem& from, const BaseState& state, const BaseSystem& to) {
+  BaseState warm;
+  const int n = from.grid().n_nodes(), n2 = to.grid().n_nodes(), nb = from.n_base_fields();
+  warm.x.resize(to.size());
+  for (int k = 0; k < nb; ++k) {
+    const Eigen::VectorXd f = state.x.segment(k * n, n);
+    for (int i = 0; i < n2; ++i) warm.x(k * n2 + i) = interpolate(from.grid(), f, to.grid().y(i));
+  }
+  warm.x.tail(to.size() - nb * n2) = state.x.tail(from.size() - nb * n);
+  warm.p = state.p;
+  return warm;
+}
+
+std::vector<double> summary_errors(const BaseSystem& system, const BaseState& state, const BaseSystem& check,
+                                   BaseState* check_state) {
+  const BaseState fine = solve_base_state_from(check, state.p, interpolate_state(system, state, check));
+  const auto a = summarize(system, state), b = summarize(check, fine);
+  const double factor = error_factor(system.grid()), floor = base_state_floor(system.grid());
+  std::vector<double> e;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const double scale = std::max(std::abs(b[k].second), 1e-300);
+    e.push_back(std::max(factor * std::abs(a[k].second - b[k].second) / scale, floor));
+  }
+  if (check_state) *check_state = fine;
+  return e;
 }
 
 std::vector<std::vector<double>> nodal_fields(const BaseSystem& system, const BaseState& state) {

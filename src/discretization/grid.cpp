@@ -1,5 +1,6 @@
 #include "neutral/discretization/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -136,6 +137,14 @@ double resolution_tail(const Grid& g, const Eigen::VectorXd& f) {
   const double scale = f.lpNorm<Eigen::Infinity>();
   return scale > 0 ? diff / scale : 0.0;
 }
+
+double error_factor(const Grid& g) {
+  if (g.method == Method::Chebyshev) return 2.0;
+  return std::max(2.0, 1.0 / (1.0 - std::pow(1.5, -0.5 * g.fd_order)));
+}
+
+double base_state_floor(const Grid& g) { return 1e-15 * g.N * g.N; }
+double eigenvalue_floor(const Grid& g) { return 1e-14 * g.N * g.N; }
 
 Grid make_fd_grid(int N, int order) {
   if (order < 2 || order % 2) throw std::invalid_argument("fd order must be even and >= 2");

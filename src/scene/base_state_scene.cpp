@@ -1,6 +1,8 @@
 // Scene base_state: the fully developed profiles at one or more parameter points
 // (figures 2-4 of Wang, Jackson & Sundaresan 1997).
+#include <algorithm>
 #include <iomanip>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -8,6 +10,7 @@
 
 #include "kinds.hpp"
 #include "neutral/base/base_state.hpp"
+#include "neutral/stability/stability_point.hpp"
 
 namespace nc {
 namespace {
@@ -58,36 +61,66 @@ std::string profile_plot(const SceneInput& in) {
 }
 
 int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log) {
-  const BaseSystem system(*in.problem, in.grid.make());
   const auto params = in.problem->parameters();
+  const double tolerance = read_tolerance(in);
   std::ostringstream csv;
   csv << std::setprecision(10) << profile_header(in);
   nlohmann::json cases = nlohmann::json::array();
+  double largest_error = 0;
   for (const auto& c : in.cases) {
-    const BaseState st = solve_base_state(system, c.p);
-    const auto q = nodal_fields(system, st);
-    for (int i = 0; i < system.grid().n_nodes(); ++i) {
+    // The scene's N, raised until the error estimates meet discretization.tolerance (if set).
+    std::unique_ptr<BaseSystem> system;
+    BaseState st;
+    std::vector<double> errors;
+    double worst = 0;
+    std::string worst_name;
+    GridSpec spec = in.grid;
+    for (int N : tolerance_ladder(in.grid.N, 1000)) {
+      spec.N = N;
+      system = std::make_unique<BaseSystem>(*in.problem, spec.make());
+      st = solve_base_state(*system, c.p);
+      const BaseSystem check(*in.problem, check_grid(system->grid()));
+      errors = summary_errors(*system, st, check);
+      const auto names = summarize(*system, st);
+      worst = 0;
+      for (size_t k = 0; k < errors.size(); ++k)
+        if (errors[k] > worst) worst = errors[k], worst_name = names[k].first;
+      if (tolerance == 0 || worst <= tolerance) break;
+      if (N >= 1000)
+        throw SolveError(tolerance_not_met(in, c.varying.empty() ? std::string() : c.label(), worst, N, worst_name));
+    }
+    const auto q = nodal_fields(*system, st);
+    for (int i = 0; i < system->grid().n_nodes(); ++i) {
       for (const auto& v : c.varying) csv << num(v.second) << ",";
-      csv << num(system.grid().y(i));
+      csv << num(system->grid().y(i));
       for (int f : in.problem->profile_fields()) csv << "," << num(q[f][i]);
       csv << "\n";
     }
+    const auto summary = summarize(*system, st);
     nlohmann::json j;
     for (size_t k = 0; k < params.size(); ++k) j[params[k].name] = st.p[k];
-    for (const auto& [name, value] : summarize(system, st)) j[name] = value;
-    j["N"] = system.grid().N;
+    for (const auto& [name, value] : summary) j[name] = value;
+    j["N"] = system->grid().N;
     j["method"] = in.grid.method == Method::Chebyshev ? "chebyshev" : "fd";
     j["residual"] = st.residual;
     j["newton_iterations"] = st.newton.iterations;
+    // Relative error estimates (issue 10, item 1): against the check grid 1.5 N.
+    for (size_t k = 0; k < summary.size(); ++k) j[summary[k].first + "_error"] = errors[k];
+    j["error"] = worst;
+    j["N_check"] = check_resolution(system->grid().N);
+    if (tolerance > 0) j["tolerance"] = tolerance;
+    largest_error = std::max(largest_error, worst);
     cases.push_back(j);
     log << (c.varying.empty() ? std::string("base state") : c.label()) << ":";
-    for (const auto& [name, value] : summarize(system, st)) log << " " << name << " = " << std::setprecision(6) << value;
-    log << "  (" << system.grid().describe() << ", residual " << std::setprecision(2) << st.residual << ")\n";
+    for (const auto& [name, value] : summary) log << " " << name << " = " << std::setprecision(6) << value;
+    log << "  (" << system->grid().describe() << ", residual " << std::setprecision(2) << st.residual
+        << ", relative error <= " << worst << ")\n";
   }
   nlohmann::json summary = cases.size() == 1 ? cases[0] : nlohmann::json::object();
   summary["scene"] = "base_state";
   summary["problem"] = in.problem->name();
   summary["cases"] = cases;
+  summary["error"] = largest_error;
   out.write("profile.csv", csv.str());
   out.write_json("summary.json", summary);
   if (in.plot) out.plot("profile.png", profile_plot(in));
@@ -98,7 +131,7 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
 
 SceneKind base_state_scene() {
   return {"base_state", "fully developed profiles (profile.csv, summary.json, profile.png); figures 2-4",
-          [] { return std::vector<KeySpec>{}; }, nullptr, run_base_state};
+          [] { return std::vector<KeySpec>{tolerance_key()}; }, nullptr, run_base_state};
 }
 
 }  // namespace nc

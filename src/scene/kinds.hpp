@@ -18,6 +18,17 @@ SceneKind convergence_scene();
 SceneKind wavenumber_curve_scene();
 SceneKind sensitivity_scene();
 
+// discretization.tolerance (issue 10, item 2), for the scenes that choose their own N: 0 (the
+// default) keeps the scene's N and reports its error estimates; a relative tolerance > 0 raises
+// N along tolerance_ladder until the largest estimate meets it.
+KeySpec tolerance_key();
+double read_tolerance(const SceneInput& in);
+// The scene's N, then 1.5 N (even, as the check grid) repeatedly, up to cap: 1000 for base
+// states (its check grid 1500: 12 s), 300 for spectra (dense QZ: about 4 s per K and class).
+std::vector<int> tolerance_ladder(int N, int cap);
+// The exit-1 message when the ladder ends without meeting the tolerance.
+std::string tolerance_not_met(const SceneInput& in, const std::string& where, double reached, int N, const std::string& what);
+
 // Refuses `key` (default `fallback`) unless it names a parameter of the scene's problem.
 void check_parameter_key(const SceneInput& in, const std::string& key, const std::string& fallback);
 

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "kinds.hpp"
+#include "neutral/stability/dispersion.hpp"
 #include "neutral/core/registry.hpp"
 
 namespace nc {
@@ -204,6 +205,36 @@ void check_parameter_key(const SceneInput& in, const std::string& key, const std
   for (const auto& p : in.problem->parameters())
     if (!p.yaml_path.empty()) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
   in.file.fail(key, "'" + key + "' = " + name + " is not a parameter of problem " + in.problem->name() + " (one of " + list + ")");
+}
+
+KeySpec tolerance_key() {
+  KeySpec k{"discretization.tolerance", KeyType::Number};
+  k.min = 0;
+  k.max = 1;
+  k.default_text = "0";
+  k.help = "relative accuracy asked of every reported number: N is raised from discretization.N by factors of 1.5 "
+           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion "
+           "(cost; exit 1 naming the N and error reached if that cannot); "
+           "0: the scene's N, its error estimates reported";
+  return k;
+}
+
+double read_tolerance(const SceneInput& in) { return in.file.number("discretization.tolerance", 0); }
+
+std::vector<int> tolerance_ladder(int N, int cap) {
+  std::vector<int> out = {N};
+  while (out.back() < cap) out.push_back(std::min(cap, check_resolution(out.back())));
+  return out;
+}
+
+std::string tolerance_not_met(const SceneInput& in, const std::string& where, double reached, int N,
+                              const std::string& what) {
+  std::ostringstream o;
+  o.precision(2);
+  o << "discretization.tolerance = " << read_tolerance(in) << " not met" << (where.empty() ? "" : " at " + where)
+    << ": the largest error estimate (" << what << ") is " << reached << " at discretization.N = " << N
+    << ", the largest N tried";
+  return o.str();
 }
 
 std::string describe_schema() {

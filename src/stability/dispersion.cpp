@@ -18,13 +18,6 @@ int check_resolution(int N) {
   return n2 + (n2 % 2);
 }
 
-double error_factor(const Grid& g) {
-  if (g.method == Method::Chebyshev) return 2.0;
-  return std::max(2.0, 1.0 / (1.0 - std::pow(1.5, -0.5 * g.fd_order)));
-}
-
-double base_state_floor(const Grid& g) { return 1e-15 * g.N * g.N; }
-double eigenvalue_floor(const Grid& g) { return 1e-14 * g.N * g.N; }
 
 DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& state, const BaseSystem& check,
                                        const BaseState& check_state, double tol, bool keep_unconfirmed)

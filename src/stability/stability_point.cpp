@@ -16,19 +16,7 @@ StabilityPoint::StabilityPoint(const PdeProblem& problem, const Grid& grid, cons
     : fine_(problem, grid),
       check_(problem, check_grid(grid)),
       fine_state_(solve_base_state(fine_, p)),
-      check_state_(solve_base_state_from(check_, p, [&] {
-        // Warm start on the check grid: interpolate the fine solution.
-        BaseState warm;
-        const int n = fine_.grid().n_nodes(), n2 = check_.grid().n_nodes(), nb = fine_.n_base_fields();
-        warm.x.resize(check_.size());
-        for (int k = 0; k < nb; ++k) {
-          const Eigen::VectorXd f = fine_state_.x.segment(k * n, n);
-          for (int i = 0; i < n2; ++i) warm.x(k * n2 + i) = interpolate(fine_.grid(), f, check_.grid().y(i));
-        }
-        warm.x.tail(check_.size() - nb * n2) = fine_state_.x.tail(fine_.size() - nb * n);
-        warm.p = fine_state_.p;
-        return warm;
-      }())),
+      check_state_(solve_base_state_from(check_, p, interpolate_state(fine_, fine_state_, check_))),
       relation_(std::make_unique<DispersionRelation>(fine_, fine_state_, check_, check_state_, 1e-4, keep_unconfirmed)) {}
 
 Mode least_stable(const DispersionRelation& d, double K, const Symmetry* only, bool vectors) {

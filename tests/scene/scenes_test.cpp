@@ -124,6 +124,30 @@ TEST(Scenes, FigureTwoRunsAtN500) {
   EXPECT_NEAR(j["A"].get<double>(), st.p[granular::kA], 1e-9 * st.p[granular::kA]);
 }
 
+// Issue 10, items 1 and 2: every base-state summary value carries a relative error estimate
+// (re-converged on 1.5 N), and discretization.tolerance raises N until they meet it. figure 4's
+// e_w = 0.97 case at the scene's N = 48 is off by 3.3e-4 in A (1.972667 against 1.9720232 at
+// N = 160) and its estimate says 6.5e-4; with tolerance 1e-6 the tool picks N = 108 (48, 72,
+// 108) and A is N = 160's to 1.5e-8 (measured), asserted to 1e-6.
+TEST(Scenes, BaseStateToleranceChoosesN) {
+  granular::GranularChannel problem;
+  const BaseSystem ref(problem, make_chebyshev_grid(160));
+  const double A160 = solve_base_state(ref, nc::testing::granular_params(0.15, 66, 0.97)).p[granular::kA];
+  nlohmann::json j;
+  const fs::path fixed = run_scene("figure4", "--set wall.e_w=0.97 --set discretization.N=48 --set output.plot=false");
+  std::ifstream(fixed / "summary.json") >> j;
+  const double true_error = std::abs(j["A"].get<double>() - A160) / A160;
+  EXPECT_GE(j["A_error"].get<double>(), true_error);
+  EXPECT_LE(j["A_error"].get<double>(), 100 * true_error);
+  for (const char* key : {"A_error", "ubar_error", "flux_error", "u_center_error", "nu_wall_error", "T_wall_error", "error", "N_check"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  const fs::path tol = run_scene("figure4", "--set wall.e_w=0.97 --set discretization.N=48 --set discretization.tolerance=1e-6 --set output.plot=false");
+  std::ifstream(tol / "summary.json") >> j;
+  EXPECT_GT(j["N"].get<int>(), 48);
+  EXPECT_LE(j["error"].get<double>(), 1e-6);
+  EXPECT_NEAR(j["A"].get<double>(), A160, 1e-6 * A160);
+}
+
 TEST(Scenes, SweepHeader) {
   const fs::path out = run_scene("figure5");
   EXPECT_EQ(first_line(out / "sweep.csv"), "width,nubar,A,ubar,flux");

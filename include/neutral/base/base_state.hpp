@@ -25,6 +25,16 @@ BaseState solve_base_state_from(const BaseSystem& system, const std::vector<doub
 std::vector<std::pair<std::string, double>> summarize(const BaseSystem& system, const BaseState& state);
 std::vector<std::vector<double>> nodal_fields(const BaseSystem& system, const BaseState& state);
 
+// The state of `from` interpolated onto the grid of `to` (the same problem), as a warm start.
+BaseState interpolate_state(const BaseSystem& from, const BaseState& state, const BaseSystem& to);
+
+// Relative error estimates of summarize(system, state), one per value: the same state
+// re-converged on `check` (the check grid, 1.5 N) by a warm Newton from the interpolated state
+// (one to three steps), |v_N - v_check| / |v_check| times error_factor(grid), at least
+// base_state_floor(grid). The check state is stored in *check_state if given.
+std::vector<double> summary_errors(const BaseSystem& system, const BaseState& state, const BaseSystem& check,
+                                   BaseState* check_state = nullptr);
+
 class SolveError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

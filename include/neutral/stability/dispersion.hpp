@@ -81,15 +81,5 @@ int check_resolution(int N);
 // A distance to a check farther than this fraction of |Omega| proves a mode spurious.
 constexpr double kSpuriousDistance = 0.1;
 
-// From the difference d between a quantity on grid N and on check_grid(N) to an estimate of the
-// error on N: Chebyshev 2 d (spectral: the 1.5 N value is far better, the 2 covers the part
-// it still misses); fd of order p, d / (1 - 1.5^(-p/2)), at least 2 d: Richardson with half the
-// nominal order, since the Simpson weights and one-sided wall stencils keep coarse grids below
-// it (measured 2.6 for order 4 at N = 64, point A; docs/accuracy.md).
-double error_factor(const Grid& grid);
-// Round-off floors of relative errors on grid N (measured, docs/accuracy.md): base-state
-// summaries 1e-15 N^2, eigenvalues 1e-14 N^2 (the conditioning of D2 grows like N^4).
-double base_state_floor(const Grid& grid);
-double eigenvalue_floor(const Grid& grid);
 
 }  // namespace nc
