@@ -12,6 +12,7 @@
 #include "parabola.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/continuation/arclength.hpp"
+#include "neutral/stability/stability_point.hpp"
 
 namespace nc {
 namespace {
@@ -54,9 +55,20 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
     if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);
   if (std::find(cols.begin(), cols.end(), par) == cols.end()) cols.push_back(par);
 
+  // Error columns (relative, issue 10 item 1) at the end: one per summary value among the
+  // columns, then their largest.
+  const BaseSystem check(*in.problem, check_grid(system.grid()));
+  std::vector<std::string> summary_names;
+  for (const auto& [name, value] : summarize(system, solve_base_state(system, in.cases.front().p))) summary_names.push_back(name);
+  std::vector<int> error_cols;  // index into the summary of each error column
+  for (const auto& col : cols)
+    for (size_t k = 0; k < summary_names.size(); ++k)
+      if (summary_names[k] == col) error_cols.push_back(static_cast<int>(k));
   std::ostringstream csv;
   for (size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
-  csv << "\n";
+  for (int k : error_cols) csv << "," << summary_names[k] << "_error";
+  csv << ",error\n";
+  double largest_error = 0;
   nlohmann::json cases = nlohmann::json::array();
   std::vector<std::vector<std::vector<double>>> all_rows;
   for (const auto& c : in.cases) {
@@ -74,7 +86,7 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
     const ArclengthResult r = continue_arclength(system, start.x, start.p, o);
     if (!r.finished)
       throw SolveError("base_sweep" + (c.varying.empty() ? std::string() : " at " + c.label()) + ": " + r.message);
-    std::vector<std::vector<double>> rows;
+    std::vector<std::vector<double>> rows, row_errors;
     for (const auto& pt : r.points) {
       BaseState st;
       st.x = pt.x;
@@ -92,9 +104,17 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
         row.push_back(v);
       }
       rows.push_back(row);
+      const std::vector<double> e = summary_errors(system, st, check);
+      std::vector<double> re;
+      double worst = 0;
+      for (int k : error_cols) re.push_back(e[k]), worst = std::max(worst, e[k]);
+      re.push_back(worst);
+      largest_error = std::max(largest_error, worst);
+      row_errors.push_back(re);
     }
-    for (const auto& row : rows) {
-      for (size_t i = 0; i < row.size(); ++i) csv << (i ? "," : "") << num(row[i]);
+    for (size_t r = 0; r < rows.size(); ++r) {
+      for (size_t i = 0; i < rows[r].size(); ++i) csv << (i ? "," : "") << num(rows[r][i]);
+      for (double e : row_errors[r]) csv << "," << num(e);
       csv << "\n";
     }
     nlohmann::json j;
@@ -106,8 +126,20 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
     for (const std::string name : {"ubar", "flux"}) {
       const auto it = std::find(cols.begin(), cols.end(), name);
       if (it == cols.end()) continue;
-      const auto [xm, ym] = peak(rows, xcol, static_cast<int>(it - cols.begin()));
+      const int col = static_cast<int>(it - cols.begin());
+      const auto [xm, ym] = peak(rows, xcol, col);
       j[name + "_max"] = ym;
+      // The estimate of the samples the vertex is drawn through (the vertex adds the step's
+      // interpolation error, not a discretisation error).
+      size_t m = 0;
+      for (size_t i = 1; i < rows.size(); ++i)
+        if (rows[i][col] > rows[m][col]) m = i;
+      const size_t ec = std::find(error_cols.begin(), error_cols.end(),
+                                  static_cast<int>(std::find(summary_names.begin(), summary_names.end(), name) - summary_names.begin())) -
+                        error_cols.begin();
+      double e = 0;
+      for (size_t i = m == 0 ? 0 : m - 1; i <= std::min(rows.size() - 1, m + 1); ++i) e = std::max(e, row_errors[i][ec]);
+      j[name + "_max_error"] = e;
       j[name + "_argmax_" + par] = xm;
       log << "; max " << name << " = " << std::setprecision(5) << ym << " at " << par << " = " << xm;
     }
@@ -120,6 +152,8 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
   summary["scene"] = "base_sweep";
   summary["parameter"] = par;
   summary["N"] = system.grid().N;
+  summary["N_check"] = check.grid().N;
+  summary["error"] = largest_error;
   summary["cases"] = cases;
   out.write_json("summary.json", summary);
 

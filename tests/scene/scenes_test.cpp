@@ -150,7 +150,15 @@ TEST(Scenes, BaseStateToleranceChoosesN) {
 
 TEST(Scenes, SweepHeader) {
   const fs::path out = run_scene("figure5");
-  EXPECT_EQ(first_line(out / "sweep.csv"), "width,nubar,A,ubar,flux");
+  // The error columns (issue 10, item 1) come after the original five.
+  EXPECT_EQ(first_line(out / "sweep.csv"), "width,nubar,A,ubar,flux,A_error,ubar_error,flux_error,error");
+  nlohmann::json j;
+  std::ifstream(out / "summary.json") >> j;
+  EXPECT_TRUE(j.contains("error"));
+  EXPECT_TRUE(j["cases"][0].contains("ubar_max_error"));
+  // N = 32 over figure 5's sweeps: measured 1.1e-2 (A at width 66, nubar 0.53: the dense core);
+  // N = 48 (the scene's own): 2.0e-5.
+  EXPECT_LT(j["error"].get<double>(), 0.05);
 }
 
 // figure7.yaml: the dispersion table's header and the dominant mode's keys; the refined K lies
