@@ -140,7 +140,10 @@ double resolution_tail(const Grid& g, const Eigen::VectorXd& f) {
 
 double error_factor(const Grid& g) {
   if (g.method == Method::Chebyshev) return 2.0;
-  return std::max(2.0, 1.0 / (1.0 - std::pow(1.5, -0.5 * g.fd_order)));
+  // Richardson at half the nominal order, at least 2, and 2.5 times that: at N = 64 (order 4)
+  // the difference to 1.5 N under-states the true error of u_wall at point A by 2.3 (the
+  // convergence of fd is not yet monotone there; docs/accuracy.md).
+  return 2.5 * std::max(2.0, 1.0 / (1.0 - std::pow(1.5, -0.5 * g.fd_order)));
 }
 
 double base_state_floor(const Grid& g) { return 1e-15 * g.N * g.N; }

@@ -43,9 +43,11 @@ double resolution_tail(const Grid& grid, const Eigen::VectorXd& f);
 
 // From the difference d between a quantity on grid N and on check_grid(N) to an estimate of the
 // error on N: Chebyshev 2 d (spectral: the 1.5 N value is far better, the 2 covers the part
-// it still misses); fd of order p, d / (1 - 1.5^(-p/2)), at least 2 d: Richardson with half the
-// nominal order, since the Simpson weights and one-sided wall stencils keep coarse grids below
-// it (measured 2.6 for order 4 at N = 64, point A; docs/accuracy.md).
+// it still misses); fd of order p, 2.5 max(2, 1 / (1 - 1.5^(-p/2))) d (5 d for order 4):
+// Richardson with half the nominal order, since the Simpson weights and one-sided wall stencils
+// keep coarse grids below it, and 2.5 for the values whose convergence is not yet monotone
+// (measured at N = 64, order 4: u_wall at point A, e_w = 0.5, true error 2.3 times the
+// Richardson estimate; docs/accuracy.md).
 double error_factor(const Grid& grid);
 // Round-off floors of relative errors on grid N (measured, docs/accuracy.md): base-state
 // summaries 1e-15 N^2, eigenvalues 1e-14 N^2 (the conditioning of D2 grows like N^4).

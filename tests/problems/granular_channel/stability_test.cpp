@@ -165,8 +165,8 @@ TEST(GranularStability, PointASwitchesClassNearK22) {
 // rows of 240, a stable verdict: growth -0.0020 at K = 1.24). Now it is kept, flagged
 // unconfirmed, and carries its error; it must agree with Chebyshev N = 64 (growth 0.0800095 at
 // K = 0.6818, speed 7.1726, to 1e-9 there) within that error, and the error must stay within a
-// factor 100 of the true one (measured: growth 0.079638 +- 1.6e-3 against a true 3.7e-4; K
-// 0.68001 +- 2.8e-3 against 1.8e-3).
+// factor 100 of the true one (measured: growth 0.079638 +- 3.9e-3 against a true 3.7e-4; K
+// 0.68001 +- 6.9e-3 against 1.8e-3; fd's error_factor is 5 for order 4).
 TEST(GranularStability, CoarseFdKeepsTheDominantModeWithinItsError) {
   const auto p = granular_params(0.15, 33.3, 0.5);
   const auto Ks = k_grid(0.05, 4, 40);  // figure7.yaml's scan
