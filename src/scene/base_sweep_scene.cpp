@@ -59,7 +59,13 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
   // columns, then their largest.
   const BaseSystem check(*in.problem, check_grid(system.grid()));
   std::vector<std::string> summary_names;
-  for (const auto& [name, value] : summarize(system, solve_base_state(system, in.cases.front().p))) summary_names.push_back(name);
+  {
+    // The names only: from the problem's guess, no solve (a failure belongs to the sweep).
+    BaseState guess;
+    guess.p = in.cases.front().p;
+    guess.x = system.guess(guess.p);
+    for (const auto& [name, value] : summarize(system, guess)) summary_names.push_back(name);
+  }
   std::vector<int> error_cols;  // index into the summary of each error column
   for (const auto& col : cols)
     for (size_t k = 0; k < summary_names.size(); ++k)
