@@ -148,11 +148,26 @@ std::vector<std::vector<Jet<double>>> BaseSystem::full_state(const Eigen::Vector
   return out;
 }
 
+namespace {
+// max_i |F_i| / (|J| |x|)_i: the componentwise (Oettli-Prager) backward error of x, each row
+// measured against the size of the terms it sums. A row whose terms all vanish counts only if
+// F vanishes there too.
+double backward_error(const Eigen::VectorXd& f, const Eigen::VectorXd& row_scale) {
+  double worst = 0;
+  for (Eigen::Index i = 0; i < f.size(); ++i) {
+    const double a = std::abs(f(i));
+    if (a == 0) continue;
+    worst = std::max(worst, row_scale(i) > 0 ? a / row_scale(i) : HUGE_VAL);
+  }
+  return worst;
+}
+}  // namespace
+
 NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, const std::vector<double>& p,
                           const NewtonOptions& options) {
   NewtonResult res;
   Eigen::VectorXd f, trial_f;
-  Eigen::MatrixXd J;
+  Eigen::MatrixXd J, absJ;
   if (!system.residual(x, p, f)) {
     res.message = "residual not finite at the starting point";
     res.residual = HUGE_VAL;
@@ -160,6 +175,10 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
   }
   double norm = f.lpNorm<Eigen::Infinity>();
   res.residual_history.push_back(norm);
+  // Converged: F below the absolute tolerance, or Newton stalled at the round-off floor, which
+  // on a fine grid lies above any absolute tolerance (rows of D2 grow like N^4): the floor is
+  // recognised by the backward error, which stays near 1e-16 whatever N.
+  auto relative = [&] { return absJ.size() ? backward_error(f, absJ * x.cwiseAbs()) : HUGE_VAL; };
   for (int it = 0; it < options.max_iterations; ++it) {
     if (norm < options.tolerance) {
       res.converged = true;
@@ -169,6 +188,8 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
       res.message = "Jacobian not finite";
       break;
     }
+    absJ = J.cwiseAbs();
+    res.relative_residual = relative();
     Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
     const Eigen::VectorXd dx = lu.solve(-f);
     // Backtrack until the residual decreases (or the step leaves the domain no longer).
@@ -186,17 +207,21 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
     res.iterations = it + 1;
     if (!accepted) {
       // No decrease is possible once F is at round-off: that is convergence, not failure.
-      if (norm < options.roundoff_tolerance) res.converged = true;
+      if (norm < options.roundoff_tolerance || res.relative_residual < options.relative_roundoff_tolerance)
+        res.converged = true;
       else res.message = "line search failed";
       break;
     }
     const double previous = norm;
     norm = f.lpNorm<Eigen::Infinity>();
     res.residual_history.push_back(norm);
+    res.relative_residual = relative();
     // At the round-off floor (rows of size width^2 put it above a fixed tolerance) Newton
     // stops contracting: a full step that no longer reduces F fourfold there is convergence.
-    if (t == 1.0 && norm < options.roundoff_tolerance &&
-        (norm > 0.25 * previous || dx.lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()))) {
+    // With the backward error at the floor, a damped step (the line search finding noise) is too.
+    const bool stalled = norm > 0.25 * previous || dx.lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>());
+    if ((t == 1.0 && norm < options.roundoff_tolerance && stalled) ||
+        (res.relative_residual < options.relative_roundoff_tolerance && (stalled || t < 1.0))) {
       res.converged = true;
       break;
     }

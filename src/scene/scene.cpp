@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "kinds.hpp"
+#include "neutral/stability/dispersion.hpp"
 #include "neutral/core/registry.hpp"
 
 namespace nc {
@@ -58,7 +59,12 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
   method.default_text = "chebyshev";
   method.help = "Chebyshev collocation (spectral) or finite differences";
   keys.push_back(method);
-  keys.push_back(integer_key("discretization.N", "48", 8, 2000, "number of grid intervals across the channel (even; N+1 nodes)"));
+  keys.push_back(integer_key("discretization.N", "48", 8, 2000,
+                             "number of grid intervals across the channel (even; N+1 nodes). Base states converge over the "
+                             "whole range, Chebyshev and fd (Newton stops on the backward error relative to each row's scale, "
+                             "since the round-off of D2 grows like N^4); what limits N is cost: dense Jacobians (30 s for a base "
+                             "state at N = 2000) and dense QZ spectra, O(N^3) (4 s per K and class at N = 300, with the check "
+                             "grid 1.5 N)"));
   keys.push_back(integer_key("discretization.fd_order", "4", 2, 8, "order of the finite differences (even), method fd only"));
   KeySpec limit = integer_key("limits.max_cases", "1000", 1, 1000000000,
                               "the most cases a scene may ask for (the product of the lengths of its parameter lists, "
@@ -199,6 +205,36 @@ void check_parameter_key(const SceneInput& in, const std::string& key, const std
   for (const auto& p : in.problem->parameters())
     if (!p.yaml_path.empty()) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
   in.file.fail(key, "'" + key + "' = " + name + " is not a parameter of problem " + in.problem->name() + " (one of " + list + ")");
+}
+
+KeySpec tolerance_key() {
+  KeySpec k{"discretization.tolerance", KeyType::Number};
+  k.min = 0;
+  k.max = 1;
+  k.default_text = "0";
+  k.help = "relative accuracy asked of every reported number: N is raised from discretization.N by factors of 1.5 "
+           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion "
+           "(cost; exit 1 naming the N and error reached if that cannot); "
+           "0: the scene's N, its error estimates reported";
+  return k;
+}
+
+double read_tolerance(const SceneInput& in) { return in.file.number("discretization.tolerance", 0); }
+
+std::vector<int> tolerance_ladder(int N, int cap) {
+  std::vector<int> out = {N};
+  while (out.back() < cap) out.push_back(std::min(cap, check_resolution(out.back())));
+  return out;
+}
+
+std::string tolerance_not_met(const SceneInput& in, const std::string& where, double reached, int N,
+                              const std::string& what) {
+  std::ostringstream o;
+  o.precision(2);
+  o << "discretization.tolerance = " << read_tolerance(in) << " not met" << (where.empty() ? "" : " at " + where)
+    << ": the largest error estimate (" << what << ") is " << reached << " at discretization.N = " << N
+    << ", the largest N tried";
+  return o.str();
 }
 
 std::string describe_schema() {

@@ -110,19 +110,69 @@ TEST(Scenes, BaseStateOutputsMatchTheLibrary) {
   EXPECT_DOUBLE_EQ(j["e_w"].get<double>(), 0.97);
 }
 
+// Issue 10, item 4: discretization.N = 500 is inside the documented range (8..2000) and runs:
+// before the Newton tolerance became relative to the row scale, every Chebyshev N >= 300 failed
+// with "last residual 0.000000". The A it writes is N = 160's to 1e-9 (measured 6e-11).
+TEST(Scenes, FigureTwoRunsAtN500) {
+  const fs::path out = run_scene("figure2", "--set discretization.N=500 --set wall.e_w=0.97 --set output.plot=false");
+  nlohmann::json j;
+  std::ifstream(out / "summary.json") >> j;
+  EXPECT_EQ(j["N"], 500);
+  granular::GranularChannel problem;
+  const BaseSystem s(problem, make_chebyshev_grid(160));
+  const BaseState st = solve_base_state(s, nc::testing::granular_params(0.15, 33.3, 0.97));
+  EXPECT_NEAR(j["A"].get<double>(), st.p[granular::kA], 1e-9 * st.p[granular::kA]);
+}
+
+// Issue 10, items 1 and 2: every base-state summary value carries a relative error estimate
+// (re-converged on 1.5 N), and discretization.tolerance raises N until they meet it. figure 4's
+// e_w = 0.97 case at the scene's N = 48 is off by 3.3e-4 in A (1.972667 against 1.9720232 at
+// N = 160) and its estimate says 6.5e-4; with tolerance 1e-6 the tool picks N = 108 (48, 72,
+// 108) and A is N = 160's to 1.5e-8 (measured), asserted to 1e-6.
+TEST(Scenes, BaseStateToleranceChoosesN) {
+  granular::GranularChannel problem;
+  const BaseSystem ref(problem, make_chebyshev_grid(160));
+  const double A160 = solve_base_state(ref, nc::testing::granular_params(0.15, 66, 0.97)).p[granular::kA];
+  nlohmann::json j;
+  const fs::path fixed = run_scene("figure4", "--set wall.e_w=0.97 --set discretization.N=48 --set output.plot=false");
+  std::ifstream(fixed / "summary.json") >> j;
+  const double true_error = std::abs(j["A"].get<double>() - A160) / A160;
+  EXPECT_GE(j["A_error"].get<double>(), true_error);
+  EXPECT_LE(j["A_error"].get<double>(), 100 * true_error);
+  for (const char* key : {"A_error", "ubar_error", "flux_error", "u_center_error", "nu_wall_error", "T_wall_error", "error", "N_check"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  const fs::path tol = run_scene("figure4", "--set wall.e_w=0.97 --set discretization.N=48 --set discretization.tolerance=1e-6 --set output.plot=false");
+  std::ifstream(tol / "summary.json") >> j;
+  EXPECT_GT(j["N"].get<int>(), 48);
+  EXPECT_LE(j["error"].get<double>(), 1e-6);
+  EXPECT_NEAR(j["A"].get<double>(), A160, 1e-6 * A160);
+}
+
 TEST(Scenes, SweepHeader) {
   const fs::path out = run_scene("figure5");
-  EXPECT_EQ(first_line(out / "sweep.csv"), "width,nubar,A,ubar,flux");
+  // The error columns (issue 10, item 1) come after the original five.
+  EXPECT_EQ(first_line(out / "sweep.csv"), "width,nubar,A,ubar,flux,A_error,ubar_error,flux_error,error");
+  nlohmann::json j;
+  std::ifstream(out / "summary.json") >> j;
+  EXPECT_TRUE(j.contains("error"));
+  EXPECT_TRUE(j["cases"][0].contains("ubar_max_error"));
+  // N = 32 over figure 5's sweeps: measured 1.1e-2 (A at width 66, nubar 0.53: the dense core);
+  // N = 48 (the scene's own): 2.0e-5.
+  EXPECT_LT(j["error"].get<double>(), 0.05);
 }
 
 // figure7.yaml: the dispersion table's header and the dominant mode's keys; the refined K lies
 // inside the scanned range and matches the stability layer called directly.
 TEST(Scenes, DispersionOutputs) {
   const fs::path out = run_scene("figure7", "--set wall.e_w=0.5");
-  EXPECT_EQ(first_line(out / "dispersion.csv"), "K,symmetry,rank,growth,frequency,speed");
+  EXPECT_EQ(first_line(out / "dispersion.csv"), "K,symmetry,rank,growth,frequency,speed,error,confirmed");
   nlohmann::json j;
   std::ifstream(out / "dominant.json") >> j;
-  for (const char* key : {"K", "growth", "frequency", "speed", "symmetry"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"K", "growth", "frequency", "speed", "symmetry", "error", "K_error", "growth_error", "speed_error",
+                          "confirmed"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["confirmed"].get<bool>());
+  EXPECT_LT(j["error"].get<double>(), 1e-6);  // Chebyshev N = 64 at point A: measured below 1e-7
   EXPECT_EQ(j["symmetry"], "S");
   // The scene's refined optimum is the stability layer's, called directly at the scene's N.
   granular::GranularChannel problem;
