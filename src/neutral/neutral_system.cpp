@@ -94,9 +94,11 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
     if (it == max_iterations) break;
     const Eigen::Matrix3d J = jacobian(z, e);
     const Eigen::Vector3d dz = J.partialPivLu().solve(-e.F);
-    // Keep K and mu positive: halve a step that would cross zero.
+    // Keep K and mu positive, and mu within a factor 1.5 a step: halve a step that would not.
+    // (Unbounded, Newton from point A's guess at e_p = 1, where there is no boundary, walked to
+    // width 3e-8, where the base state is satisfied to its row scale trivially.)
     double t = 1.0;
-    while ((z(1) + t * dz(1) <= 0 || z(2) + t * dz(2) <= 0) && t > 1e-3) t *= 0.5;
+    while ((z(1) + t * dz(1) <= 0 || z(2) + t * dz(2) <= 0 || std::abs(t * dz(2)) > 0.5 * std::abs(z(2))) && t > 1e-3) t *= 0.5;
     z += t * dz;
   }
   if (!out.converged) {
