@@ -1,8 +1,6 @@
 #include "neutral/neutral/neutral_curve.hpp"
 
 #include <chrono>
-#include <cstdlib>
-#include <iostream>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -239,8 +237,8 @@ Competitor finite_competitor(const FollowedMode& f) {
   return c;
 }
 
-bool same_hump(const FollowedMode& a, Symmetry s, double K) {
-  return a.symmetry == s && std::abs(std::log(a.K / K)) < std::log(1.35);
+bool same_hump(Symmetry a, double Ka, Symmetry b, double Kb) {
+  return a == b && std::abs(std::log(Ka / Kb)) < std::log(1.35);
 }
 
 // What the trace was at an audit that passed: where it restarts if a later audit finds a
@@ -282,7 +280,7 @@ class Tracer {
 
   // Dense scan at p: every hump (interior local maximum over K of the least stable resolved
   // mode, per class, and a growing end at K_max) refined on the fine grid into a followed mode.
-  std::vector<FollowedMode> humps(const std::vector<double>& p, bool fine_only = false);
+  std::vector<FollowedMode> humps(const std::vector<double>& p);
   std::vector<FollowedMode> humps_on(const Grid& g, const std::vector<double>& p);
   bool evaluate(Competitor& c, const std::vector<double>& p);
   Competitor long_wave_competitor(const std::vector<double>& p);
@@ -401,15 +399,13 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
   return out;
 }
 
-std::vector<FollowedMode> Tracer::humps(const std::vector<double>& p, bool fine_only) {
-  if (!fine_only) {
-    try {
-      auto h = humps_on(audit_grid_, p);
-      if (!h.empty()) return h;
-      // nothing resolved at the coarse resolution (a wide channel): the fine grid decides
-    } catch (const SolveError&) {
-      // unresolved at the coarse resolution: the fine grid decides
-    }
+std::vector<FollowedMode> Tracer::humps(const std::vector<double>& p) {
+  try {
+    auto h = humps_on(audit_grid_, p);
+    if (!h.empty()) return h;
+    // nothing resolved at the coarse resolution (a wide channel): the fine grid decides
+  } catch (const SolveError&) {
+    // unresolved at the coarse resolution: the fine grid decides
   }
   return humps_on(grid_, p);
 }
@@ -818,11 +814,8 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
     nb.z = zn;
   }
   // Record: the old branch's last row at the switch, the switch, the new branch's first row.
-  while (!curve_.points.empty() && curve_.points.back().branch == branch_id_ && curve_.points.back().along > cross_along_ &&
-         o_.to > o_.from)
-    curve_.points.pop_back();
-  while (!curve_.points.empty() && curve_.points.back().branch == branch_id_ && curve_.points.back().along < cross_along_ &&
-         o_.to < o_.from)
+  while (!curve_.points.empty() && curve_.points.back().branch == branch_id_ &&
+         (o_.to - o_.from) * (curve_.points.back().along - cross_along_) > 0)
     curve_.points.pop_back();
   row(cross_along_, cross_z_);
   BranchSwitch sw;
@@ -970,8 +963,8 @@ bool Tracer::audit() {
   const auto found = humps(at(along_, mu * (1.0 - o_.stable_side)));
   const auto p = at(along_, mu);
   for (const auto& f : found) {
-    bool known = !br_.long_wave() && same_hump(FollowedMode{br_.symmetry, br_.z(1), cd(0, br_.z(0)), {}, {}}, f.symmetry, f.K);
-    for (const auto& c : comps_) known = known || (c.kind == Kind::FiniteK && same_hump(c.mode, f.symmetry, f.K));
+    bool known = !br_.long_wave() && same_hump(br_.symmetry, br_.z(1), f.symmetry, f.K);
+    for (const auto& c : comps_) known = known || (c.kind == Kind::FiniteK && same_hump(c.mode.symmetry, c.mode.K, f.symmetry, f.K));
     if (known) continue;
     Competitor c = finite_competitor(f);
     if (!evaluate(c, p)) continue;
