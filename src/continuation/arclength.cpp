@@ -172,6 +172,11 @@ ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen
   st.set("Max Nonlinear Iterations", 12);
   st.set("Hit Continuation Bound", true);
   if (!o.scale_arclength) loca.sublist("Stepper").set("Enable Arc Length Scaling", false);
+  // The secant predictor's first step is LOCA's constant predictor by default: the corrector
+  // then starts at the old point, and on the neutral system (from nubar 0.05, figure 6) its
+  // first Newton iterate left the branch (K -0.16 for 0.80). The tangent costs one dF/dp.
+  loca.sublist("Predictor").set("Method", "Secant");
+  loca.sublist("Predictor").sublist("First Step Predictor").set("Method", "Tangent");
   auto& ss = loca.sublist("Step Size");
   ss.set("Initial Step Size", dir * o.initial_step);
   ss.set("Max Step Size", o.max_step);

@@ -1,6 +1,7 @@
 #include "neutral/neutral/neutral_curve.hpp"
 
 #include <chrono>
+#include <execinfo.h>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -44,8 +45,14 @@ class TracedAdapter : public ParametrizedSystem {
   bool trusted(const Eigen::VectorXd& x, const std::vector<double>& p) const {
     if (halted_) return false;
     if (!std::isfinite(trust_radius_)) return true;  // no trust region set (a plain Newton solve)
-    const double mu = full(x)(2);
-    return std::abs(p[along_] - trust_along_) <= trust_radius_ && std::abs(mu - trust_mu_) <= 0.5 * std::abs(trust_mu_);
+    const Eigen::Vector3d z = full(x);
+    if (getenv("NDBG2")) fprintf(stderr, "DBG2 eval along %.8g mu %.8g K %g (trust %g %g r %g)\n", p[along_], z(2), z(1), trust_along_, trust_mu_, trust_radius_);
+    if (getenv("NDBG") && !(z(1) >= 0)) { fprintf(stderr, "DBG refused K %g at along %g mu %g\n", z(1), p[along_], z(2));
+      static int once = 0; if (z(1) < -1e29 && !once++) { void* bt[40]; int n = backtrace(bt, 40); backtrace_symbols_fd(bt, n, 2); } }
+    // K -> -K maps a neutral point onto its mirror image (Omega(-K) = conj Omega(K)): a
+    // corrector that crosses K = 0 has left the branch (a finite-K branch reaching K = 0 is a
+    // switch to the long-wave branch, found between accepted rows).
+    return std::abs(p[along_] - trust_along_) <= trust_radius_ && std::abs(z(2) - trust_mu_) <= 0.5 * std::abs(trust_mu_) && z(1) >= 0;
   }
   const PdeProblem& problem_;
   int along_;
@@ -120,12 +127,9 @@ struct LongWaveState {
 };
 
 // The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
-// mode's growth, by its regular expansion in K): x = (ln mu), traced with the plain Euclidean
-// arclength in (ln mu, along) (LOCA's arclength scaling degenerates with one unknown where
-// dmu/dalong = 0: on the source wall the trace stalled at the width minimum near nubar
-// 0.0737), and ln mu makes the steep stretch near a switch (65 -> 39 over 0.005 in nubar) as
-// long as the rest. da2/dmu moves the base state along
-// its tangent (one assembly). F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
+// mode's growth, by its regular expansion in K): x = (ln mu), solved by Newton at fixed `along`
+// (trace_long_wave_to); ln mu makes the steep stretch near a switch (65 -> 39 over 0.005 in
+// nubar) as long as the rest. da2/dmu moves the base state along its tangent (one assembly). F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
 // F is then the relative error of mu, and a tolerance on it one on the width (a2 itself has a
 // round-off floor near 1e-8 at width 60, where da2/dmu = 0.33: 5e-10 in mu relative).
 class LongWaveAdapter : public TracedAdapter {
@@ -291,6 +295,8 @@ class Tracer {
   // Traces from along_ to `end`; true if it got there, false on a crossing (crossing_ set) or a
   // failure (curve_.message set).
   bool trace_to(double end);
+  bool trace_long_wave_to(double end);
+  bool accept_row(double a, const Eigen::Vector3d& z);
   bool switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j);
   bool hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1);
   bool audit();
@@ -325,7 +331,8 @@ class Tracer {
 };
 
 std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p) {
-  const StabilityPoint pt(problem_, g, p);
+  if (getenv("NDBG")) fprintf(stderr, "DBG humps_on %s along %g mu %g\n", g.describe().c_str(), p[o_.along], p[o_.mu]);
+  const StabilityPoint pt(problem_, g, p, true);
   const DispersionRelation& d = pt.dispersion();
   const auto& Ks = o_.K_grid;
   const size_t n = Ks.size();
@@ -391,6 +398,7 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
     f.left = e.left;
     const FollowResult r = follow_to_maximum(cp.pencil, f, 1e-10, 30, o_.long_wave_K);
     curve_.competitor_solves += r.solves;
+    if (getenv("NDBG")) fprintf(stderr, "DBG  hump %c K %g gr %g -> conv %d K %g gr %g %s\n", symmetry_code(s), m.K, m.growth(), r.converged, f.K, f.growth(), r.message.c_str());
     if (!r.converged) continue;  // its maximum left for K -> 0: the long-wave competitor's
     bool dup = false;
     for (const auto& q : out) dup = dup || (q.symmetry == s && std::abs(q.K - f.K) < 1e-4 * f.K);
@@ -416,7 +424,7 @@ Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
   c.mode.symmetry = Symmetry::Symmetric;
   // The mass mode among the resolved modes at a small K (the resolution check rejects the
   // grid's own Omega(0) = 0 modes): its eigenvector chooses the expansion's branch.
-  const StabilityPoint pt(problem_, grid_, p);
+  const StabilityPoint pt(problem_, grid_, p, true);
   const double K = 1e-3;
   const auto modes = pt.dispersion().modes(K, Symmetry::Symmetric, 8);
   const Mode* mass = nullptr;
@@ -595,6 +603,7 @@ void Tracer::first_point() {
       kept = rescanned;
     }
     comps_ = kept;
+    if (getenv("NDBG")) { fprintf(stderr, "DBG down mu %g:", mu); for (auto& c: comps_) fprintf(stderr, " [%d %c K %g v %g]", int(c.kind), symmetry_code(c.mode.symmetry), c.mode.K, c.value); fprintf(stderr, "\n"); }
     if (!any_unstable()) break;
   }
   // Root of each competitor unstable at mu_hi, in [mu, mu_hi]: Illinois on its followed growth,
@@ -656,12 +665,93 @@ void Tracer::first_point() {
   row(along_, br_.z);
 }
 
-bool Tracer::trace_to(double end) {
+// The checks at an accepted point (along a, neutral at z). Competitors: one unstable there
+// ends the run; of several, the one whose growth crossed zero first between the last row and
+// this one (linear in `along`). True if the trace stops there (crossing_, cross_along_,
+// cross_z_ set); otherwise the point is the next row.
+bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
+  const auto p = at(a, z(2));
+  bool stop = false;
+  double first_cross = HUGE_VAL;
+  for (size_t j = 0; j < comps_.size(); ++j) {
+    Competitor& c = comps_[j];
+    if (std::isfinite(c.active_from) && (o_.to - o_.from) * (a - c.active_from) < 0) continue;
+    const double before = c.value;
+    if (!evaluate(c, p)) continue;  // lost; the next audit finds it again if it matters
+    if (c.value <= 0) continue;
+    const double t = before < 0 ? before / (before - c.value) : 0.0;
+    if (t < first_cross) first_cross = t, stop = true, crossing_ = static_cast<int>(j);
+  }
+  if (!stop && br_.long_wave()) {
+    // a4 > 0 on the long-wave branch: Re Omega = a4 K^4 > 0 at a2 = 0, a finite-K hump has
+    // left K = 0 and is unstable first.
+    try {
+      if (br_.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a4 > 0) stop = true, crossing_ = kHumpLeavesZero;
+    } catch (const std::exception&) {
+      // the expansion at the accepted point was just computed; a failure here is caught there
+    }
+  }
+  if (!stop && br_.kind == Kind::FiniteK && z(1) < o_.long_wave_K) {
+    for (size_t j = 0; j < comps_.size(); ++j)
+      if (comps_[j].kind == Kind::LongWave) stop = true, crossing_ = static_cast<int>(j);
+  }
+  if (stop) {
+    cross_along_ = a;
+    cross_z_ = z;
+    return true;
+  }
+  br_.z = z;
+  along_ = a;
+  row(a, z);
+  return false;
+}
+
+// The long-wave branch a2(along, mu) = 0 by natural continuation in `along` on ln mu: a secant
+// predictor, Newton on a2 at fixed `along` (neutral_point), the step halved where Newton fails
+// or mu moves by more than half, grown where it is easy, and held so that the chord between
+// consecutive rows stays within row_tolerance of the curve (relative in mu: |d2 ln mu| h^2 / 8).
+// Not LOCA: with one unknown its arclength corrector, started from a predictor 2% off in mu at
+// the source wall's (e_w = 1) steep start, wandered in `along` and never recovered; the long-wave
+// curve has no fold in `along` in any case traced (it would be reported here, as a step that
+// cannot be taken).
+bool Tracer::trace_long_wave_to(double end) {
   crossing_ = -1;
-  std::unique_ptr<TracedAdapter> traced;
-  if (br_.long_wave()) traced = std::make_unique<LongWaveAdapter>(*cache_, at(along_, br_.z(2)), o_.along, o_.mu, br_.lw);
-  else traced = std::make_unique<NeutralAdapter>(*br_.ns, o_.along);
-  TracedAdapter& adapter = *traced;
+  const double dir = end > along_ ? 1.0 : -1.0;
+  double h = std::min(o_.max_step, std::abs(end - along_)) / 2;
+  double slope = NAN;  // d ln mu / d along over the last step
+  std::string why;
+  while (dir * (end - along_) > 1e-12) {
+    const double step = std::min(h, std::abs(end - along_));
+    const double an = std::abs(end - along_) - step <= 1e-12 ? end : along_ + dir * step;
+    Eigen::Vector3d z = br_.z;
+    if (std::isfinite(slope)) z(2) *= std::exp(slope * (an - along_));
+    const LongWaveState saved = br_.lw;
+    if (!neutral_point(br_, an, z, &why) || std::abs(std::log(z(2) / br_.z(2))) > std::log(1.5)) {
+      br_.lw = saved;  // a wandering Newton must not choose the next branch
+      h = 0.5 * step;
+      if (h < 1e-7) {
+        std::ostringstream m;
+        m << "tracing stopped: the long-wave branch (a2 = 0) has no neutral point within " << 2 * h << " beyond "
+          << along_name() << " = " << along_ << " (" << mu_name() << " = " << br_.z(2) << ")" << (why.empty() ? "" : ": " + why);
+        curve_.message = m.str();
+        return false;
+      }
+      continue;
+    }
+    const double s_new = std::log(z(2) / br_.z(2)) / (an - along_);
+    const double chord = std::isfinite(slope) ? std::abs(s_new - slope) * step / 8 : 0;
+    slope = s_new;
+    if (accept_row(an, z)) return false;
+    h = std::min(o_.max_step, step * std::min(1.5, chord > 0 ? 0.9 * std::sqrt(o_.row_tolerance / chord) : 1.5));
+  }
+  return true;
+}
+
+bool Tracer::trace_to(double end) {
+  if (br_.long_wave()) return trace_long_wave_to(end);
+  crossing_ = -1;
+  NeutralAdapter neutral_adapter(*br_.ns, o_.along);
+  TracedAdapter& adapter = neutral_adapter;
   std::vector<double> pa = at(along_, br_.z(2));
   ArclengthOptions ao;
   ao.parameter = along_name();
@@ -670,8 +760,7 @@ bool Tracer::trace_to(double end) {
   ao.initial_step = std::min(o_.max_step, std::abs(end - along_)) / 2;
   ao.max_step = o_.max_step;
   ao.min_step = 1e-7;
-  ao.tolerance = br_.long_wave() ? 2e-9 : 1e-9;  // long wave: relative in mu, above a2's round-off
-  ao.scale_arclength = !br_.long_wave();
+  ao.tolerance = 1e-9;
   adapter.set_trust(along_, br_.z(2), 2 * o_.max_step);
   bool first = true, stop = false;
   ao.on_accept = [&](double a, const Eigen::VectorXd& x) {
@@ -690,41 +779,10 @@ bool Tracer::trace_to(double end) {
         // the old borders still serve: they only need to keep the bordered matrix regular
       }
     }
-    // Competitors at the accepted point: one unstable there ends the run; of several, the one
-    // whose growth crossed zero first between the last row and this one (linear in `along`).
-    const auto p = at(a, z(2));
-    double first_cross = HUGE_VAL;
-    for (size_t j = 0; j < comps_.size(); ++j) {
-      Competitor& c = comps_[j];
-      if (std::isfinite(c.active_from) && (o_.to - o_.from) * (a - c.active_from) < 0) continue;
-      const double before = c.value;
-      if (!evaluate(c, p)) continue;  // lost; the next audit finds it again if it matters
-      if (c.value <= 0) continue;
-      const double t = before < 0 ? before / (before - c.value) : 0.0;
-      if (t < first_cross) first_cross = t, stop = true, crossing_ = static_cast<int>(j);
-    }
-    if (!stop && br_.long_wave()) {
-      // a4 > 0 on the long-wave branch: Re Omega = a4 K^4 > 0 at a2 = 0, a finite-K hump has
-      // left K = 0 and is unstable first.
-      try {
-        if (br_.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a4 > 0) stop = true, crossing_ = kHumpLeavesZero;
-      } catch (const std::exception&) {
-        // the expansion at the accepted point was just computed; a failure here is caught there
-      }
-    }
-    if (!stop && br_.kind == Kind::FiniteK && z(1) < o_.long_wave_K) {
-      for (size_t j = 0; j < comps_.size(); ++j)
-        if (comps_[j].kind == Kind::LongWave) stop = true, crossing_ = static_cast<int>(j);
-    }
-    if (stop) {
-      cross_along_ = a;
-      cross_z_ = z;
+    if (accept_row(a, z)) {
+      stop = true;
       adapter.halt();
-      return;
     }
-    br_.z = z;
-    along_ = a;
-    row(a, z);
   };
   const ArclengthResult r = continue_arclength(adapter, adapter.reduced(br_.z), pa, ao);
   if (stop) return false;

@@ -52,6 +52,7 @@ struct TraceOptions {
   double mu_min = 0, mu_max = 0;    // where to look for the first boundary point
   double chunk = 0.05;              // audits every `chunk` in `along`
   double max_step = 0.01;
+  double row_tolerance = 1e-4;      // long-wave rows: chord between rows within this of the curve (relative)
   std::vector<double> K_grid;       // for the start scan and the audits
   double long_wave_K = 0.02;        // optimal K below this: long-wave onset
   double stable_side = 1e-3;        // audits look at mu (1 - stable_side)
