@@ -1,7 +1,6 @@
 #include "neutral/neutral/neutral_curve.hpp"
 
 #include <chrono>
-#include <execinfo.h>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -46,9 +45,6 @@ class TracedAdapter : public ParametrizedSystem {
     if (halted_) return false;
     if (!std::isfinite(trust_radius_)) return true;  // no trust region set (a plain Newton solve)
     const Eigen::Vector3d z = full(x);
-    if (getenv("NDBG2")) fprintf(stderr, "DBG2 eval along %.8g mu %.8g K %g (trust %g %g r %g)\n", p[along_], z(2), z(1), trust_along_, trust_mu_, trust_radius_);
-    if (getenv("NDBG") && !(z(1) >= 0)) { fprintf(stderr, "DBG refused K %g at along %g mu %g\n", z(1), p[along_], z(2));
-      static int once = 0; if (z(1) < -1e29 && !once++) { void* bt[40]; int n = backtrace(bt, 40); backtrace_symbols_fd(bt, n, 2); } }
     // K -> -K maps a neutral point onto its mirror image (Omega(-K) = conj Omega(K)): a
     // corrector that crosses K = 0 has left the branch (a finite-K branch reaching K = 0 is a
     // switch to the long-wave branch, found between accepted rows).
@@ -292,6 +288,7 @@ class Tracer {
   Branch promote(const Competitor& c, double along, const Eigen::Vector3d& guess);
   Competitor demote(const Branch& b) const;
   void first_point();
+  bool march_at(double mu);
   // Traces from along_ to `end`; true if it got there, false on a crossing (crossing_ set) or a
   // failure (curve_.message set).
   bool trace_to(double end);
@@ -331,7 +328,6 @@ class Tracer {
 };
 
 std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p) {
-  if (getenv("NDBG")) fprintf(stderr, "DBG humps_on %s along %g mu %g\n", g.describe().c_str(), p[o_.along], p[o_.mu]);
   const StabilityPoint pt(problem_, g, p, true);
   const DispersionRelation& d = pt.dispersion();
   const auto& Ks = o_.K_grid;
@@ -398,7 +394,6 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
     f.left = e.left;
     const FollowResult r = follow_to_maximum(cp.pencil, f, 1e-10, 30, o_.long_wave_K);
     curve_.competitor_solves += r.solves;
-    if (getenv("NDBG")) fprintf(stderr, "DBG  hump %c K %g gr %g -> conv %d K %g gr %g %s\n", symmetry_code(s), m.K, m.growth(), r.converged, f.K, f.growth(), r.message.c_str());
     if (!r.converged) continue;  // its maximum left for K -> 0: the long-wave competitor's
     bool dup = false;
     for (const auto& q : out) dup = dup || (q.symmetry == s && std::abs(q.K - f.K) < 1e-4 * f.K);
@@ -568,14 +563,7 @@ void Tracer::first_point() {
       if (c.value > 0) return true;
     return false;
   };
-  if (!any_unstable()) {
-    double top = -HUGE_VAL;
-    for (const auto& c : comps_)
-      if (c.kind == Kind::FiniteK) top = std::max(top, c.value);
-    std::ostringstream m;
-    m << "stable at " << mu_name() << " = " << mu << " (" << along_name() << " = " << along_ << "): no boundary below mu_max; largest growth " << top;
-    throw SolveError(m.str());
-  }
+  if (!any_unstable() && !march_at(mu)) return;  // stable below mu over the whole range: no rows
   std::vector<Competitor> upper;
   double mu_hi = mu;
   for (;;) {
@@ -603,7 +591,6 @@ void Tracer::first_point() {
       kept = rescanned;
     }
     comps_ = kept;
-    if (getenv("NDBG")) { fprintf(stderr, "DBG down mu %g:", mu); for (auto& c: comps_) fprintf(stderr, " [%d %c K %g v %g]", int(c.kind), symmetry_code(c.mode.symmetry), c.mode.K, c.value); fprintf(stderr, "\n"); }
     if (!any_unstable()) break;
   }
   // Root of each competitor unstable at mu_hi, in [mu, mu_hi]: Illinois on its followed growth,
@@ -730,6 +717,12 @@ bool Tracer::trace_long_wave_to(double end) {
       br_.lw = saved;  // a wandering Newton must not choose the next branch
       h = 0.5 * step;
       if (h < 1e-7) {
+        // A parameter out of its range there says more than Newton's failure.
+        try {
+          check_admissible(problem_, at(along_ + dir * 1e-6 * std::max(1.0, std::abs(along_)), br_.z(2)));
+        } catch (const std::exception& ex) {
+          why = ex.what();
+        }
         std::ostringstream m;
         m << "tracing stopped: the long-wave branch (a2 = 0) has no neutral point within " << 2 * h << " beyond "
           << along_name() << " = " << along_ << " (" << mu_name() << " = " << br_.z(2) << ")" << (why.empty() ? "" : ": " + why);
@@ -745,6 +738,70 @@ bool Tracer::trace_long_wave_to(double end) {
     h = std::min(o_.max_step, step * std::min(1.5, chord > 0 ? 0.9 * std::sqrt(o_.row_tolerance / chord) : 1.5));
   }
   return true;
+}
+
+// Stable at (along_, mu), mu the top of the window: the competitors followed in `along` at this
+// mu (max_step a step, a fresh scan every chunk and wherever a hump is lost) until one turns
+// unstable. Then along_ is where it did (its growth's root by regula falsi, on the unstable
+// side) with comps_ there, and the boundary enters the window there; false if none does up to
+// `to` (curve_.complete, no rows, the note says so).
+bool Tracer::march_at(double mu) {
+  const double dir = o_.to > o_.from ? 1.0 : -1.0;
+  double next_scan = along_ + dir * o_.chunk;
+  double top = -HUGE_VAL;
+  while (dir * (o_.to - along_) > 1e-12) {
+    const double a = dir > 0 ? std::min(o_.to, along_ + o_.max_step) : std::max(o_.to, along_ - o_.max_step);
+    const std::vector<Competitor> before = comps_;
+    bool lost = false;
+    for (auto& c : comps_) lost = !evaluate(c, at(a, mu)) || lost;
+    const bool rescan = lost || dir * (a - next_scan) >= -1e-12;
+    if (rescan) {
+      comps_.clear();
+      for (const auto& f : humps(at(a, mu))) comps_.push_back(finite_competitor(f));
+      try {
+        comps_.push_back(long_wave_competitor(at(a, mu)));
+      } catch (const std::exception&) {
+        // no mass mode resolved here: no long-wave competitor
+      }
+      next_scan = a + dir * o_.chunk;
+    }
+    int j = -1;
+    for (size_t i = 0; i < comps_.size(); ++i) {
+      if (comps_[i].kind == Kind::FiniteK) top = std::max(top, comps_[i].value);
+      if (comps_[i].value > 0 && (j < 0 || comps_[i].value > comps_[j].value)) j = static_cast<int>(i);
+    }
+    if (j < 0) {
+      along_ = a;
+      continue;
+    }
+    if (!rescan && before[j].value <= 0) {
+      IllinoisBracket br{along_, a, before[j].value, comps_[j].value};  // lo stable, hi unstable
+      Competitor c = before[j];
+      for (int it = 0; it < 40 && std::abs(br.hi - br.lo) > 1e-7 * std::max(1.0, std::abs(br.hi)); ++it) {
+        const double m = br.next();
+        if (!evaluate(c, at(m, mu))) break;
+        br.update(m, c.value);
+      }
+      const double entry = br.hi;
+      for (auto& k : comps_) evaluate(k, at(entry, mu));
+      along_ = entry;
+    } else {
+      along_ = a;
+    }
+    std::ostringstream m;
+    m << "stable below " << mu_name() << " = " << mu << " for " << along_name() << " from " << o_.from << " to " << along_
+      << ": the boundary enters there";
+    curve_.note = m.str();
+    say("  " + curve_.note);
+    return true;
+  }
+  std::ostringstream m;
+  m << "stable below " << mu_name() << " = " << mu << " for " << along_name() << " from " << o_.from << " to " << o_.to
+    << " (largest growth of a finite-K hump there " << top << "): no boundary in the window";
+  curve_.note = m.str();
+  curve_.complete = true;
+  say("  " + curve_.note);
+  return false;
 }
 
 bool Tracer::trace_to(double end) {
@@ -824,8 +881,16 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
       Competitor d = comps_[j];
       Eigen::Vector3d zt = z0;
       std::string why;
-      if (!neutral_point(br_, a0, zt, &why) || !evaluate(d, at(a0, zt(2)))) {
-        curve_.message = "branch switch after " + along_name() + " = " + side_a0 + ": " + why;
+      if (!neutral_point(br_, a0, zt, &why)) {
+        curve_.message = "branch switch after " + along_name() + " = " + side_a0 + ": the traced branch: " + why;
+        return false;
+      }
+      if (!evaluate(d, at(a0, zt(2)))) {
+        std::ostringstream m;
+        m << "branch switch after " << along_name() << " = " << side_a0 << ": the " << symmetry_code(d.mode.symmetry)
+          << (d.kind == Kind::LongWave ? " long-wave" : "") << " competitor unstable at " << a1 << " (K = " << d.mode.K
+          << ") is not followed back to " << side_a0 << " (its maximum moved or was lost)";
+        curve_.message = m.str();
         return false;
       }
       vlo = d.value;
@@ -1103,6 +1168,7 @@ NeutralCurve Tracer::run() {
     curve_.message = std::string("no starting point: ") + e.what();
     return curve_;
   }
+  if (curve_.points.empty()) return curve_;  // stable in the whole window (curve_.note)
   const double dir = o_.to > o_.from ? 1.0 : -1.0;
   try {
     if (!audit()) return curve_;

@@ -61,15 +61,23 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     j["points"] = curve.points.size();
     j["switches"] = curve.switches.size();
     j["safety_checks"] = curve.safety_checks;
+    if (!curve.note.empty()) j["note"] = curve.note;
+    const std::string name = c.varying.empty() ? std::string("neutral curve") : c.label();
+    if (curve.points.empty()) {
+      // Stable in the whole window: a result, not a failure.
+      j["most_stable"] = nullptr;
+      summary["cases"].push_back(j);
+      log << name << ": no points: " << curve.note << "\n";
+      continue;
+    }
     // The most stable point: the largest critical value of `solve_for` along the curve.
     const CurvePoint* top = &curve.points.front();
     for (const auto& pt : curve.points)
       if (pt.mu > top->mu) top = &pt;
     j["most_stable"] = {{a, top->along}, {m, top->mu}, {"K", top->K}};
     summary["cases"].push_back(j);
-    log << (c.varying.empty() ? std::string("neutral curve") : c.label()) << ": " << curve.points.size() << " points, "
-        << curve.switches.size() << " branch switches, largest critical " << m << " = " << std::setprecision(5) << top->mu
-        << " at " << a << " = " << top->along << "\n";
+    log << name << ": " << curve.points.size() << " points, " << curve.switches.size() << " branch switches, largest critical "
+        << m << " = " << std::setprecision(5) << top->mu << " at " << a << " = " << top->along << "\n";
   }
   const WorkCounters& w = work_counters();
   summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
@@ -78,7 +86,10 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   out.write("neutral_curve.csv", csv.str());
   out.write("switches.csv", sw.str());
   out.write_json("summary.json", summary);
-  if (in.plot) {
+  bool any_points = false;
+  for (const auto& [name, v] : summary["cases"].items()) any_points = any_points || v["points"].get<size_t>() > 0;
+  if (in.plot && !any_points) log << "no plot: no boundary in the window\n";
+  if (in.plot && any_points) {
     const int lead = static_cast<int>(in.varying_names.size());
     const bool has_derived = !in.problem->derived_columns(in.cases[0].p.data()).empty();
     const int ycol = lead + (has_derived ? 3 : 2);

@@ -12,19 +12,23 @@ std::vector<double> PencilCache::key(const std::vector<double>& p) const {
   return k;
 }
 
-PencilCache::Entry& PencilCache::at(const std::vector<double>& p) {
-  const std::vector<double> kp = key(p);
-  auto it = entries_.find(kp);
-  if (it != entries_.end()) return it->second;
-  const auto info = problem_.parameters();
+void check_admissible(const PdeProblem& problem, const std::vector<double>& p) {
+  const auto info = problem.parameters();
   for (size_t k = 0; k < info.size(); ++k) {
     if (info[k].yaml_path.empty()) continue;
     const bool low = info[k].min_inclusive ? p[k] < info[k].min : p[k] <= info[k].min;
     const bool high = info[k].max_inclusive ? p[k] > info[k].max : p[k] >= info[k].max;
     if (low || high) throw SolveError(info[k].name + " = " + std::to_string(p[k]) + " is outside its range");
   }
-  const auto joint = problem_.check_parameters(p.data());
+  const auto joint = problem.check_parameters(p.data());
   if (!joint.first.empty()) throw SolveError("outside the parameters' joint range: " + joint.second);
+}
+
+PencilCache::Entry& PencilCache::at(const std::vector<double>& p) {
+  const std::vector<double> kp = key(p);
+  auto it = entries_.find(kp);
+  if (it != entries_.end()) return it->second;
+  check_admissible(problem_, p);
   // From the last solved state only: a warm start that fails means the trial point is far,
   // and the caller cuts its step; a cold homotopy there would cost more than the whole step.
   BaseState st = have_warm_ ? warm_solve(p) : solve_base_state(system_, p);

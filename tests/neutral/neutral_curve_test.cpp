@@ -97,8 +97,8 @@ TEST(NeutralCurve, SwitchPointHasBothModesNeutral) {
 // antisymmetric hump is neutral at its optimal K and the mass mode's a2 = 0. Checked
 // independently of the tracer's own conditions: the A hump's largest growth by Brent on QZ
 // spectra (resolution-checked) within 1e-6 of zero, and a2 from the dense mass-mode eigenvalue
-// at two tiny K (Richardson on Re Omega / K^2 = a2 + a4 K^2: a4 is -7e4 there, which is why the
-// old probe at K = 0.01 put the switch at 0.3065, where a2 = 7.1) within 1e-4 of zero.
+// at three small K (Richardson on Re Omega / K^2 = a2 + a4 K^2 + a6 K^4: a4 is -7e4 there, which
+// is why the old probe at K = 0.01 put the switch at 0.3065, where a2 = 7.1) within 1e-4 of zero.
 TEST(NeutralCurve, LongWaveSwitchIsWhereA2VanishesWithTheHumpNeutral) {
   const Grid g = make_chebyshev_grid(64);
   const TraceOptions o = nubar_trace(0.30, 0.31, 50, 75, 0.01, 0.005, 40);
@@ -112,9 +112,14 @@ TEST(NeutralCurve, LongWaveSwitchIsWhereA2VanishesWithTheHumpNeutral) {
   const StabilityPoint pt(problem, g, granular_params(sw.along, sw.mu, 0.5));
   const Maximum m = maximise_growth(pt.dispersion(), Symmetry::Antisymmetric, 0.8 * sw.K_from, sw.K_from, 1.25 * sw.K_from, 1e-7);
   EXPECT_LT(std::abs(m.mode.growth()), 1e-6) << "A hump growth " << m.mode.growth();
-  double f[2];
+  // Re Omega / K^2 = a2 + a4 K^2 + a6 K^4 at K = 5e-4, 1e-3, 2e-3, both terms eliminated
+  // (Richardson twice). Smaller K do not help: QZ's round-off on Re Omega (5e-12 measured,
+  // between two runs at one point) over K^2 = 6e-8 is 8e-5 at K = 2.5e-4, which is what the
+  // earlier two-point check at 2.5e-4 / 5e-4 read (-2.4e-5 once, -1.1e-4 another time). At the
+  // switch point the three-point value is 1.9e-5, the expansion's a2 -7.9e-8.
+  double f[3];
   int k = 0;
-  for (double K : {2.5e-4, 5e-4}) {
+  for (double K : {5e-4, 1e-3, 2e-3}) {
     const auto modes = pt.dispersion().modes(K, Symmetry::Symmetric, 8);
     ASSERT_FALSE(modes.empty());
     const Mode* mass = &modes[0];
@@ -122,9 +127,10 @@ TEST(NeutralCurve, LongWaveSwitchIsWhereA2VanishesWithTheHumpNeutral) {
       if (std::abs(x.omega) < std::abs(mass->omega)) mass = &x;
     f[k++] = mass->omega.real() / (K * K);
   }
-  const double a2 = (4 * f[0] - f[1]) / 3;
-  std::cout << "dense a2 at the switch: " << a2 << " (Re Omega/K^2: " << f[0] << ", " << f[1] << ")\n";
-  EXPECT_LT(std::abs(a2), 1e-4);  // measured -2.4e-5: the a6 K^4 remainder of the Richardson step
+  const double r0 = (4 * f[0] - f[1]) / 3, r1 = (4 * f[1] - f[2]) / 3;
+  const double a2 = (16 * r0 - r1) / 15;
+  std::cout << "dense a2 at the switch: " << a2 << " (Re Omega/K^2: " << f[0] << ", " << f[1] << ", " << f[2] << ")\n";
+  EXPECT_LT(std::abs(a2), 1e-4);  // 1e-4: five times the round-off estimate above
   // The long-wave rows carry K = 0 and the kinematic wave speed.
   for (const auto& p : curve.points)
     if (p.long_wave) {

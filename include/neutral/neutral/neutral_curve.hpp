@@ -65,6 +65,7 @@ struct NeutralCurve {
   std::vector<BranchSwitch> switches;
   bool complete = false;
   std::string message;
+  std::string note;                 // where the boundary is outside the window (stable below mu_max)
   int safety_checks = 0;            // full-spectrum scans and audits
   int competitor_solves = 0;        // LU factorisations spent following competitors
 };

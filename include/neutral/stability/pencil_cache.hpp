@@ -12,6 +12,10 @@
 
 namespace nc {
 
+// Throws SolveError naming the parameter and the rule if p is outside a parameter's range or
+// the problem's joint rules (check_parameters).
+void check_admissible(const PdeProblem& problem, const std::vector<double>& p);
+
 class PencilCache {
  public:
   PencilCache(const PdeProblem& problem, const Grid& grid);
