@@ -318,6 +318,7 @@ class Tracer {
   Branch br_;
   int branch_id_ = 0;
   std::vector<Competitor> comps_;
+  std::vector<Competitor> at_last_row_;  // comps_ as they were at the last accepted row
   double along_ = 0;
   std::vector<Snapshot> snapshots_;  // one per audit passed, oldest first
   int restores_ = 0;
@@ -658,6 +659,7 @@ void Tracer::first_point() {
 // cross_z_ set); otherwise the point is the next row.
 bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
   const auto p = at(a, z(2));
+  at_last_row_ = comps_;
   bool stop = false;
   double first_cross = HUGE_VAL;
   for (size_t j = 0; j < comps_.size(); ++j) {
@@ -877,8 +879,12 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
     // branch's bordered Newton (warm) and the competitor's followed maximum.
     const std::string side_a0 = std::to_string(a0);
     double lo = a0, hi = a1, vlo = -1, vhi = c.value;
+    // The competitor as it was at the row a0 (followed from there to a1 by accept_row): each
+    // evaluation below starts from the state at the nearer end of the bracket, and from the
+    // other if that fails (followed back from a1, a hump whose maximum moved fast was lost).
+    Competitor c_lo = at_last_row_.size() == comps_.size() ? at_last_row_[j] : comps_[j], c_hi = comps_[j];
     {
-      Competitor d = comps_[j];
+      Competitor d = c_lo;
       Eigen::Vector3d zt = z0;
       std::string why;
       if (!neutral_point(br_, a0, zt, &why)) {
@@ -894,6 +900,7 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
         return false;
       }
       vlo = d.value;
+      c_lo = d;
     }
     if (!(vlo <= 0 && vhi > 0)) {
       std::ostringstream m;
@@ -909,15 +916,21 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
     for (int it = 0; it < 80; ++it) {
       const double m = br.next();
       Eigen::Vector3d tm = tl + br.fraction(m) * (th - tl);
-      Competitor d = c;
-      if (!neutral_point(br_, m, tm, &why) || !evaluate(d, at(m, tm(2)))) {
-        curve_.message = "branch switch at " + along_name() + " = " + std::to_string(m) + ": " + why;
+      const bool near_lo = br.fraction(m) < 0.5;
+      Competitor d = near_lo ? c_lo : c_hi;
+      if (!neutral_point(br_, m, tm, &why)) {
+        curve_.message = "branch switch at " + along_name() + " = " + std::to_string(m) + ": the traced branch: " + why;
+        return false;
+      }
+      if (!evaluate(d, at(m, tm(2))) && !(d = near_lo ? c_hi : c_lo, evaluate(d, at(m, tm(2))))) {
+        curve_.message = "branch switch at " + along_name() + " = " + std::to_string(m) + ": the competitor is lost there";
         return false;
       }
       c = d;
       as = m, ts = tm;
       if (std::abs(d.value) <= 1e-12 || br.hi - br.lo <= 1e-14 * std::max(1.0, std::abs(m))) break;
-      (br.update(m, d.value) ? th : tl) = tm;
+      if (br.update(m, d.value)) th = tm, c_hi = d;
+      else tl = tm, c_lo = d;
     }
     // The new branch's neutral point there: the competitor's (omega, K) at the traced mu,
     // polished by its own bordered Newton.
