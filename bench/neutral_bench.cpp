@@ -46,8 +46,31 @@ void PhysicalModesWithCheck(benchmark::State& state) {
 }
 BENCHMARK(PhysicalModesWithCheck)->Unit(benchmark::kMillisecond);
 
-// One bordered critical point (omega, K, width) at nubar = 0.15 from a start 2% off in width.
+// The work of one benchmark iteration, from the process's work counters.
+struct WorkSnapshot {
+  long base_solves, base_jacobians, linearizations, bordered_lus, dense_spectra;
+  WorkSnapshot() {
+    const WorkCounters& w = work_counters();
+    base_solves = w.base_solves, base_jacobians = w.base_jacobians, linearizations = w.linearizations,
+    bordered_lus = w.bordered_lus, dense_spectra = w.dense_spectra;
+  }
+  void report(benchmark::State& state) const {
+    const WorkSnapshot now;
+    const double n = static_cast<double>(state.iterations());
+    state.counters["base_solves"] = (now.base_solves - base_solves) / n;
+    state.counters["base_jacobians"] = (now.base_jacobians - base_jacobians) / n;
+    state.counters["linearizations"] = (now.linearizations - linearizations) / n;
+    state.counters["bordered_lus"] = (now.bordered_lus - bordered_lus) / n;
+    state.counters["dense_spectra"] = (now.dense_spectra - dense_spectra) / n;
+  }
+};
+
+// One bordered critical point (omega, K, width) at nubar = 0.15 from a start off in width by
+// range(0) percent (2: the benchmark of sessions 1-3; 1: issue 9's target). Fresh: a new
+// NeutralSystem and cache each time, so the base state at the start is solved cold from the
+// problem's guess. Counters: the work per point.
 void CriticalPoint(benchmark::State& state) {
+  const double off = 1.0 + 0.01 * static_cast<double>(state.range(0));
   const Grid g = make_chebyshev_grid(48);
   const StabilityPoint pt(problem, g, kPointA);
   const Mode m = least_stable(pt.dispersion(), 0.68);
@@ -56,13 +79,42 @@ void CriticalPoint(benchmark::State& state) {
   NeutralSystem ns(problem, g, kPointA, kWidth, m.symmetry);
   ns.set_borders(e->right, e->left);
   const NeutralPoint exact = ns.solve(Eigen::Vector3d(m.omega.imag(), 0.68, 33.3));
+  const WorkSnapshot before;
   for (auto _ : state) {
     NeutralSystem fresh(problem, g, kPointA, kWidth, m.symmetry);
     fresh.set_borders(e->right, e->left);
-    benchmark::DoNotOptimize(fresh.solve(Eigen::Vector3d(exact.omega, exact.K, 1.02 * exact.mu)));
+    benchmark::DoNotOptimize(fresh.solve(Eigen::Vector3d(exact.omega, exact.K, off * exact.mu)));
   }
+  before.report(state);
 }
-BENCHMARK(CriticalPoint)->Unit(benchmark::kMillisecond);
+BENCHMARK(CriticalPoint)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The same from a warm start, as the tracer meets it: the cache holds the base state solved at
+// the start width (a neighbouring point's), the borders are the last point's eigenvectors.
+void CriticalPointWarm(benchmark::State& state) {
+  const double off = 1.0 + 0.01 * static_cast<double>(state.range(0));
+  const Grid g = make_chebyshev_grid(48);
+  const StabilityPoint pt(problem, g, kPointA);
+  const Mode m = least_stable(pt.dispersion(), 0.68);
+  const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
+  const Eigenpair* e = &nearest_eigenpair(raw, m.omega);
+  NeutralSystem ns(problem, g, kPointA, kWidth, m.symmetry);
+  ns.set_borders(e->right, e->left);
+  const NeutralPoint exact = ns.solve(Eigen::Vector3d(m.omega.imag(), 0.68, 33.3));
+  std::vector<double> start = kPointA;
+  start[kWidth] = off * exact.mu;
+  const BaseSystem system(problem, g);
+  const BaseState warm = solve_base_state(system, start);
+  const WorkSnapshot before;
+  for (auto _ : state) {
+    NeutralSystem fresh(problem, g, kPointA, kWidth, m.symmetry);
+    fresh.cache().insert(warm);
+    fresh.set_borders(ns.right_border(), ns.left_border());
+    benchmark::DoNotOptimize(fresh.solve(Eigen::Vector3d(exact.omega, exact.K, off * exact.mu)));
+  }
+  before.report(state);
+}
+BENCHMARK(CriticalPointWarm)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One brute-force point of the contour map: dominant growth over 20 K and both classes.
 void BruteForcePoint(benchmark::State& state) {
@@ -81,7 +133,9 @@ void OrrSommerfeldCriticalPoint(benchmark::State& state) {
   const Grid g = make_chebyshev_grid(64);
   const std::vector<double> p = {5800.0};
   const Symmetry s = Symmetry::Symmetric;
+  const WorkSnapshot before;
   for (auto _ : state) benchmark::DoNotOptimize(solve_critical_point(os, g, p, poiseuille::kRe, 1.02, &s));
+  before.report(state);
 }
 BENCHMARK(OrrSommerfeldCriticalPoint)->Unit(benchmark::kMillisecond);
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace nc {
 
@@ -29,12 +30,14 @@ const Pencil& NeutralSystem::pencil_at(double mu) { return cache_->class_pencil(
 NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) { return evaluate_at(pencil_at(z(2)), z(0), z(1)); }
 
 NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, double K) const {
-  const BorderedSolve b = bordered_solve(P, cd(0, omega), K, b_, c_);
+  BorderedSolve b = bordered_solve(P, cd(0, omega), K, b_, c_);
   NeutralEvaluation e;
   e.phi = b.phi;
   e.psi = b.psi;
   e.g = b.g;
   e.omega_K = b.omega_K;
+  e.psi_B_phi = b.psi_B_phi;
+  e.lu = std::make_shared<Eigen::PartialPivLU<Eigen::MatrixXcd>>(std::move(b.lu));
   e.F << e.g.real(), e.g.imag(), e.omega_K.real();
   return e;
 }
@@ -48,17 +51,50 @@ Eigen::Vector3d NeutralSystem::parameter_column(const Eigen::Vector3d& z, const 
   return (evaluate_at(moved.pencil, z(0), z(1)).F - at.F) / h;
 }
 
-Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {
-  const double K = z(1);
-  const Pencil& P = pencil_at(z(2));
-  Eigen::Matrix3d J;
-  // Exact columns of g: dM/domega = -i B, dM/dK = L_K.
+namespace {
+// Rows 0-1, columns 0-1 of the Jacobian: g_omega = -psi^H (-i B) phi, g_K = -psi^H L_K phi.
+void g_columns(const Pencil& P, double K, const NeutralEvaluation& at, Eigen::Matrix3d& J) {
   const cd g_omega = -at.psi.dot(cd(0, -1) * (P.B * at.phi));
   const cd g_K = -at.psi.dot(P.dL(K) * at.phi);
   J(0, 0) = g_omega.real();
   J(1, 0) = g_omega.imag();
   J(0, 1) = g_K.real();
   J(1, 1) = g_K.imag();
+}
+
+// Row 2, columns 0-1, exact: phi_s and psi_s by back-substitution with the evaluation's LU
+// (see the header), instead of an LU per difference.
+void exact_third_row(const Pencil& P, double K, const NeutralEvaluation& at, Eigen::Matrix3d& J) {
+  if (!at.lu) throw std::logic_error("NeutralSystem: the evaluation carries no LU");
+  const int m = P.size();
+  const cd i_unit(0, 1);
+  const Eigen::MatrixXcd LK = P.dL(K);
+  const Eigen::VectorXcd LK_phi = LK * at.phi, B_phi = P.B * at.phi;
+  const Eigen::VectorXcd LKH_psi = LK.adjoint() * at.psi, BH_psi = P.B.transpose() * at.psi;
+  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + 1);
+  for (int j = 0; j < 2; ++j) {
+    // M_s phi and M_s^H psi: M_omega = -i B, M_K = L_K.
+    rhs.head(m) = j == 0 ? Eigen::VectorXcd(-i_unit * B_phi) : LK_phi;
+    const Eigen::VectorXcd x_s = at.lu->solve(rhs);
+    rhs.head(m) = j == 0 ? Eigen::VectorXcd(i_unit * BH_psi) : LKH_psi;
+    const Eigen::VectorXcd y_s = at.lu->adjoint().solve(rhs);  // evaluated whole: Eigen has no block of it
+    const Eigen::VectorXcd phi_s = -x_s.head(m), psi_s = -y_s.head(m);
+    cd dN = psi_s.dot(LK_phi) + at.psi.dot(LK * phi_s);
+    if (j == 1) dN += at.psi.dot(2.0 * (P.L2 * at.phi));
+    const cd dD = psi_s.dot(B_phi) + at.psi.dot(P.B * phi_s);
+    J(2, j) = ((dN - at.omega_K * dD) / at.psi_B_phi).real();
+  }
+}
+}  // namespace
+
+Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {
+  const double K = z(1);
+  const Pencil& P = pencil_at(z(2));
+  Eigen::Matrix3d J;
+  g_columns(P, K, at, J);
+  // The third row's omega and K columns by central differences on the same pencil (an LU
+  // each): what LOCA's tracer steps have been taken with (its rows move along the curve by
+  // 1e-8 with the exact row, which solve() uses).
   for (int j = 0; j < 2; ++j) {
     const double h = 1e-6 * std::max(1.0, std::abs(z(j)));
     Eigen::Vector3d zp = z, zm = z;
@@ -92,7 +128,12 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
       break;
     }
     if (it == max_iterations) break;
-    const Eigen::Matrix3d J = jacobian(z, e);
+    // Exact omega and K columns (back-substitutions, no LU), the parameter column along the
+    // base tangent.
+    Eigen::Matrix3d J;
+    g_columns(pencil_at(z(2)), z(1), e, J);
+    exact_third_row(pencil_at(z(2)), z(1), e, J);
+    J.col(2) = parameter_column(z, e, mu_);
     const Eigen::Vector3d dz = J.partialPivLu().solve(-e.F);
     // Keep K and mu positive, and mu within a factor 1.5 a step: halve a step that would not.
     // (Unbounded, Newton from point A's guess at e_p = 1, where there is no boundary, walked to
@@ -123,28 +164,33 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
 }
 
 namespace {
-// Newton on the branch of eigenpair e of class s at K, borders from its eigenvectors.
-NeutralPoint solve_on_eigenpair(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int mu_index,
-                                double K, Symmetry s, const Eigenpair& e) {
+// Newton on the branch of the eigenpair (right, left) of class s at K, borders from its
+// eigenvectors, the base state at p taken from the dense start (no second solve).
+NeutralPoint solve_on_eigenpair(const PdeProblem& problem, const Grid& grid, const StabilityPoint& pt,
+                                const std::vector<double>& p, int mu_index, double K, Symmetry s, cd omega,
+                                const Eigen::VectorXcd& right, const Eigen::VectorXcd& left) {
   NeutralSystem ns(problem, grid, p, mu_index, s);
-  ns.set_borders(e.right, e.left);
-  return ns.solve(Eigen::Vector3d(e.omega.imag(), K, p[mu_index]));
+  ns.cache().insert(pt.state());
+  ns.set_borders(right, left);
+  return ns.solve(Eigen::Vector3d(omega.imag(), K, p[mu_index]));
 }
 }  // namespace
 
 NeutralPoint solve_critical_point(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int mu_index,
                                   double K, const Symmetry* only) {
   const StabilityPoint pt(problem, grid, p);
-  const Mode m = least_stable(pt.dispersion(), K, only);
-  const auto raw = pt.dispersion().raw(K, m.symmetry, true);
-  return solve_on_eigenpair(problem, grid, p, mu_index, K, m.symmetry, nearest_eigenpair(raw, m.omega));
+  // One QZ per class, with eigenvectors: the least stable mode's are the borders.
+  const Mode m = least_stable(pt.dispersion(), K, only, true);
+  const Eigen::VectorXcd right = pt.dispersion().pencil(m.symmetry).restrict_rows.cast<cd>() * m.q;
+  return solve_on_eigenpair(problem, grid, pt, p, mu_index, K, m.symmetry, m.omega, right, m.left);
 }
 
 NeutralPoint solve_critical_point_near(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                        int mu_index, double K, Symmetry s, cd target) {
   const StabilityPoint pt(problem, grid, p);
   const auto raw = pt.dispersion().raw(K, s, true);
-  return solve_on_eigenpair(problem, grid, p, mu_index, K, s, nearest_eigenpair(raw, target));
+  const Eigenpair& e = nearest_eigenpair(raw, target);
+  return solve_on_eigenpair(problem, grid, pt, p, mu_index, K, s, e.omega, e.right, e.left);
 }
 
 }  // namespace nc

@@ -1,19 +1,22 @@
 #include "neutral/stability/pencil.hpp"
 #include "neutral/core/work_counters.hpp"
 
+#include <algorithm>
+#include <stdexcept>
 #include <type_traits>
 
 namespace nc {
 
 char symmetry_code(Symmetry s) { return s == Symmetry::Symmetric ? 'S' : 'A'; }
 
-Pencil linearize(const BaseSystem& system, const BaseState& state, int variant, int first_node) {
+NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& state, int variant, int first_node) {
   ++work_counters().linearizations;
   const PdeProblem& problem = system.problem();
   const Grid& g = system.grid();
-  const int n = g.n_nodes(), nf = problem.n_fields(), size = nf * n;
+  const int n = g.n_nodes(), nf = problem.n_fields();
   // Per field, the AD directions: value, d/dX, d/dY, d2/dX2, d2/dXdY, d2/dY2, d/dtau.
-  enum { V = 0, X, Y, XX, XY, YY, T, kDirs };
+  constexpr int kDirs = NodeLinearization::kDirs;
+  enum { V = NodeLinearization::kValue, X, Y, XX, XY, YY, T };
   const int nd = kDirs * nf;
   require_directions(nd, "the linearisation of " + problem.name());
   const auto base = system.full_state(state.x, state.p);
@@ -24,12 +27,11 @@ Pencil linearize(const BaseSystem& system, const BaseState& state, int variant, 
   const std::vector<int> target = problem.wall_row_variants().at(variant);
   for (size_t k = 0; k < slots.size(); ++k) wall_source[target[k]] = slots[k];
 
-  Pencil P;
-  P.L0.setZero(size, size);
-  P.L1.setZero(size, size);
-  P.L2.setZero(size, size);
-  P.B.setZero(size, size);
-  const cd I(0, 1);
+  NodeLinearization out;
+  out.first_node = first_node;
+  out.n_fields = nf;
+  out.c.assign(static_cast<size_t>(n - first_node) * nf * nf * kDirs, 0.0);
+  out.wall_row.assign(static_cast<size_t>(n - first_node) * nf, 0);
   std::vector<Jet<Fad>> q(nf);
   std::vector<Fad> qt(nf), r(nf), rw(nf);
   for (int i = first_node; i < n; ++i) {
@@ -45,44 +47,88 @@ Pencil linearize(const BaseSystem& system, const BaseState& state, int variant, 
     for (int row = 0; row < nf; ++row) {
       const bool bc = at_wall && wall_source[row] >= 0;
       const Fad& res = bc ? rw[wall_source[row]] : r[row];
+      const size_t base_index = (static_cast<size_t>(i - first_node) * nf + row) * nf * kDirs;
+      out.wall_row[static_cast<size_t>(i - first_node) * nf + row] = bc;
+      for (int f = 0; f < nf; ++f)
+        for (int d = 0; d < kDirs; ++d) out.c[base_index + f * kDirs + d] = (bc && d == T) ? 0.0 : res.dx(kDirs * f + d);
+    }
+  }
+  return out;
+}
+
+Pencil linearize(const BaseSystem& system, const BaseState& state, int variant, int first_node) {
+  const NodeLinearization nodes = linearize_nodes(system, state, variant, first_node);
+  const Grid& g = system.grid();
+  const int n = g.n_nodes(), nf = nodes.n_fields, size = nf * n;
+  using L = NodeLinearization;
+  Pencil P;
+  P.L0.setZero(size, size);
+  P.L1.setZero(size, size);
+  P.L2.setZero(size, size);
+  P.B.setZero(size, size);
+  const cd I(0, 1);
+  for (int i = first_node; i < n; ++i)
+    for (int row = 0; row < nf; ++row) {
+      const bool bc = nodes.wall_row[static_cast<size_t>(i - first_node) * nf + row];
       const int R = row * n + i;
       for (int f = 0; f < nf; ++f) {
-        const double cv = res.dx(kDirs * f + V), cx = res.dx(kDirs * f + X), cy = res.dx(kDirs * f + Y);
-        const double cxx = res.dx(kDirs * f + XX), cxy = res.dx(kDirs * f + XY), cyy = res.dx(kDirs * f + YY);
+        const double cv = nodes.at(i, row, f, L::kValue), cx = nodes.at(i, row, f, L::kX), cy = nodes.at(i, row, f, L::kY);
+        const double cxx = nodes.at(i, row, f, L::kXX), cxy = nodes.at(i, row, f, L::kXY), cyy = nodes.at(i, row, f, L::kYY);
         P.L0.block(R, f * n, 1, n) += (cy * g.D1.row(i) + cyy * g.D2.row(i)).cast<cd>();
         P.L0(R, f * n + i) += cv;
         P.L1.block(R, f * n, 1, n) += (I * cxy) * g.D1.row(i).cast<cd>();
         P.L1(R, f * n + i) += I * cx;
         P.L2(R, f * n + i) += -cxx;
-        if (!bc) P.B(R, f * n + i) = -res.dx(kDirs * f + T);
+        if (!bc) P.B(R, f * n + i) = -nodes.at(i, row, f, L::kTau);
       }
     }
-  }
   return P;
 }
 
-ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int N, Symmetry s) {
-  const int n = N + 1, nf = problem.n_fields(), mid = N / 2;
+namespace {
+// The reduced unknowns (and rows) of class s on the half grid: (field, node) pairs, the sign of
+// each field's mirror image, and the expansion and selection matrices.
+struct ClassLayout {
+  std::vector<std::pair<int, int>> keep;
+  std::vector<double> sign;
+};
+
+ClassLayout class_layout(const PdeProblem& problem, int N, Symmetry s) {
+  const int nf = problem.n_fields(), mid = N / 2;
   const auto fields = problem.fields();
-  std::vector<std::pair<int, int>> keep;  // (field, node) of each reduced unknown / row
-  std::vector<double> sign(nf);
+  ClassLayout c;
+  c.sign.resize(nf);
   for (int f = 0; f < nf; ++f) {
     const bool even = (fields[f].symmetric_parity == Parity::Even) == (s == Symmetry::Symmetric);
-    sign[f] = even ? 1.0 : -1.0;
+    c.sign[f] = even ? 1.0 : -1.0;
     for (int i = mid; i <= N; ++i)
-      if (even || i != mid) keep.push_back({f, i});
+      if (even || i != mid) c.keep.push_back({f, i});
   }
-  const int m = static_cast<int>(keep.size());
-  ClassPencil c;
-  c.symmetry = s;
+  return c;
+}
+
+void set_maps(ClassPencil& c, const ClassLayout& layout, int nf, int N) {
+  const int n = N + 1, mid = N / 2, m = static_cast<int>(layout.keep.size());
   c.expand.setZero(nf * n, m);
   c.restrict_rows.setZero(m, nf * n);
   for (int k = 0; k < m; ++k) {
-    const auto [f, i] = keep[k];
+    const auto [f, i] = layout.keep[k];
     c.expand(f * n + i, k) = 1.0;
-    if (i != mid) c.expand(f * n + (N - i), k) = sign[f];
+    if (i != mid) c.expand(f * n + (N - i), k) = layout.sign[f];
     c.restrict_rows(k, f * n + i) = 1.0;
   }
+}
+}  // namespace
+
+ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int N, Symmetry s) {
+  const int n = N + 1, nf = problem.n_fields(), mid = N / 2;
+  const ClassLayout layout = class_layout(problem, N, s);
+  const auto& keep = layout.keep;
+  const auto& sign = layout.sign;
+  const int m = static_cast<int>(keep.size());
+  ClassPencil c;
+  c.symmetry = s;
+  set_maps(c, layout, nf, N);
   // Gather instead of multiplying by the selection and expansion matrices: row k is full row
   // (f, i); column l adds full column (f', j) and, off the centreline, sign * column (f', N - j).
   auto gather = [&](const auto& M) {
@@ -102,6 +148,60 @@ ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int
   c.pencil.L1 = gather(full.L1);
   c.pencil.L2 = gather(full.L2);
   c.pencil.B = gather(full.B);
+  return c;
+}
+
+ClassPencil build_class_pencil(const NodeLinearization& nodes, const PdeProblem& problem, const Grid& grid, Symmetry s) {
+  const int N = grid.N, n = N + 1, nf = nodes.n_fields, mid = N / 2;
+  if (nodes.first_node > mid) throw std::invalid_argument("build_class_pencil: the node coefficients start above the centreline");
+  const ClassLayout layout = class_layout(problem, N, s);
+  const auto& keep = layout.keep;
+  const auto& sign = layout.sign;
+  const int m = static_cast<int>(keep.size());
+  ClassPencil c;
+  c.symmetry = s;
+  set_maps(c, layout, nf, N);
+  using L = NodeLinearization;
+  // Row k = (row field, node i) of the full pencil, formed node by node as linearize forms it
+  // (a row of D1 and D2 times the Y coefficients, plus the value coefficient on the diagonal),
+  // then gathered as restrict_to_class gathers it: the same products and sums, entry by entry.
+  Eigen::MatrixXd l0(m, m), l1(m, m), l2(m, m), b(m, m);
+  std::vector<double> r0(n), r1(n), r2(n), rb(n);
+  for (int k = 0; k < m; ++k) {
+    const auto [row, i] = keep[k];
+    for (int f = 0; f < nf; ++f) {
+      const double cv = nodes.at(i, row, f, L::kValue), cx = nodes.at(i, row, f, L::kX), cy = nodes.at(i, row, f, L::kY);
+      const double cxx = nodes.at(i, row, f, L::kXX), cxy = nodes.at(i, row, f, L::kXY), cyy = nodes.at(i, row, f, L::kYY);
+      for (int j = 0; j < n; ++j) {
+        r0[j] = cy * grid.D1(i, j) + cyy * grid.D2(i, j);
+        r1[j] = cxy * grid.D1(i, j);
+        r2[j] = 0.0;
+        rb[j] = 0.0;
+      }
+      r0[i] += cv;
+      r1[i] += cx;
+      r2[i] = -cxx;
+      if (!nodes.wall_row[static_cast<size_t>(i - nodes.first_node) * nf + row]) rb[i] = -nodes.at(i, row, f, L::kTau);
+      // The columns of field f in the class: node j and, off the centreline, its mirror.
+      const int first = static_cast<int>(std::lower_bound(keep.begin(), keep.end(), std::make_pair(f, -1)) - keep.begin());
+      for (int l = first; l < m && keep[l].first == f; ++l) {
+        const int j = keep[l].second;
+        if (j == mid) {
+          l0(k, l) = r0[j], l1(k, l) = r1[j], l2(k, l) = r2[j], b(k, l) = rb[j];
+        } else {
+          const int jm = N - j;
+          l0(k, l) = r0[j] + sign[f] * r0[jm];
+          l1(k, l) = r1[j] + sign[f] * r1[jm];
+          l2(k, l) = r2[j] + sign[f] * r2[jm];
+          b(k, l) = rb[j] + sign[f] * rb[jm];
+        }
+      }
+    }
+  }
+  c.pencil.L0 = l0.cast<cd>();
+  c.pencil.L1 = cd(0, 1) * l1.cast<cd>();
+  c.pencil.L2 = l2.cast<cd>();
+  c.pencil.B = b;
   return c;
 }
 

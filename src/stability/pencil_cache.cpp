@@ -27,14 +27,22 @@ PencilCache::Entry& PencilCache::at(const std::vector<double>& p) {
   if (!joint.first.empty()) throw SolveError("outside the parameters' joint range: " + joint.second);
   // From the last solved state only: a warm start that fails means the trial point is far,
   // and the caller cuts its step; a cold homotopy there would cost more than the whole step.
-  BaseState st = have_warm_ ? warm_solve(p) : solve_base_state(system_, p);
+  return store(kp, have_warm_ ? warm_solve(p) : solve_base_state(system_, p));
+}
+
+void PencilCache::insert(const BaseState& state) {
+  const std::vector<double> kp = key(state.p);
+  if (entries_.find(kp) == entries_.end()) store(kp, state);
+}
+
+PencilCache::Entry& PencilCache::store(const std::vector<double>& kp, BaseState st) {
   if (order_.size() >= 12) {
     entries_.erase(order_.front());
     order_.erase(order_.begin());
   }
   order_.push_back(kp);
   Entry& e = entries_[kp];
-  e.full = linearize(system_, st, 0, system_.grid().N / 2);  // only ever restricted to a class
+  e.nodes = linearize_nodes(system_, st, 0, system_.grid().N / 2);  // only ever built into a class
   e.state = std::move(st);
   factor(e);
   warm_ = e.state;
@@ -104,7 +112,7 @@ BaseState PencilCache::warm_solve(const std::vector<double>& p) {
 const ClassPencil& PencilCache::class_pencil(const std::vector<double>& p, Symmetry s) {
   Entry& e = at(p);
   auto& c = e.classes[s == Symmetry::Symmetric ? 0 : 1];
-  if (!c) c = std::make_unique<ClassPencil>(restrict_to_class(e.full, problem_, system_.grid().N, s));
+  if (!c) c = std::make_unique<ClassPencil>(build_class_pencil(e.nodes, problem_, system_.grid(), s));
   return *c;
 }
 
@@ -121,7 +129,7 @@ ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmet
   moved.x = st.x + h * t;
   moved.p[k] += h;
   moved.p = system_.with_unknowns(moved.x, moved.p);
-  return restrict_to_class(linearize(system_, moved, 0, system_.grid().N / 2), problem_, system_.grid().N, s);
+  return build_class_pencil(linearize_nodes(system_, moved, 0, system_.grid().N / 2), problem_, system_.grid(), s);
 }
 
 }  // namespace nc

@@ -15,8 +15,11 @@
 //
 // The base state is solved inside each evaluation, warm-started from the last one, and kept
 // with its pencil in a PencilCache that the tracer shares with the branch's competitors.
-// g_omega and g_K are exact (adjoint); the third row's omega and K columns are central
-// differences on the same pencil (an LU each, no assembly). A parameter's column (mu, or the
+// g_omega and g_K are exact (adjoint). solve()'s third row is exact too: phi_s = -A^-1 [M_s phi;
+// 0], psi_s = -A^-H [M_s^H psi; 0] (A bordered, M_omega = -i B, M_K = L_K: back-substitutions),
+// d Omega_K/ds = (psi_s^H L_K phi + psi^H L_K phi_s + psi^H (L_K)_s phi - Omega_K (psi_s^H B phi
+// + psi^H B phi_s)) / psi^H B phi, (L_K)_K = 2 L2; jacobian() (LOCA's) keeps central
+// differences there (an LU each), so that the tracer's steps stay where they were. A parameter's column (mu, or the
 // continuation parameter for LOCA) moves the base state along its tangent dx/dp = -F_x^-1 F_p
 // (implicit function theorem, AD for F_p, the base Jacobian factored once per point) instead
 // of re-solving it: one assembly of the moved pencil per parameter.
@@ -32,7 +35,11 @@ namespace nc {
 struct NeutralEvaluation {
   Eigen::Vector3d F;
   cd g, omega_K;
+  cd psi_B_phi;               // psi^H B phi
   Eigen::VectorXcd phi, psi;  // in the class, on the half grid
+  // The bordered matrix's LU at this evaluation: the Jacobian's exact omega and K columns are
+  // back-substitutions with it.
+  std::shared_ptr<Eigen::PartialPivLU<Eigen::MatrixXcd>> lu;  // non-const: Eigen solves adjoint systems only with it
 };
 
 struct NeutralPoint {

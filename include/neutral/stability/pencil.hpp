@@ -36,6 +36,22 @@ struct Pencil {
 // restricted.
 Pencil linearize(const BaseSystem& system, const BaseState& state, int variant = 0, int first_node = 0);
 
+// What linearize scatters, before it is scattered: per node i >= first_node, row and field f,
+// the AD coefficients of the residual row in the perturbation's value, X, Y, XX, XY, YY and
+// tau derivatives of field f (dx(kDirs f + d) of the linearisation), and whether the row holds
+// a wall condition there. The AD is the whole cost of a pencil; from these coefficients a class
+// pencil is built directly (build_class_pencil below), without the full matrices.
+struct NodeLinearization {
+  enum { kValue = 0, kX, kY, kXX, kXY, kYY, kTau, kDirs };
+  int first_node = 0, n_fields = 0;
+  std::vector<double> c;      // ((i - first_node) n_fields + row) n_fields + f) kDirs + d
+  std::vector<char> wall_row; // (i - first_node) n_fields + row: the row holds a wall condition
+  double at(int i, int row, int f, int d) const {
+    return c[((static_cast<size_t>(i - first_node) * n_fields + row) * n_fields + f) * kDirs + d];
+  }
+};
+NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& state, int variant = 0, int first_node = 0);
+
 // Symmetry classes under Y -> -Y: Symmetric (fields with their declared parity, e.g. the
 // symmetric density waves of granular flow: u, nu, T even, v odd) and Antisymmetric (all
 // parities flipped).
@@ -53,5 +69,10 @@ struct ClassPencil {
 };
 
 ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int N, Symmetry s);
+
+// The same class pencil from the node coefficients (first_node <= N/2), equal entry by entry
+// to restrict_to_class(linearize(...)) (the same products and sums, in the same order) at a
+// fraction of the cost: no full matrices are formed.
+ClassPencil build_class_pencil(const NodeLinearization& nodes, const PdeProblem& problem, const Grid& grid, Symmetry s);
 
 }  // namespace nc

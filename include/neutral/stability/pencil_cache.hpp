@@ -18,7 +18,7 @@ class PencilCache {
 
   struct Entry {
     BaseState state;
-    Pencil full;  // rows of nodes N/2..N only (linearize's first_node): read through class_pencil
+    NodeLinearization nodes;  // the AD coefficients at nodes N/2..N: read through class_pencil
     std::unique_ptr<ClassPencil> classes[2];
     // The base Jacobian's LU and F_p (AD), once asked for: tangents cost one solve each.
     std::unique_ptr<Eigen::PartialPivLU<Eigen::MatrixXd>> base_lu;
@@ -28,6 +28,9 @@ class PencilCache {
   // so that a predictor overshooting cuts its step instead of solving there) or if the warm
   // Newton fails.
   Entry& at(const std::vector<double>& p);
+  // A base state solved elsewhere (on this cache's grid), kept as if solved here: the next
+  // state is solved warm from it.
+  void insert(const BaseState& state);
   const ClassPencil& class_pencil(const std::vector<double>& p, Symmetry s);
   // The class pencil of the base state moved along its tangent dx/dp_k = -F_x^-1 F_p_k
   // (implicit function theorem: AD and one LU at p) by h in parameter k.
@@ -42,6 +45,7 @@ class PencilCache {
   BaseSystem system_;
   std::vector<double> key(const std::vector<double>& p) const;  // p without the base unknowns
   void factor(Entry& e);
+  Entry& store(const std::vector<double>& kp, BaseState state);
   BaseState warm_solve(const std::vector<double>& p);
   std::map<std::vector<double>, Entry> entries_;
   std::vector<std::vector<double>> order_;  // keys, oldest first: the oldest is evicted
