@@ -3,10 +3,14 @@
 // Build with -DNEUTRAL_BUILD_BENCH=ON; run build/bench/neutral_bench.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <ctime>
+
 #include "base_fixture.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/brute_force.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/neutral/neutral_errors.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
 #include "neutral/neutral/neutral_system.hpp"
 #include "neutral/stability/stability_point.hpp"
@@ -104,6 +108,39 @@ void Figure6Boundary(benchmark::State& state) {
   }
 }
 BENCHMARK(Figure6Boundary)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The cost of the error estimates of that boundary (every row and switch re-converged on the
+// check grid N = 96, neutral_errors.hpp) against the trace itself: wall and CPU seconds of
+// each (CPU: the process's, both audit threads included) and their ratios (target <= 0.3).
+void Figure6BoundaryErrors(benchmark::State& state) {
+  const Grid g = make_chebyshev_grid(64);
+  const auto p = nc::testing::granular_params(0.05, 33.3, 0.5);
+  for (auto _ : state) {
+    const auto w0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    const NeutralCurve c = trace_neutral_curve(problem, g, p, figure6_options());
+    const auto w1 = std::chrono::steady_clock::now();
+    const std::clock_t c1 = std::clock();
+    if (!c.complete) {
+      state.SkipWithError(c.message.c_str());
+      break;
+    }
+    const CurveErrors e = estimate_curve_errors(problem, g, p, figure6_options(), c);
+    const auto w2 = std::chrono::steady_clock::now();
+    const std::clock_t c2 = std::clock();
+    const double trace_wall = std::chrono::duration<double>(w1 - w0).count(), err_wall = std::chrono::duration<double>(w2 - w1).count();
+    const double trace_cpu = double(c1 - c0) / CLOCKS_PER_SEC, err_cpu = double(c2 - c1) / CLOCKS_PER_SEC;
+    state.counters["points"] = static_cast<double>(c.points.size());
+    state.counters["trace_wall_s"] = trace_wall;
+    state.counters["errors_wall_s"] = err_wall;
+    state.counters["trace_cpu_s"] = trace_cpu;
+    state.counters["errors_cpu_s"] = err_cpu;
+    state.counters["ratio_wall"] = err_wall / trace_wall;
+    state.counters["ratio_cpu"] = err_cpu / trace_cpu;
+    state.counters["largest_error"] = e.largest;
+  }
+}
+BENCHMARK(Figure6BoundaryErrors)->Iterations(1)->Unit(benchmark::kSecond);
 
 // The brute-force way to one boundary point at the traced curve's accuracy: bisection on the
 // dominant growth (40 K, both classes, N = 64) to 1e-4 in width at nubar = 0.15 (one run).

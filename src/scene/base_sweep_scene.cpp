@@ -27,7 +27,7 @@ std::vector<KeySpec> sweep_keys() {
   KeySpec to{"sweep.to", KeyType::Number};
   to.help = "end value of the continuation parameter";
   const KeySpec step = positive_key("sweep.max_step", "(to - from)/40", "largest continuation step (LOCA 'Max Step Size')");
-  return {par, from, to, step};
+  return {par, from, to, step, tolerance_key()};
 }
 
 // Where along the sampled curve `col` peaks: the vertex of the parabola through the largest
@@ -41,8 +41,10 @@ std::pair<double, double> peak(const std::vector<std::vector<double>>& rows, int
                          rows[m + 1][col]);
 }
 
-int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log) {
-  const BaseSystem system(*in.problem, in.grid.make());
+// The sweep on `grid`; returns the largest error estimate, and writes the files only if it
+// meets `tolerance` (0: always).
+double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const OutputDir& out, std::ostream& log) {
+  const BaseSystem system(*in.problem, grid);
   const auto params = in.problem->parameters();
   const std::string par = in.file.string("sweep.parameter", "nubar");
   const int ip = in.problem->param_index(par);
@@ -153,6 +155,7 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
     cases.push_back(j);
     all_rows.push_back(rows);
   }
+  if (tolerance > 0 && largest_error > tolerance) return largest_error;
   out.write("sweep.csv", csv.str());
   nlohmann::json summary;
   summary["scene"] = "base_sweep";
@@ -161,6 +164,7 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
   summary["N_check"] = check.grid().N;
   summary["error"] = largest_error;
   summary["cases"] = cases;
+  if (tolerance > 0) summary["tolerance"] = tolerance;
   out.write_json("summary.json", summary);
 
   if (in.plot) {
@@ -188,6 +192,22 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
     }
     g << "unset multiplot\n";
     out.plot("sweep.png", g.str());
+  }
+  return largest_error;
+}
+
+// discretization.tolerance: the scene's N, raised by factors of 1.5 until the largest estimate
+// of every row meets it (issue 10, item 2).
+int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const double tolerance = read_tolerance(in);
+  GridSpec spec = in.grid;
+  for (int N : tolerance_ladder(in.grid.N, 1000)) {
+    spec.N = N;
+    const double e = sweep_on(in, spec.make(), tolerance, out, log);
+    if (tolerance == 0 || e <= tolerance) return 0;
+    if (N >= 1000) throw SolveError(tolerance_not_met(in, "", e, N, "the largest over the sweep's rows"));
+    log << "discretization.tolerance = " << tolerance << ": N = " << N << " reaches " << std::setprecision(2) << e
+        << ", raising N\n";
   }
   return 0;
 }

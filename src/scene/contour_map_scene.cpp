@@ -51,7 +51,9 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   if (in.cases.size() != 1) f.fail("", "a contour map takes single parameter values");
   const Grid grid = in.grid.make();
 
-  struct Cell { double nubar, width, growth = 0, K = 0; char symmetry = '-'; std::string error; };
+  // error: the dominant eigenvalue's relative error estimate (check grid and other wall rows,
+  // dispersion.hpp); growth_error = error |Omega|, absolute (the growth crosses zero).
+  struct Cell { double nubar, width, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; std::string error; };
   std::vector<Cell> cells;
   for (int j = 0; j < nd; ++j)
     for (int i = 0; i < na; ++i) {
@@ -73,6 +75,8 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
         cells[k].growth = d.mode.growth();
         cells[k].K = d.mode.K;
         cells[k].symmetry = symmetry_code(d.mode.symmetry);
+        cells[k].error_estimate = d.mode.error;
+        cells[k].growth_error = d.mode.error * std::abs(d.mode.omega);
       } catch (const std::exception& e) {
         cells[k].error = e.what();
       }
@@ -92,13 +96,15 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
       throw SolveError("contour map at nubar = " + num(c.nubar) + ", width = " + num(c.width) + ": " + c.error);
 
   std::ostringstream csv, dat;
-  csv << "nubar,width,d_over_delta,growth,K,symmetry\n";
+  csv << "nubar,width,d_over_delta,growth,K,symmetry,error,growth_error\n";
+  double largest_error = 0;
   int unstable = 0;
   for (int j = 0; j < nd; ++j) {
     for (int i = 0; i < na; ++i) {
       const Cell& c = cells[j * na + i];
       csv << num(c.nubar) << "," << num(c.width) << "," << num(1.0 / c.width) << "," << num(c.growth) << "," << num(c.K)
-          << "," << c.symmetry << "\n";
+          << "," << c.symmetry << "," << num(c.error_estimate) << "," << num(c.growth_error) << "\n";
+      largest_error = std::max(largest_error, c.error_estimate);
       dat << num(c.nubar) << " " << num(1.0 / c.width) << " " << num(c.growth) << "\n";
       unstable += c.growth > 0;
     }
@@ -110,6 +116,7 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   j["unstable"] = unstable;
   j["N"] = in.grid.N;
   j["n_K"] = nk;
+  j["error"] = largest_error;
   out.write_json("summary.json", j);
   log << "contour map: " << cells.size() << " points, " << unstable << " unstable (" << grid.describe() << ", " << nk
       << " K per point)\n";

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
+#include "neutral/neutral/neutral_errors.hpp"
 #include "neutral/neutral/neutral_system.hpp"
 
 namespace nc {
@@ -21,7 +22,7 @@ std::vector<KeySpec> critical_keys() {
   s.choices = {"S", "A", "either"};
   s.default_text = "either";
   s.help = "the symmetry class of the branch (either: the least stable at the guess)";
-  return {mu, k, s};
+  return {mu, k, s, tolerance_key()};
 }
 
 void check_critical_point(const SceneInput& in) {
@@ -35,17 +36,34 @@ int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream&
   const double K = f.number("critical.K", 1.0);
   const std::string cls = f.string("critical.symmetry", "either");
   if (in.cases.size() != 1) f.fail("", "a critical_point scene takes single parameter values");
-  const Grid grid = in.grid.make();
   const std::vector<double>& p = in.cases[0].p;
   const Symmetry only = cls == "A" ? Symmetry::Antisymmetric : Symmetry::Symmetric;
-  const NeutralPoint np = solve_critical_point(*in.problem, grid, p, imu, K, cls == "either" ? nullptr : &only);
-  if (!np.converged) throw SolveError("critical point: " + np.message);
+  // The scene's N, raised by factors of 1.5 to 300 until the estimates meet
+  // discretization.tolerance (if set); each point re-converged on its check grid (issue 10).
+  const double tolerance = read_tolerance(in);
+  GridSpec spec = in.grid;
+  Grid grid;
+  NeutralPoint np;
+  PointErrors err;
+  for (int N : tolerance_ladder(in.grid.N, 300)) {
+    spec.N = N;
+    grid = spec.make();
+    np = solve_critical_point(*in.problem, grid, p, imu, K, cls == "either" ? nullptr : &only);
+    if (!np.converged) throw SolveError("critical point (" + grid.describe() + "): " + np.message);
+    err = estimate_point_errors(*in.problem, grid, np, imu);
+    if (tolerance == 0 || err.largest() <= tolerance) break;
+    if (N >= 300) throw SolveError(tolerance_not_met(in, "", err.largest(), N, "the critical point"));
+  }
   const auto params = in.problem->parameters();
-  out.write_json("critical.json", critical_point_json(*in.problem, grid, np, imu));
+  nlohmann::json j = critical_point_json(*in.problem, grid, np, imu);
+  add_point_errors(j, *in.problem, err, imu);
+  if (tolerance > 0) j["tolerance"] = tolerance;
+  out.write_json("critical.json", j);
   log << std::setprecision(9) << "critical point (" << in.problem->name() << ", " << grid.describe()
       << "): " << params[imu].name << " = " << np.mu << ", " << in.problem->wavenumber_name() << " = " << np.K << ", "
       << in.problem->speed_name() << " = " << np.speed() << ", class " << symmetry_code(np.symmetry) << ", "
-      << np.residuals.size() - 1 << " Newton steps\n";
+      << np.residuals.size() - 1 << " Newton steps; relative error <= " << std::setprecision(2) << err.largest() << " (check grid N = "
+      << err.check_N << ")\n";
   return 0;
 }
 
@@ -64,6 +82,15 @@ nlohmann::json critical_point_json(const PdeProblem& problem, const Grid& grid, 
   for (size_t k = 0; k < params.size(); ++k)
     if (static_cast<int>(k) != mu && !params[k].yaml_path.empty()) j[params[k].name] = np.p[k];
   return j;
+}
+
+void add_point_errors(nlohmann::json& j, const PdeProblem& problem, const PointErrors& e, int mu) {
+  j[problem.parameters()[mu].name + "_error"] = e.mu;
+  j[problem.wavenumber_name() + "_error"] = e.K;
+  j[problem.speed_name() + "_error"] = e.speed;
+  j["frequency_error"] = e.omega;
+  j["error"] = e.largest();
+  j["N_check"] = e.check_N;
 }
 
 SceneKind critical_point_scene() {

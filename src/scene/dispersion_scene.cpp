@@ -17,7 +17,7 @@ std::vector<KeySpec> dispersion_keys() {
   return {positive_key("dispersion.K_min", "0.05", "smallest wavenumber K (K = 0 is the trivial mass mode)"),
           positive_key("dispersion.K_max", "5", "largest wavenumber K"),
           integer_key("dispersion.n_K", "100", 3, 10000, "number of equally spaced K from K_min to K_max"),
-          integer_key("dispersion.modes", "3", 1, 50, "least stable modes written per class and K")};
+          integer_key("dispersion.modes", "3", 1, 50, "least stable modes written per class and K"), tolerance_key()};
 }
 
 void check_dispersion(const SceneInput& in) {
@@ -25,7 +25,11 @@ void check_dispersion(const SceneInput& in) {
     in.file.fail("dispersion.K_max", "'dispersion.K_max' must exceed 'dispersion.K_min'");
 }
 
-int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+// The scene on `grid`; returns the largest error estimate of the dominant modes and writes the
+// files only if it meets `tolerance` (0: always). A dominant mode not resolved to the sign of
+// its growth is refused (SolveError) unless `raise` (a finer N is still to come): then HUGE_VAL.
+double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, bool raise, const OutputDir& out,
+                     std::ostream& log) {
   const double kmin = in.file.number("dispersion.K_min", 0.05), kmax = in.file.number("dispersion.K_max", 5);
   const int nk = in.file.integer("dispersion.n_K", 100), nmodes = in.file.integer("dispersion.modes", 3);
   std::ostringstream csv;
@@ -36,7 +40,7 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
   for (const auto& c : in.cases) {
     // Modes the checks reproduce only roughly are kept and flagged, not dropped: a coarse grid
     // must not lose the dominant mode without a word (issue 10, item 3).
-    const StabilityPoint point(*in.problem, in.grid.make(), c.p, true);
+    const StabilityPoint point(*in.problem, grid, c.p, true);
     const DispersionRelation& d = point.dispersion();
     std::vector<double> Ks(nk);
     std::vector<std::pair<double, Symmetry>> best(nk, {-HUGE_VAL, Symmetry::Symmetric});
@@ -64,11 +68,13 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
     const MaximumErrors err = maximum_errors(d, m.mode);
     // A verdict never rests on a mode the grid cannot resolve: if the dominant mode's growth is
     // not known to its sign, refuse, naming the grid.
-    if (err.growth_absolute >= std::abs(m.mode.growth()))
+    if (err.growth_absolute >= std::abs(m.mode.growth())) {
+      if (raise) return HUGE_VAL;
       throw SolveError("dispersion at " + where + ": the dominant mode (K = " + num(m.mode.K) + ", growth " +
                        num(m.mode.growth()) + ") is not resolved on " + point.system().grid().describe() +
                        ": its growth moves by " + num(err.growth_absolute) + " against the check grid N = " +
-                       std::to_string(check_resolution(in.grid.N)) + ", more than itself; increase discretization.N");
+                       std::to_string(check_resolution(grid.N)) + ", more than itself; increase discretization.N");
+    }
     if (!m.mode.confirmed)
       log << "warning: at " << where << " the dominant mode is not confirmed by the checks to 1e-4 (error "
           << std::setprecision(2) << m.mode.error << " of |Omega|): increase discretization.N\n";
@@ -79,8 +85,8 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
     j["frequency"] = m.mode.frequency();
     j["speed"] = m.mode.speed();
     j["symmetry"] = std::string(1, symmetry_code(m.mode.symmetry));
-    j["N"] = in.grid.N;
-    j["N_check"] = check_resolution(in.grid.N);
+    j["N"] = grid.N;
+    j["N_check"] = check_resolution(grid.N);
     j["confirmed"] = m.mode.confirmed;
     j["K_error"] = err.K;
     j["growth_error"] = err.growth;
@@ -98,6 +104,10 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
   nlohmann::json summary = dominant.size() == 1 ? dominant[0] : nlohmann::json::object();
   summary["cases"] = dominant;
   summary["error"] = largest_error;
+  if (tolerance > 0) {
+    if (largest_error > tolerance) return largest_error;
+    summary["tolerance"] = tolerance;
+  }
   out.write("dispersion.csv", csv.str());
   out.write_json("dominant.json", summary);
   if (in.plot) {
@@ -129,6 +139,24 @@ int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log
     }
     g << "unset multiplot\n";
     out.plot("dispersion.png", g.str());
+  }
+  return largest_error;
+}
+
+// discretization.tolerance: the scene's N, raised by factors of 1.5 to 300 until the dominant
+// modes' estimates meet it (issue 10, item 2).
+int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const double tolerance = read_tolerance(in);
+  GridSpec spec = in.grid;
+  const std::vector<int> ladder = tolerance_ladder(in.grid.N, 300);
+  for (int N : ladder) {
+    spec.N = N;
+    const bool last = tolerance == 0 || N == ladder.back();
+    const double e = dispersion_on(in, spec.make(), tolerance, !last, out, log);
+    if (tolerance == 0 || e <= tolerance) return 0;
+    if (last) throw SolveError(tolerance_not_met(in, "", e, N, "the largest over the dominant modes"));
+    log << "discretization.tolerance = " << tolerance << ": N = " << N << " reaches " << std::setprecision(2) << e
+        << ", raising N\n";
   }
   return 0;
 }

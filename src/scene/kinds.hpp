@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/neutral/neutral_errors.hpp"
 #include "neutral/neutral/neutral_system.hpp"
 #include "neutral/scene/scene.hpp"
 
@@ -41,4 +42,7 @@ void check_trace_keys(const SceneInput& in);
 // critical.json of a critical point: mu, K and the speed under the problem's own names (Re,
 // alpha, c), the frequency, class, N, Newton residuals and the other parameters.
 nlohmann::json critical_point_json(const PdeProblem& problem, const Grid& grid, const NeutralPoint& np, int mu);
+// Its error estimates (neutral_errors.hpp) as <mu>_error, <K>_error, <speed>_error,
+// frequency_error, error (the largest) and N_check.
+void add_point_errors(nlohmann::json& j, const PdeProblem& problem, const PointErrors& e, int mu);
 }  // namespace nc

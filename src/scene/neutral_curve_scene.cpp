@@ -10,6 +10,7 @@
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/neutral/neutral_errors.hpp"
 
 namespace nc {
 namespace {
@@ -24,9 +25,13 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   nlohmann::json summary;
   summary["cases"] = nlohmann::json::array();
   bool header = false;
+  double largest_error = 0;
   for (const auto& c : in.cases) {
-    const NeutralCurve curve = trace_neutral_curve(*in.problem, in.grid.make(), c.p, o);
+    const Grid grid = in.grid.make();
+    const NeutralCurve curve = trace_neutral_curve(*in.problem, grid, c.p, o);
     if (!curve.complete) throw SolveError("neutral curve" + (c.varying.empty() ? "" : " at " + c.label()) + ": " + curve.message);
+    // Every row and switch re-converged on the check grid (issue 10): relative errors of mu.
+    const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
     auto derived = [&](double along, double mu) {
       std::vector<double> p = c.p;
       p[o.along] = along;
@@ -38,23 +43,27 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       csv << a << "," << m;
       sw << a << "," << m;
       for (const auto& d : derived(o.from, 1.0)) csv << "," << d.first, sw << "," << d.first;
-      csv << ",K,frequency,speed,symmetry,branch,onset\n";
-      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to\n";
+      csv << ",K,frequency,speed,symmetry,branch,onset,error,K_error\n";
+      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,error,along_error\n";
       header = true;
     }
-    for (const auto& pt : curve.points) {
+    for (size_t r = 0; r < curve.points.size(); ++r) {
+      const CurvePoint& pt = curve.points[r];
       for (const auto& v : c.varying) csv << num(v.second) << ",";
       csv << num(pt.along) << "," << num(pt.mu);
       for (const auto& d : derived(pt.along, pt.mu)) csv << "," << num(d.second);
       csv << "," << num(pt.K) << "," << num(pt.omega) << "," << num(pt.speed) << "," << symmetry_code(pt.symmetry)
-          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "\n";
+          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[r]) << ","
+          << num(err.rows_K[r]) << "\n";
     }
-    for (const auto& s : curve.switches) {
+    for (size_t k = 0; k < curve.switches.size(); ++k) {
+      const BranchSwitch& s = curve.switches[k];
       for (const auto& v : c.varying) sw << num(v.second) << ",";
       sw << num(s.along) << "," << num(s.mu);
       for (const auto& d : derived(s.along, s.mu)) sw << "," << num(d.second);
       sw << "," << s.from_branch << "," << s.to_branch << "," << symmetry_code(s.from_symmetry) << ","
-         << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to) << "\n";
+         << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to) << "," << num(err.switches[k]) << ","
+         << num(err.switches_along[k]) << "\n";
     }
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
@@ -65,16 +74,22 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     const CurvePoint* top = &curve.points.front();
     for (const auto& pt : curve.points)
       if (pt.mu > top->mu) top = &pt;
-    j["most_stable"] = {{a, top->along}, {m, top->mu}, {"K", top->K}};
+    j["most_stable"] = {{a, top->along}, {m, top->mu}, {"K", top->K}, {"error", err.rows[top - &curve.points.front()]}};
+    j["error"] = err.largest;
+    j["N_check"] = err.check_N;
+    j["error_seconds"] = err.seconds;
+    largest_error = std::max(largest_error, err.largest);
     summary["cases"].push_back(j);
     log << (c.varying.empty() ? std::string("neutral curve") : c.label()) << ": " << curve.points.size() << " points, "
         << curve.switches.size() << " branch switches, largest critical " << m << " = " << std::setprecision(5) << top->mu
-        << " at " << a << " = " << top->along << "\n";
+        << " at " << a << " = " << top->along << " (relative error <= " << std::setprecision(2) << err.largest << " on "
+        << grid.describe() << ", from its check grid N = " << err.check_N << " in " << std::setprecision(3) << err.seconds << " s)\n";
   }
   const WorkCounters& w = work_counters();
   summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
                      {"linearizations", w.linearizations.load()}, {"bordered_lus", w.bordered_lus.load()},
                      {"dense_spectra", w.dense_spectra.load()}};
+  summary["error"] = largest_error;
   out.write("neutral_curve.csv", csv.str());
   out.write("switches.csv", sw.str());
   out.write_json("summary.json", summary);

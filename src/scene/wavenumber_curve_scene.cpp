@@ -99,6 +99,9 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
 
   const WavenumberCurvePoint& lowest = curve.points[curve.minimum];
   nlohmann::json crit = critical_point_json(problem, grid, curve.critical, o.mu);
+  // The critical point re-converged on the check grid (issue 10).
+  const PointErrors err = estimate_point_errors(problem, grid, curve.critical, o.mu);
+  add_point_errors(crit, problem, err, o.mu);
   crit["traced_minimum"] = {{mn, lowest.mu}, {kn, lowest.K}};
   out.write_json("critical.json", crit);
 
@@ -112,6 +115,7 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
                {{kn, curve.points.back().K}, {mn, curve.points.back().mu}}};
   s["critical"] = {{mn, curve.critical.mu}, {kn, curve.critical.K}, {cn, curve.critical.speed()}};
   if (verify) s["max_abs_dense_growth"] = worst;
+  s["error"] = err.largest();
   out.write_json("summary.json", s);
 
   log << std::setprecision(9) << "neutral curve (" << problem.name() << ", " << grid.describe() << ", class "

@@ -1,0 +1,89 @@
+#pragma once
+// Error estimates of neutral points, neutral curves and their branch switches (issue 10): each
+// point re-converged on the check grid (check_grid: about 1.5 N, same method) from the point
+// the run converged on N, its change there times error_factor(grid) (the rule the base-state
+// and eigenvalue estimates use; docs/accuracy.md measures it against true errors).
+//
+// A finite-K point (omega, K, mu) is re-converged by the bordered Newton on the check grid
+// (neutral_system.hpp), warm: the check grid's base state by the PencilCache's tangent predictor
+// and chord from the last one, the borders from the previous point of the same branch or, at a
+// branch's first point, by one step of inverse iteration at Omega = i omega (one LU). A
+// long-wave point (a2 = 0 exactly, long_wave.hpp) is re-converged by a secant-free Newton on a2
+// in mu, da2/dmu along the base tangent (one assembly), as the tracer solves it on N.
+//
+// A switch at a codimension-2 point (two branches neutral at one (along, mu)) moves with both
+// branches: with delta_i the change of branch i's neutral mu at the switch's `along` and s_i
+// its slope dmu/dalong there (from the traced rows), the crossing moves by
+//     d_along = (delta_to - delta_from) / (s_from - s_to),   d_mu = delta_from + s_from d_along.
+// A switch where the hump leaves K = 0 (a2 = a4 = 0 on the long-wave branch) moves by
+// d_along = -a4 / (da4/dalong) on the check grid's long-wave curve. A finite-K branch joining
+// the long-wave branch where its optimal K falls below long_wave_K (a threshold, not a
+// crossing) carries the larger of its two rows' errors.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+
+namespace nc {
+
+struct CheckedPoint {
+  double mu = 0, K = 0, omega = 0;  // on the check grid
+  double a4 = 0;                    // long-wave points: a4 there
+  bool converged = false;
+  std::string message;              // why not, with the last residual
+};
+
+// Re-converges neutral points of one run on its check grid; keeps warm state between calls.
+class NeutralPointChecker {
+ public:
+  NeutralPointChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index);
+  // A finite-K point of branch `branch` (any id: points of one id share borders) at the
+  // parameters p (mu included).
+  CheckedPoint finite_k(int branch, Symmetry s, const std::vector<double>& p, double omega, double K);
+  // A long-wave point (a2 = 0) of branch `branch` at p; c1 picks the mass mode's branch of the
+  // expansion where L0 has more than one null vector.
+  CheckedPoint long_wave(int branch, const std::vector<double>& p, double c1);
+  const Grid& check_grid() const { return cache_->system().grid(); }
+
+ private:
+  void inverse_iteration_borders(NeutralSystem& ns, const std::vector<double>& p, double omega, double K);
+  const PdeProblem& problem_;
+  std::shared_ptr<PencilCache> cache_;
+  std::vector<double> p_;
+  int mu_;
+  std::map<int, std::unique_ptr<NeutralSystem>> systems_;
+  std::map<int, Eigen::VectorXcd> q0_;  // long-wave branches: the last q0 on the check grid
+};
+
+// The relative error estimate of a value v on N from its check-grid value vc:
+// error_factor(grid) |v - vc| / |vc|, at least eigenvalue_floor(grid).
+double check_error(const Grid& grid, double v, double vc);
+
+struct CurveErrors {
+  std::vector<double> rows;              // relative error of mu, one per curve point
+  std::vector<double> rows_K;            // relative error of K (0 on long-wave rows)
+  std::vector<double> switches;          // relative error of mu at each switch
+  std::vector<double> switches_along;    // relative error of along at each switch
+  double largest = 0;                    // over rows and switches (mu and along)
+  int check_N = 0;
+  double seconds = 0;                    // wall time of the estimates
+};
+
+// Every row and switch of a traced curve. Throws SolveError naming the row (along, mu), the
+// check grid and the last residual where a re-convergence fails.
+CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                  const TraceOptions& options, const NeutralCurve& curve);
+
+struct PointErrors {
+  double mu = 0, K = 0, omega = 0, speed = 0;  // relative
+  double mu_check = 0;                          // mu on the check grid
+  int check_N = 0;
+  double largest() const;
+};
+// A critical point (converged on grid): the same on its check grid. Throws SolveError.
+PointErrors estimate_point_errors(const PdeProblem& problem, const Grid& grid, const NeutralPoint& np, int mu_index);
+
+}  // namespace nc

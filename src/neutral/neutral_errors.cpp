@@ -1,0 +1,231 @@
+#include "neutral/neutral/neutral_errors.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "neutral/stability/long_wave.hpp"
+
+namespace nc {
+
+double check_error(const Grid& grid, double v, double vc) {
+  const double scale = std::max(std::abs(vc), 1e-300);
+  return std::max(error_factor(grid) * std::abs(v - vc) / scale, eigenvalue_floor(grid));
+}
+
+double PointErrors::largest() const { return std::max({mu, K, omega, speed}); }
+
+NeutralPointChecker::NeutralPointChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index)
+    : problem_(problem), cache_(std::make_shared<PencilCache>(problem, nc::check_grid(grid))), p_(std::move(p)), mu_(mu_index) {}
+
+// One LU of M = L(K) - i omega B on the check grid at the N grid's eigenvalue (within the
+// discretisation error of the check grid's): two steps of inverse iteration from a generic
+// vector give right and left null vectors to that accuracy, borders enough for the Newton.
+void NeutralPointChecker::inverse_iteration_borders(NeutralSystem& ns, const std::vector<double>& p, double omega, double K) {
+  const Pencil& P = cache_->class_pencil(p, ns.symmetry()).pencil;
+  const Eigen::MatrixXcd M = P.L(K) - cd(0, omega) * P.B.cast<cd>();
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
+  const int n = P.size();
+  Eigen::VectorXcd x(n), y(n);
+  for (int k = 0; k < n; ++k) x(k) = cd(std::cos(1.7 * k + 0.3), std::sin(0.9 * k + 0.1));
+  y = x;
+  for (int it = 0; it < 2; ++it) {
+    x = lu.solve(x).eval();
+    x.normalize();
+    y = lu.adjoint().solve(y).eval();
+    y.normalize();
+  }
+  ns.set_borders(x, y);
+}
+
+CheckedPoint NeutralPointChecker::finite_k(int branch, Symmetry s, const std::vector<double>& p, double omega, double K) {
+  CheckedPoint out;
+  auto& ns = systems_[branch];
+  bool fresh = false;
+  try {
+    if (!ns || ns->symmetry() != s) {
+      ns = std::make_unique<NeutralSystem>(cache_, p, mu_, s);
+      fresh = true;
+    }
+    for (size_t k = 0; k < p.size(); ++k)
+      if (static_cast<int>(k) != mu_) ns->set_parameter(static_cast<int>(k), p[k]);
+    if (fresh) inverse_iteration_borders(*ns, p, omega, K);
+    // One Newton step from the N grid's point: where it is small (below 1e-6 relative in mu,
+    // 1e-5 in K and omega) Newton is deep in its quadratic regime and the step leaves an error
+    // of order its square (1e-12), far below the change it measures; the borders become the
+    // near-null vectors there. A larger step goes on to the full Newton.
+    const Eigen::Vector3d z0(omega, K, p[mu_]);
+    const NeutralEvaluation e = ns->evaluate(z0);
+    const Eigen::Vector3d dz = ns->jacobian(z0, e).partialPivLu().solve(-e.F);
+    if (dz.allFinite() && std::abs(dz(2)) < 1e-6 * std::abs(z0(2)) && std::abs(dz(1)) < 1e-5 * std::abs(K) &&
+        std::abs(dz(0)) < 1e-5 * std::max(std::abs(omega), 1e-3)) {
+      ns->set_borders(e.phi, e.psi);
+      out.converged = true;
+      out.omega = z0(0) + dz(0), out.K = z0(1) + dz(1), out.mu = z0(2) + dz(2);
+      return out;
+    }
+    NeutralPoint np = ns->solve(dz.allFinite() ? Eigen::Vector3d(z0 + dz) : z0);
+    if (!np.converged && !fresh) {
+      // The previous point's borders no longer fit (a long step along the branch): fresh ones.
+      inverse_iteration_borders(*ns, p, omega, K);
+      np = ns->solve(Eigen::Vector3d(omega, K, p[mu_]));
+    }
+    out.converged = np.converged;
+    out.message = np.message;
+    out.mu = np.mu, out.K = np.K, out.omega = np.omega;
+  } catch (const std::exception& e) {
+    out.converged = false;
+    out.message = e.what();
+  }
+  return out;
+}
+
+CheckedPoint NeutralPointChecker::long_wave(int branch, const std::vector<double>& p, double c1) {
+  CheckedPoint out;
+  std::vector<double> q = p;
+  double mu = p[mu_], last = HUGE_VAL;
+  try {
+    Eigen::VectorXcd& q0 = q0_[branch];
+    if (q0.size() == 0) {
+      // The branch of the expansion with the row's kinematic wave speed.
+      const auto all = long_wave_branches(cache_->class_pencil(q, Symmetry::Symmetric).pencil, 2);
+      double best = HUGE_VAL;
+      for (const auto& e : all)
+        if (std::abs(e.c1 - c1) < best) best = std::abs(e.c1 - c1), q0 = e.q[0];
+    }
+    // Newton on a2(mu), da2/dmu one-sided along the base tangent (as the tracer): from the N
+    // grid's root the first step is of the size of the discretisation error. A step below 1e-6
+    // relative is the last: the derivative's error (round-off of a2, 5e-3 relative at width 60)
+    // leaves 5e-3 of the step, and the quadratic term 1e-12.
+    for (int it = 0; it < 12; ++it) {
+      q[mu_] = mu;
+      const LongWaveExpansion e = long_wave_expansion(cache_->class_pencil(q, Symmetry::Symmetric).pencil, 4, &q0);
+      q0 = e.q[0];
+      const double h = 1e-7 * std::max(1.0, std::abs(mu));
+      const LongWaveExpansion eh =
+          long_wave_expansion(cache_->moved_class_pencil(q, Symmetry::Symmetric, mu_, h).pencil, 2, &q0);
+      const double d = (eh.a2 - e.a2) / h;
+      last = e.a2;
+      if (!(std::isfinite(d) && d != 0)) break;
+      const double step = -e.a2 / d;
+      out.a4 = e.a4;
+      if (!(std::abs(step) < 0.5 * std::abs(mu))) break;
+      mu += step;
+      if (std::abs(step) <= 1e-6 * std::abs(mu)) {
+        out.converged = true;
+        out.mu = mu;
+        return out;
+      }
+    }
+    std::ostringstream m;
+    m << "long-wave neutral point (a2 = 0) did not converge in 12 Newton steps, last a2 = " << last << " at "
+      << problem_.parameters()[mu_].name << " = " << mu;
+    out.message = m.str();
+  } catch (const std::exception& e) {
+    out.message = e.what();
+  }
+  out.mu = mu;
+  return out;
+}
+
+namespace {
+
+// The other row of the same branch next to row i (before it if there is one), or -1.
+int neighbour(const NeutralCurve& c, int i) {
+  if (i > 0 && c.points[i - 1].branch == c.points[i].branch) return i - 1;
+  if (i + 1 < static_cast<int>(c.points.size()) && c.points[i + 1].branch == c.points[i].branch) return i + 1;
+  return -1;
+}
+
+// The row of branch b at along a (exactly, as the tracer records a switch), else the nearest.
+int row_at(const NeutralCurve& c, int b, double a) {
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(c.points.size()); ++i)
+    if (c.points[i].branch == b && (best < 0 || std::abs(c.points[i].along - a) < std::abs(c.points[best].along - a)))
+      best = i;
+  return best;
+}
+
+}  // namespace
+
+CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                  const TraceOptions& o, const NeutralCurve& curve) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CurveErrors out;
+  NeutralPointChecker ch(problem, grid, p, o.mu);
+  out.check_N = ch.check_grid().N;
+  const auto params = problem.parameters();
+  const size_t n = curve.points.size();
+  std::vector<double> delta(n), slope(n, 0), a4(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const CurvePoint& r = curve.points[i];
+    std::vector<double> q = p;
+    q[o.along] = r.along;
+    q[o.mu] = r.mu;
+    const CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
+    if (!c.converged) {
+      std::ostringstream m;
+      m << "error estimate of the row at " << params[o.along].name << " = " << r.along << ", " << params[o.mu].name
+        << " = " << r.mu << " (" << (r.long_wave ? "long-wave" : "finite K") << ", class " << symmetry_code(r.symmetry)
+        << ") on the check grid " << ch.check_grid().describe() << ": " << c.message;
+      throw SolveError(m.str());
+    }
+    delta[i] = c.mu - r.mu;
+    a4[i] = c.a4;
+    out.rows.push_back(check_error(grid, r.mu, c.mu));
+    out.rows_K.push_back(r.long_wave ? 0.0 : check_error(grid, r.K, c.K));
+    out.largest = std::max(out.largest, out.rows.back());
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const int j = neighbour(curve, static_cast<int>(i));
+    if (j >= 0) slope[i] = (curve.points[j].mu - curve.points[i].mu) / (curve.points[j].along - curve.points[i].along);
+  }
+  const double f = error_factor(grid), floor = eigenvalue_floor(grid);
+  for (const auto& s : curve.switches) {
+    const int i = row_at(curve, s.from_branch, s.along), k = row_at(curve, s.to_branch, s.along);
+    double d_along = 0, d_mu = 0;
+    if (i >= 0 && k >= 0) {
+      if (s.long_wave_from && !s.long_wave_to && s.K_to == 0) {
+        // The hump leaves K = 0 where a4 = 0 on the long-wave curve: a4's root on the check grid.
+        const int j = neighbour(curve, i);
+        const double da4 = j >= 0 ? (a4[j] - a4[i]) / (curve.points[j].along - curve.points[i].along) : 0.0;
+        if (da4 != 0) d_along = -a4[i] / da4;
+        d_mu = delta[i] + slope[i] * d_along;
+      } else if (!s.long_wave_from && s.long_wave_to && s.K_from < o.long_wave_K) {
+        // A threshold in K, not a crossing: the larger of the two rows' changes.
+        d_mu = std::max(std::abs(delta[i]), std::abs(delta[k]));
+      } else {
+        const double ds = slope[i] - slope[k];
+        if (ds != 0) d_along = (delta[k] - delta[i]) / ds;
+        d_mu = delta[i] + slope[i] * d_along;
+      }
+    }
+    if (!std::isfinite(d_along) || !std::isfinite(d_mu)) d_along = std::abs(s.along), d_mu = std::abs(s.mu);
+    out.switches.push_back(std::max(f * std::abs(d_mu) / std::abs(s.mu), floor));
+    out.switches_along.push_back(std::max(f * std::abs(d_along) / std::max(std::abs(s.along), 1e-300), floor));
+    out.largest = std::max({out.largest, out.switches.back(), out.switches_along.back()});
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+PointErrors estimate_point_errors(const PdeProblem& problem, const Grid& grid, const NeutralPoint& np, int mu_index) {
+  NeutralPointChecker ch(problem, grid, np.p, mu_index);
+  const CheckedPoint c = ch.finite_k(0, np.symmetry, np.p, np.omega, np.K);
+  if (!c.converged) {
+    std::ostringstream m;
+    m << "error estimate of the critical point " << problem.parameters()[mu_index].name << " = " << np.mu << ", K = " << np.K
+      << " on the check grid " << ch.check_grid().describe() << ": " << c.message;
+    throw SolveError(m.str());
+  }
+  PointErrors e;
+  e.mu = check_error(grid, np.mu, c.mu);
+  e.K = check_error(grid, np.K, c.K);
+  e.omega = check_error(grid, np.omega, c.omega);
+  e.speed = check_error(grid, np.omega / np.K, c.omega / c.K);
+  e.mu_check = c.mu;
+  e.check_N = ch.check_grid().N;
+  return e;
+}
+
+}  // namespace nc
