@@ -15,8 +15,12 @@ double check_error(const Grid& grid, double v, double vc) {
 
 double PointErrors::largest() const { return std::max({mu, K, omega, speed}); }
 
-NeutralPointChecker::NeutralPointChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index)
-    : problem_(problem), cache_(std::make_shared<PencilCache>(problem, nc::check_grid(grid))), p_(std::move(p)), mu_(mu_index) {}
+NeutralPointChecker::NeutralPointChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index,
+                                         bool on_grid)
+    : problem_(problem),
+      cache_(std::make_shared<PencilCache>(problem, on_grid ? grid : nc::check_grid(grid))),
+      p_(std::move(p)),
+      mu_(mu_index) {}
 
 // One LU of M = L(K) - i omega B on the check grid at the N grid's eigenvalue (within the
 // discretisation error of the check grid's): two steps of inverse iteration from a generic

@@ -105,8 +105,9 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   nlohmann::json summary;
   summary["families"] = nlohmann::json::array();
   summary["most_stable"] = nlohmann::json::array();
-  families << "parameter,value," << a << "," << m << ",d_over_delta,K,frequency,speed,symmetry,branch,onset\n";
-  sens << "parameter,value," << a << "," << m << ",d_over_delta,K,symmetry,kind\n";
+  families << "parameter,value," << a << "," << m << ",d_over_delta,K,frequency,speed,symmetry,branch,onset,error\n";
+  sens << "parameter,value," << a << "," << m << ",d_over_delta,K,symmetry,kind,error\n";
+  double largest_error = 0;
   auto d_over_delta = [&](std::vector<double> p, double along, double mu) {
     p[base_options.along] = along;
     p[base_options.mu] = mu;
@@ -155,11 +156,17 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
         j["stopped"] = c.message;
         log << "  stopped: " << c.message << "\n";
       }
-      for (const auto& pt : c.points)
+      // Every row re-converged on the check grid (issue 10): relative error of mu.
+      const CurveErrors err = estimate_curve_errors(*in.problem, grid, p, o, c);
+      for (size_t r = 0; r < c.points.size(); ++r) {
+        const CurvePoint& pt = c.points[r];
         families << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << ","
                  << num(d_over_delta(p, pt.along, pt.mu)) << "," << num(pt.K) << "," << num(pt.omega) << ","
                  << num(pt.speed) << "," << symmetry_code(pt.symmetry) << "," << pt.branch << ","
-                 << (pt.long_wave ? "long-wave" : "finite-K") << "\n";
+                 << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[r]) << "\n";
+      }
+      j["error"] = err.largest;
+      largest_error = std::max(largest_error, err.largest);
       const Extreme e = most_stable(c);
       j["points"] = c.points.size();
       j["switches"] = c.switches.size();
@@ -177,6 +184,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       p[ci] = v;
       TraceOptions o = base_options;
       Extreme e;
+      double e_error = 0;  // the largest estimate of the window's rows and switches (a bound for its maximum)
       nlohmann::json j{{"parameter", coef}, {"value", v}};
       // Move the window until the maximum is inside it (at most four moves).
       for (int move = 0; move < 5; ++move) {
@@ -186,6 +194,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
         const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
         if (!c.complete && c.points.empty()) break;
         e = most_stable(c);
+        e_error = estimate_curve_errors(*in.problem, grid, p, o, c).largest;
         if (!c.complete) {
           // Traced part-way: the maximum counts only if the curve went on past it.
           j["stopped"] = c.message;
@@ -199,7 +208,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       }
       if (!e.found && j.contains("stopped")) {
         log << "most stable point at " << coef << " = " << v << ": not found, the trace stopped: " << j["stopped"].get<std::string>() << "\n";
-        sens << coef << "," << num(v) << ",,,,,,stopped\n";
+        sens << coef << "," << num(v) << ",,,,,,stopped,\n";
         summary["most_stable"].push_back(j);
         continue;
       }
@@ -210,7 +219,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
                            " although the flow is unstable at " + m + " = " + num(o.mu_max));
         log << "most stable point at " << coef << " = " << v << ": none below " << m << " = " << o.mu_max
             << " (stable, largest dominant growth there " << g << ")\n";
-        sens << coef << "," << num(v) << ",,,,,,stable\n";
+        sens << coef << "," << num(v) << ",,,,,,stable,\n";
         j["stable_below_mu_max"] = true;
         j["largest_growth_at_mu_max"] = g;
         summary["most_stable"].push_back(j);
@@ -219,13 +228,16 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       log << "most stable point at " << coef << " = " << v << ": " << a << " = " << e.along << ", " << m << " = " << e.mu
           << " (" << e.kind << ")\n";
       sens << coef << "," << num(v) << "," << num(e.along) << "," << num(e.mu) << "," << num(d_over_delta(p, e.along, e.mu))
-           << "," << num(e.K) << "," << symmetry_code(e.symmetry) << "," << e.kind << "\n";
+           << "," << num(e.K) << "," << symmetry_code(e.symmetry) << "," << e.kind << "," << num(e_error) << "\n";
+      j["error"] = e_error;
+      largest_error = std::max(largest_error, e_error);
       j[a] = e.along;
       j[m] = e.mu;
       j["kind"] = e.kind;
       summary["most_stable"].push_back(j);
     }
   }
+  summary["error"] = largest_error;
   out.write("families.csv", families.str());
   out.write("sensitivity.csv", sens.str());
   out.write_json("summary.json", summary);

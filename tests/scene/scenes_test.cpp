@@ -2,10 +2,13 @@
 // with the promised CSV headers; numbers in them agree with a direct library solve.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -72,6 +75,94 @@ const std::map<std::string, std::vector<std::string>> kFiles = {
     {"wavenumber_curve", {"neutral_curve.csv", "critical.json", "summary.json", "neutral_curve.png"}},
 };
 
+// The column `col` of a CSV result file: every cell a finite number in [0, bound) (a relative
+// error estimate: at or above 1 the run would resolve nothing), or empty where allow_empty
+// (sensitivity.csv's rows without a boundary). At least one number.
+void expect_error_column(const fs::path& file, const std::string& col, double bound = 1.0, bool allow_empty = false,
+                         int min_rows = 1) {
+  std::ifstream in(file);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line)) << file;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    if (!l.empty() && l.back() == ',') out.push_back("");
+    return out;
+  };
+  const auto header = split(line);
+  const auto it = std::find(header.begin(), header.end(), col);
+  ASSERT_NE(it, header.end()) << file << " has no column " << col << " (header " << line << ")";
+  const size_t k = it - header.begin();
+  int numbers = 0;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    ASSERT_GT(cells.size(), k) << file << ": " << line;
+    if (cells[k].empty() && allow_empty) continue;
+    const double v = std::stod(cells[k]);
+    EXPECT_TRUE(std::isfinite(v) && v >= 0 && v < bound) << file << ", " << col << " = " << cells[k];
+    ++numbers;
+  }
+  EXPECT_GE(numbers, min_rows) << file << ": no " << col;
+}
+
+// A JSON result file's field `key` (at the top and in each of `list`'s entries if given).
+void expect_error_field(const fs::path& file, const std::string& key, const std::string& list = "") {
+  std::ifstream in(file);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.contains(key) && j[key].is_number()) << file << " has no number " << key;
+  const double v = j[key].get<double>();
+  EXPECT_TRUE(std::isfinite(v) && v >= 0 && v < 1) << file << ": " << key << " = " << v;
+  if (list.empty()) return;
+  ASSERT_TRUE(j.contains(list)) << file << " has no " << list;
+  for (const auto& e : j[list]) {
+    if (e.contains("stable_below_mu_max")) continue;  // no boundary, nothing to estimate
+    ASSERT_TRUE(e.contains(key) && e[key].is_number()) << file << ": an entry of " << list << " has no " << key << ": " << e.dump();
+    const double w = e[key].get<double>();
+    EXPECT_TRUE(std::isfinite(w) && w >= 0 && w <= v) << file << ": " << list << " " << key << " = " << w;
+  }
+}
+
+// Issue 10: every result file of every scene kind carries error estimates (relative, finite,
+// non-negative, below 1 at the reduced sizes of run_scene); summary files carry the largest.
+void expect_error_estimates(const std::string& kind, const fs::path& out) {
+  SCOPED_TRACE(kind + " in " + out.string());
+  if (kind == "base_state") {
+    expect_error_field(out / "summary.json", "error", "cases");
+  } else if (kind == "base_sweep") {
+    expect_error_column(out / "sweep.csv", "error");
+    expect_error_field(out / "summary.json", "error");
+  } else if (kind == "dispersion") {
+    expect_error_column(out / "dispersion.csv", "error");
+    expect_error_field(out / "dominant.json", "error", "cases");
+  } else if (kind == "eigenfunction") {
+    expect_error_field(out / "modes.json", "error", "panels");
+  } else if (kind == "neutral_curve") {
+    for (const std::string c : {"error", "K_error"}) expect_error_column(out / "neutral_curve.csv", c);
+    // The reduced run (nubar 0.05-0.09) has no switch: the header, and any rows
+    // (NeutralCurveSwitchErrorBoundsItsTrueError has one).
+    for (const std::string c : {"error", "along_error"}) expect_error_column(out / "switches.csv", c, 1.0, false, 0);
+    expect_error_field(out / "summary.json", "error", "cases");
+  } else if (kind == "contour_map") {
+    expect_error_column(out / "contour_map.csv", "error");
+    expect_error_column(out / "contour_map.csv", "growth_error", HUGE_VAL);  // absolute, on Re Omega
+    expect_error_field(out / "summary.json", "error");
+  } else if (kind == "critical_point") {
+    expect_error_field(out / "critical.json", "error");
+  } else if (kind == "convergence") {
+    expect_error_column(out / "convergence.csv", "error");  // the true error against the reference
+  } else if (kind == "sensitivity") {
+    expect_error_column(out / "families.csv", "error");
+    expect_error_field(out / "summary.json", "error", "families");
+  } else if (kind == "wavenumber_curve") {
+    expect_error_field(out / "critical.json", "error");
+    expect_error_field(out / "summary.json", "error");
+  } else {
+    ADD_FAILURE() << "no error-estimate expectation for scene kind " << kind;
+  }
+}
+
 }  // namespace
 
 TEST(Scenes, EveryYamlRunsAndWritesItsFiles) {
@@ -83,6 +174,7 @@ TEST(Scenes, EveryYamlRunsAndWritesItsFiles) {
     const fs::path out = run_scene(stem);
     ASSERT_TRUE(kFiles.count(in.kind)) << "no expectation for scene kind " << in.kind;
     for (const auto& f : kFiles.at(in.kind)) EXPECT_TRUE(fs::exists(out / f)) << stem << ": " << f;
+    expect_error_estimates(in.kind, out);
     ++n;
   }
   EXPECT_GE(n, 8);
@@ -192,14 +284,15 @@ TEST(Scenes, EigenfunctionHeader) {
 
 TEST(Scenes, NeutralCurveHeaders) {
   const fs::path out = run_scene("figure6");
-  EXPECT_EQ(first_line(out / "neutral_curve.csv"), "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset");
+  EXPECT_EQ(first_line(out / "neutral_curve.csv"),
+            "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset,error,K_error");
   EXPECT_EQ(first_line(out / "switches.csv"),
-            "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to");
+            "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,error,along_error");
 }
 
 TEST(Scenes, ContourMapHeader) {
   const fs::path out = run_scene("contour_map");
-  EXPECT_EQ(first_line(out / "contour_map.csv"), "nubar,width,d_over_delta,growth,K,symmetry");
+  EXPECT_EQ(first_line(out / "contour_map.csv"), "nubar,width,d_over_delta,growth,K,symmetry,error,growth_error");
 }
 
 // yaml/orr_sommerfeld.yaml: critical.json under the problem's own names, Orszag's digits.

@@ -39,7 +39,9 @@ struct CheckedPoint {
 // Re-converges neutral points of one run on its check grid; keeps warm state between calls.
 class NeutralPointChecker {
  public:
-  NeutralPointChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index);
+  // on_grid: re-converge on `grid` itself rather than on its check grid (a neutral point on any
+  // grid from a nearby one, e.g. the true error against a much finer N in the tests).
+  NeutralPointChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index, bool on_grid = false);
   // A finite-K point of branch `branch` (any id: points of one id share borders) at the
   // parameters p (mu included).
   CheckedPoint finite_k(int branch, Symmetry s, const std::vector<double>& p, double omega, double K);
