@@ -8,8 +8,8 @@
 
 namespace nc {
 
-double check_error(const Grid& grid, double v, double vc) {
-  const double scale = std::max(std::abs(vc), 1e-300);
+double check_error(const Grid& grid, double v, double vc, double scale_floor) {
+  const double scale = std::max(std::abs(vc), scale_floor);
   return std::max(error_factor(grid) * std::abs(v - vc) / scale, eigenvalue_floor(grid));
 }
 
@@ -225,8 +225,10 @@ PointErrors estimate_point_errors(const PdeProblem& problem, const Grid& grid, c
   PointErrors e;
   e.mu = check_error(grid, np.mu, c.mu);
   e.K = check_error(grid, np.K, c.K);
-  e.omega = check_error(grid, np.omega, c.omega);
-  e.speed = check_error(grid, np.omega / np.K, c.omega / c.K);
+  // A stationary mode (omega = 0 by symmetry, Rayleigh-Benard) has no relative error of its
+  // frequency: below 1e-10 (times K for omega) the difference counts as absolute.
+  e.omega = check_error(grid, np.omega, c.omega, 1e-10 * std::max(1.0, std::abs(np.K)));
+  e.speed = check_error(grid, np.omega / np.K, c.omega / c.K, 1e-10);
   e.mu_check = c.mu;
   e.check_N = ch.check_grid().N;
   return e;

@@ -45,14 +45,26 @@ int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream&
   Grid grid;
   NeutralPoint np;
   PointErrors err;
-  for (int N : tolerance_ladder(in.grid.N, 300)) {
+  const std::vector<int> ladder = tolerance_ladder(in.grid.N, 300);
+  for (int N : ladder) {
     spec.N = N;
     grid = spec.make();
-    np = solve_critical_point(*in.problem, grid, p, imu, K, cls == "either" ? nullptr : &only);
-    if (!np.converged) throw SolveError("critical point (" + grid.describe() + "): " + np.message);
-    err = estimate_point_errors(*in.problem, grid, np, imu);
+    // With a tolerance, a grid too coarse to start from (no resolved mode at the guess, or no
+    // convergence) is one more reason to raise N, until the last.
+    const bool raise = tolerance > 0 && N != ladder.back();
+    try {
+      np = solve_critical_point(*in.problem, grid, p, imu, K, cls == "either" ? nullptr : &only);
+      if (!np.converged) throw SolveError("critical point (" + grid.describe() + "): " + np.message);
+      err = estimate_point_errors(*in.problem, grid, np, imu);
+    } catch (const std::exception& e) {
+      if (!raise) throw;
+      log << "discretization.tolerance = " << tolerance << ": N = " << N << " fails (" << e.what() << "), raising N\n";
+      continue;
+    }
     if (tolerance == 0 || err.largest() <= tolerance) break;
-    if (N >= 300) throw SolveError(tolerance_not_met(in, "", err.largest(), N, "the critical point"));
+    if (!raise) throw SolveError(tolerance_not_met(in, "", err.largest(), N, "the critical point"));
+    log << "discretization.tolerance = " << tolerance << ": N = " << N << " reaches " << std::setprecision(2) << err.largest()
+        << ", raising N\n";
   }
   const auto params = in.problem->parameters();
   nlohmann::json j = critical_point_json(*in.problem, grid, np, imu);

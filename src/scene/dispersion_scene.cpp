@@ -36,7 +36,7 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
   for (const auto& n : in.varying_names) csv << n << ",";
   csv << "K,symmetry,rank,growth,frequency,speed,error,confirmed\n";
   nlohmann::json dominant = nlohmann::json::array();
-  double largest_error = 0;
+  double largest_error = 0, largest_row_error = 0, gmin = HUGE_VAL, gmax = -HUGE_VAL;
   for (const auto& c : in.cases) {
     // Modes the checks reproduce only roughly are kept and flagged, not dropped: a coarse grid
     // must not lose the dominant mode without a word (issue 10, item 3).
@@ -53,6 +53,10 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
           csv << num(Ks[k]) << "," << symmetry_code(s) << "," << r << "," << num(modes[r].growth()) << ","
               << num(modes[r].frequency()) << "," << num(modes[r].speed()) << "," << num(modes[r].error) << ","
               << (modes[r].confirmed ? 1 : 0) << "\n";
+          if (r == 0) {
+            largest_row_error = std::max(largest_row_error, modes[r].error);
+            gmin = std::min(gmin, modes[r].growth()), gmax = std::max(gmax, modes[r].growth());
+          }
         }
         if (!modes.empty() && modes[0].growth() > best[k].first) best[k] = {modes[0].growth(), s};
       }
@@ -122,6 +126,10 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
       double top = 0;
       for (const auto& j : dominant) top = std::max(top, std::abs(j["speed"].get<double>()));
       if (panel) g << "set yrange [" << -top << ":" << 2.5 * top << "]\n";
+      // With error bars the growth keeps the points' scale (a bar of an unconfirmed mode can be
+      // longer than the whole curve); bars beyond it are clipped.
+      const bool bars = !panel && largest_row_error > 1e-3 && gmax > gmin;
+      if (bars) g << "set yrange [" << gmin - 0.1 * (gmax - gmin) << ":" << gmax + 0.1 * (gmax - gmin) << "]\n";
       g << "set ylabel '" << (panel ? "speed -Im(Omega)/K" : "growth Re(Omega)") << "'\n"
         << (panel ? "" : "set arrow from graph 0, first 0 to graph 1, first 0 nohead dt 2\n") << "plot ";
       int n = 0;
@@ -135,6 +143,12 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
             << "' dt " << dash[ci % 4] << " title '" << s << (in.cases[ci].varying.empty() ? "" : " " + in.cases[ci].label())
             << "'";
         }
+      // Error bars on the growth of each class's least stable mode where they can show (an
+      // error above 1e-3 of |Omega|): error |Omega| absolute.
+      if (bars)
+        g << ", 'dispersion.csv' every ::1 using " << lead + 1 << ":(($" << lead + 3 << " == 0) ? $" << lead + 4
+          << " : NaN):($" << lead + 7 << " * sqrt($" << lead + 4 << "**2 + $" << lead + 5
+          << "**2)) with yerrorbars pt 0 lc rgb 'gray40' title 'error estimate'";
       g << "\nunset arrow\n";
     }
     g << "unset multiplot\n";

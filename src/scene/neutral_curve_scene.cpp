@@ -113,7 +113,12 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     g << "plot " << series("S", "finite-K", "pt 7 ps 0.5 lw 2 lc rgb 'black'", "SDW (symmetric), finite K") << ", "
       << series("S", "long-wave", "pt 7 ps 0.5 lw 2 dt 2 lc rgb 'black'", "SDW, long-wave onset (K -> 0)") << ", "
       << series("A", "finite-K", "pt 5 ps 0.5 lw 3 lc rgb 'red'", "ASDW (antisymmetric)") << ", "
-      << "'switches.csv' every ::1 using " << lead + 1 << ":" << ycol << " with points pt 6 ps 2 lc rgb 'blue' title 'branch switch'\n";
+      << "'switches.csv' every ::1 using " << lead + 1 << ":" << ycol << " with points pt 6 ps 2 lc rgb 'blue' title 'branch switch'";
+    // Error bars where the plot can show them: a relative error above 1e-3 (a pixel of 560).
+    if (largest_error > 1e-3)
+      g << ", 'neutral_curve.csv' every ::1 using " << lead + 1 << ":" << ycol << ":($" << ycol << " * $" << onset + 1
+        << ") with yerrorbars pt 0 lc rgb 'gray40' title 'error estimate'";
+    g << "\n";
     out.plot("neutral_curve.png", g.str());
   }
   return 0;

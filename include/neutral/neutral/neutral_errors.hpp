@@ -61,8 +61,8 @@ class NeutralPointChecker {
 };
 
 // The relative error estimate of a value v on N from its check-grid value vc:
-// error_factor(grid) |v - vc| / |vc|, at least eigenvalue_floor(grid).
-double check_error(const Grid& grid, double v, double vc);
+// error_factor(grid) |v - vc| / max(|vc|, scale_floor), at least eigenvalue_floor(grid).
+double check_error(const Grid& grid, double v, double vc, double scale_floor = 1e-300);
 
 struct CurveErrors {
   std::vector<double> rows;              // relative error of mu, one per curve point
