@@ -213,7 +213,7 @@ KeySpec tolerance_key() {
   k.max = 1;
   k.default_text = "0";
   k.help = "relative accuracy asked of every reported number: N is raised from discretization.N by factors of 1.5 "
-           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion "
+           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion and critical_point "
            "(cost; exit 1 naming the N and error reached if that cannot); "
            "0: the scene's N, its error estimates reported";
   return k;

@@ -352,3 +352,70 @@ TEST(Scenes, NeutralCurveLeavingTheParameterRangeStopsCleanly) {
   EXPECT_FALSE(fs::exists(out / "neutral_curve.csv"));
   EXPECT_FALSE(fs::exists(out / "switches.csv"));
 }
+
+// discretization.tolerance in base_sweep, dispersion and critical_point (issue 10, item 2): N
+// raised by 1.5 from the scene's value until the largest estimate meets it, the N used
+// written; exit 1 naming the N reached where N = 300 cannot. Numbers measured on this machine:
+// the sweep (width 33.3, nubar 0.1-0.2) from N = 16 stops at N = 36 (largest row error
+// 8.8e-7); figure 7's dominant mode (e_w 0.5) from N = 24 at N = 54 (8.1e-8); the critical
+// width at nubar 0.15 with 4th-order fd from N = 40 at N = 136 (K's error 5.3e-4; the width's
+// estimate 1.0e-4 against a true error 2.8e-5 from 28.665166, docs/accuracy.md); the
+// Orr-Sommerfeld point stalls near 2.4e-9 (round-off of the 4th-order operator), so 1e-15
+// fails at N = 300.
+TEST(Scenes, ToleranceChoosesNForSweepDispersionAndCriticalPoint) {
+  auto json = [](const fs::path& p) {
+    std::ifstream in(p);
+    return nlohmann::json::parse(in);
+  };
+  const fs::path sweep = run_scene("figure5", "--set state.width=33.3 --set sweep.from=0.1 --set sweep.to=0.2 --set sweep.max_step=0.05 "
+                                              "--set discretization.N=16 --set discretization.tolerance=1e-6 --set output.plot=false");
+  const auto s = json(sweep / "summary.json");
+  EXPECT_EQ(s["N"].get<int>(), 36);
+  EXPECT_LE(s["error"].get<double>(), 1e-6);
+  EXPECT_EQ(s["tolerance"].get<double>(), 1e-6);
+
+  const fs::path disp = run_scene("figure7", "--set wall.e_w=0.5 --set dispersion.n_K=8 --set discretization.N=24 "
+                                             "--set discretization.tolerance=1e-5 --set output.plot=false");
+  const auto d = json(disp / "dominant.json");
+  EXPECT_EQ(d["N"].get<int>(), 54);
+  EXPECT_LE(d["error"].get<double>(), 1e-5);
+
+  const fs::path yaml = fs::temp_directory_path() / "neutral_scene_tolerance_fd_critical.yaml";
+  std::ofstream(yaml) << "scene: critical_point\nproblem: granular_channel\nwall: {e_w: 0.5}\n"
+                         "state: {nubar: 0.15, width: 28.7}\ncritical: {solve_for: width, K: 0.62, symmetry: S}\n"
+                         "discretization: {method: fd, fd_order: 4, N: 40}\n";
+  const fs::path out = fs::temp_directory_path() / "neutral_scene_tolerance_fd_critical";
+  fs::remove_all(out);
+  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml.string() + " --out " + out.string() +
+                          " --set discretization.tolerance=1e-3 > " + out.string() + ".log 2>&1";
+  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << cmd;
+  const auto c = json(out / "critical.json");
+  EXPECT_EQ(c["N"].get<int>(), 136);
+  EXPECT_LE(c["error"].get<double>(), 1e-3);
+  EXPECT_NEAR(c["width"].get<double>(), 28.665166, 28.665166 * c["width_error"].get<double>());
+
+  const fs::path bad = fs::temp_directory_path() / "neutral_scene_tolerance_not_met";
+  fs::remove_all(bad);
+  const std::string log = bad.string() + ".log";
+  const std::string cmd2 = std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/orr_sommerfeld.yaml --out " +
+                           bad.string() + " --set discretization.N=216 --set discretization.tolerance=1e-15 > " + log + " 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd2.c_str())), 1) << cmd2;
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("discretization.tolerance = 1e-15 not met"), std::string::npos) << text;
+  EXPECT_NE(text.find("discretization.N = 300"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(bad / "critical.json"));
+}
+
+// A traced switch carries its error (figure 6's S -> A switch, nubar 0.235-0.255 at N = 48;
+// the reduced run of EveryYamlRunsAndWritesItsFiles has none): error and along_error finite,
+// non-negative and below 1e-3 (measured 1.6e-5 and 5.0e-6). At N = 48 the switch goes to an A
+// hump at K = 2.40 (51.230) where N = 64 finds the K = 4.94 hump first (49.192): the estimate
+// is that of the branches traced, not of the audit's choice of branch (docs/accuracy.md).
+TEST(Scenes, NeutralCurveSwitchCarriesItsError) {
+  const fs::path out = run_scene("figure6", "--set neutral.from=0.235 --set neutral.to=0.255 --set discretization.N=48 "
+                                            "--set neutral.mu_min=30 --set neutral.mu_max=60 --set output.plot=false");
+  expect_error_column(out / "switches.csv", "error", 1e-3, false, 1);
+  expect_error_column(out / "switches.csv", "along_error", 1e-3, false, 1);
+  expect_error_column(out / "neutral_curve.csv", "error", 1e-3);
+}
