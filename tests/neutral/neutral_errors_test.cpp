@@ -88,3 +88,25 @@ TEST(NeutralErrors, LongWaveRowAtTheSwitchBoundsItsTrueError) {
   EXPECT_GE(estimate, true_error);
   EXPECT_LE(estimate, 100 * true_error);
 }
+
+// A long-wave row (a2 = 0) on 4th-order finite differences, N = 64: figure 6's row at nubar
+// 0.3959132059 (Chebyshev N = 64: width 18.68693975, its own estimate 4.6e-11, so the true
+// width to 1e-9; kinematic speed c1 = -0.0141 picks the mass mode). fd's width there is off by
+// 1e-4 to 1e-3 (fd 4 at N = 64, docs/accuracy.md's base-state errors at B: 4.8e-4 to 8.8e-3).
+TEST(NeutralErrors, LongWaveRowFd4N64BoundsItsTrueError) {
+  const double truth = 18.68693975;
+  const std::vector<double> p = nc::testing::granular_params(0.3959132059, truth, 0.5);
+  const Grid fd = make_fd_grid(64, 4);
+  NeutralPointChecker on_fd(problem, fd, p, kWidth, true), check(problem, fd, p, kWidth);
+  const CheckedPoint a = on_fd.long_wave(0, p, -0.0141);
+  ASSERT_TRUE(a.converged) << a.message;
+  std::vector<double> q = p;
+  q[kWidth] = a.mu;
+  const CheckedPoint b = check.long_wave(0, q, -0.0141);
+  ASSERT_TRUE(b.converged) << b.message;
+  const double estimate = check_error(fd, a.mu, b.mu), true_error = std::abs(a.mu - truth) / truth;
+  std::printf("long-wave fd4: width N = 64 %.10f, 96 %.10f (Chebyshev %.8f); estimate %.2e, true %.2e\n", a.mu, b.mu, truth,
+              estimate, true_error);
+  EXPECT_GE(estimate, true_error);
+  EXPECT_LE(estimate, 100 * true_error);
+}
