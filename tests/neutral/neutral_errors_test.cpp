@@ -93,6 +93,7 @@ TEST(NeutralErrors, LongWaveRowAtTheSwitchBoundsItsTrueError) {
 // 0.3959132059 (Chebyshev N = 64: width 18.68693975, its own estimate 4.6e-11, so the true
 // width to 1e-9; kinematic speed c1 = -0.0141 picks the mass mode). fd's width there is off by
 // 1e-4 to 1e-3 (fd 4 at N = 64, docs/accuracy.md's base-state errors at B: 4.8e-4 to 8.8e-3).
+// Measured: fd N = 64 18.68777929, N = 96 18.68710086; estimate 1.8e-4, true 4.5e-5.
 TEST(NeutralErrors, LongWaveRowFd4N64BoundsItsTrueError) {
   const double truth = 18.68693975;
   const std::vector<double> p = nc::testing::granular_params(0.3959132059, truth, 0.5);
