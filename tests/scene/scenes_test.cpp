@@ -2,10 +2,13 @@
 // with the promised CSV headers; numbers in them agree with a direct library solve.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -72,6 +75,96 @@ const std::map<std::string, std::vector<std::string>> kFiles = {
     {"wavenumber_curve", {"neutral_curve.csv", "critical.json", "summary.json", "neutral_curve.png"}},
 };
 
+// The column `col` of a CSV result file: every cell a finite number in [0, bound) (a relative
+// error estimate: at or above 1 the run would resolve nothing), or empty where allow_empty
+// (sensitivity.csv's rows without a boundary). At least one number.
+void expect_error_column(const fs::path& file, const std::string& col, double bound = 1.0, bool allow_empty = false,
+                         int min_rows = 1) {
+  std::ifstream in(file);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line)) << file;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    if (!l.empty() && l.back() == ',') out.push_back("");
+    return out;
+  };
+  const auto header = split(line);
+  const auto it = std::find(header.begin(), header.end(), col);
+  ASSERT_NE(it, header.end()) << file << " has no column " << col << " (header " << line << ")";
+  const size_t k = it - header.begin();
+  int numbers = 0;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    ASSERT_GT(cells.size(), k) << file << ": " << line;
+    if (cells[k].empty() && allow_empty) continue;
+    const double v = std::stod(cells[k]);
+    EXPECT_TRUE(std::isfinite(v) && v >= 0 && v < bound) << file << ", " << col << " = " << cells[k];
+    ++numbers;
+  }
+  EXPECT_GE(numbers, min_rows) << file << ": no " << col;
+}
+
+// A JSON result file's field `key` (at the top and in each of `list`'s entries if given).
+void expect_error_field(const fs::path& file, const std::string& key, const std::string& list = "") {
+  std::ifstream in(file);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.contains(key) && j[key].is_number()) << file << " has no number " << key;
+  const double v = j[key].get<double>();
+  EXPECT_TRUE(std::isfinite(v) && v >= 0 && v < 1) << file << ": " << key << " = " << v;
+  if (list.empty()) return;
+  ASSERT_TRUE(j.contains(list)) << file << " has no " << list;
+  for (const auto& e : j[list]) {
+    if (e.contains("stable_below_mu_max")) continue;  // no boundary, nothing to estimate
+    ASSERT_TRUE(e.contains(key) && e[key].is_number()) << file << ": an entry of " << list << " has no " << key << ": " << e.dump();
+    const double w = e[key].get<double>();
+    EXPECT_TRUE(std::isfinite(w) && w >= 0 && w <= v) << file << ": " << list << " " << key << " = " << w;
+  }
+}
+
+// Issue 10: every result file of every scene kind carries error estimates (relative, finite,
+// non-negative, below 1 at the reduced sizes of run_scene); summary files carry the largest.
+void expect_error_estimates(const std::string& kind, const fs::path& out) {
+  SCOPED_TRACE(kind + " in " + out.string());
+  if (kind == "base_state") {
+    expect_error_field(out / "summary.json", "error", "cases");
+  } else if (kind == "base_sweep") {
+    expect_error_column(out / "sweep.csv", "error");
+    expect_error_field(out / "summary.json", "error");
+  } else if (kind == "dispersion") {
+    expect_error_column(out / "dispersion.csv", "error");
+    expect_error_field(out / "dominant.json", "error", "cases");
+  } else if (kind == "eigenfunction") {
+    expect_error_field(out / "modes.json", "error", "panels");
+  } else if (kind == "neutral_curve") {
+    for (const std::string c : {"error", "K_error"}) expect_error_column(out / "neutral_curve.csv", c);
+    // The reduced run (nubar 0.05-0.09) has no switch: the header, and any rows
+    // (NeutralCurveSwitchErrorBoundsItsTrueError has one).
+    for (const std::string c : {"error", "along_error"}) expect_error_column(out / "switches.csv", c, 1.0, false, 0);
+    expect_error_field(out / "summary.json", "error", "cases");
+  } else if (kind == "contour_map") {
+    expect_error_column(out / "contour_map.csv", "error");
+    expect_error_column(out / "contour_map.csv", "growth_error", HUGE_VAL);  // absolute, on Re Omega
+    expect_error_field(out / "summary.json", "error");
+  } else if (kind == "critical_point") {
+    expect_error_field(out / "critical.json", "error");
+  } else if (kind == "convergence") {
+    // The true error against the reference: any size at the reduced N (Orr-Sommerfeld at N = 24
+    // is 2 off, a coarse grid's branch), finite and non-negative.
+    expect_error_column(out / "convergence.csv", "error", HUGE_VAL);
+  } else if (kind == "sensitivity") {
+    expect_error_column(out / "families.csv", "error");
+    expect_error_field(out / "summary.json", "error", "families");
+  } else if (kind == "wavenumber_curve") {
+    expect_error_field(out / "critical.json", "error");
+    expect_error_field(out / "summary.json", "error");
+  } else {
+    ADD_FAILURE() << "no error-estimate expectation for scene kind " << kind;
+  }
+}
+
 }  // namespace
 
 TEST(Scenes, EveryYamlRunsAndWritesItsFiles) {
@@ -83,6 +176,7 @@ TEST(Scenes, EveryYamlRunsAndWritesItsFiles) {
     const fs::path out = run_scene(stem);
     ASSERT_TRUE(kFiles.count(in.kind)) << "no expectation for scene kind " << in.kind;
     for (const auto& f : kFiles.at(in.kind)) EXPECT_TRUE(fs::exists(out / f)) << stem << ": " << f;
+    expect_error_estimates(in.kind, out);
     ++n;
   }
   EXPECT_GE(n, 8);
@@ -192,14 +286,15 @@ TEST(Scenes, EigenfunctionHeader) {
 
 TEST(Scenes, NeutralCurveHeaders) {
   const fs::path out = run_scene("figure6");
-  EXPECT_EQ(first_line(out / "neutral_curve.csv"), "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset");
+  EXPECT_EQ(first_line(out / "neutral_curve.csv"),
+            "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset,error,K_error");
   EXPECT_EQ(first_line(out / "switches.csv"),
-            "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to");
+            "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,error,along_error");
 }
 
 TEST(Scenes, ContourMapHeader) {
   const fs::path out = run_scene("contour_map");
-  EXPECT_EQ(first_line(out / "contour_map.csv"), "nubar,width,d_over_delta,growth,K,symmetry");
+  EXPECT_EQ(first_line(out / "contour_map.csv"), "nubar,width,d_over_delta,growth,K,symmetry,error,growth_error");
 }
 
 // yaml/orr_sommerfeld.yaml: critical.json under the problem's own names, Orszag's digits.
@@ -256,4 +351,71 @@ TEST(Scenes, NeutralCurveLeavingTheParameterRangeStopsCleanly) {
   EXPECT_NE(text.find("nubar < nu_m"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(out / "neutral_curve.csv"));
   EXPECT_FALSE(fs::exists(out / "switches.csv"));
+}
+
+// discretization.tolerance in base_sweep, dispersion and critical_point (issue 10, item 2): N
+// raised by 1.5 from the scene's value until the largest estimate meets it, the N used
+// written; exit 1 naming the N reached where N = 300 cannot. Numbers measured on this machine:
+// the sweep (width 33.3, nubar 0.1-0.2) from N = 16 stops at N = 36 (largest row error
+// 8.8e-7); figure 7's dominant mode (e_w 0.5) from N = 24 at N = 54 (8.1e-8); the critical
+// width at nubar 0.15 with 4th-order fd from N = 40 at N = 136 (K's error 5.3e-4; the width's
+// estimate 1.0e-4 against a true error 2.8e-5 from 28.665166, docs/accuracy.md); the
+// Orr-Sommerfeld point stalls near 2.4e-9 (round-off of the 4th-order operator), so 1e-15
+// fails at N = 300.
+TEST(Scenes, ToleranceChoosesNForSweepDispersionAndCriticalPoint) {
+  auto json = [](const fs::path& p) {
+    std::ifstream in(p);
+    return nlohmann::json::parse(in);
+  };
+  const fs::path sweep = run_scene("figure5", "--set state.width=33.3 --set sweep.from=0.1 --set sweep.to=0.2 --set sweep.max_step=0.05 "
+                                              "--set discretization.N=16 --set discretization.tolerance=1e-6 --set output.plot=false");
+  const auto s = json(sweep / "summary.json");
+  EXPECT_EQ(s["N"].get<int>(), 36);
+  EXPECT_LE(s["error"].get<double>(), 1e-6);
+  EXPECT_EQ(s["tolerance"].get<double>(), 1e-6);
+
+  const fs::path disp = run_scene("figure7", "--set wall.e_w=0.5 --set dispersion.n_K=8 --set discretization.N=24 "
+                                             "--set discretization.tolerance=1e-5 --set output.plot=false");
+  const auto d = json(disp / "dominant.json");
+  EXPECT_EQ(d["N"].get<int>(), 54);
+  EXPECT_LE(d["error"].get<double>(), 1e-5);
+
+  const fs::path yaml = fs::temp_directory_path() / "neutral_scene_tolerance_fd_critical.yaml";
+  std::ofstream(yaml) << "scene: critical_point\nproblem: granular_channel\nwall: {e_w: 0.5}\n"
+                         "state: {nubar: 0.15, width: 28.7}\ncritical: {solve_for: width, K: 0.62, symmetry: S}\n"
+                         "discretization: {method: fd, fd_order: 4, N: 40}\n";
+  const fs::path out = fs::temp_directory_path() / "neutral_scene_tolerance_fd_critical";
+  fs::remove_all(out);
+  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml.string() + " --out " + out.string() +
+                          " --set discretization.tolerance=1e-3 > " + out.string() + ".log 2>&1";
+  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << cmd;
+  const auto c = json(out / "critical.json");
+  EXPECT_EQ(c["N"].get<int>(), 136);
+  EXPECT_LE(c["error"].get<double>(), 1e-3);
+  EXPECT_NEAR(c["width"].get<double>(), 28.665166, 28.665166 * c["width_error"].get<double>());
+
+  const fs::path bad = fs::temp_directory_path() / "neutral_scene_tolerance_not_met";
+  fs::remove_all(bad);
+  const std::string log = bad.string() + ".log";
+  const std::string cmd2 = std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/orr_sommerfeld.yaml --out " +
+                           bad.string() + " --set discretization.N=216 --set discretization.tolerance=1e-15 > " + log + " 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd2.c_str())), 1) << cmd2;
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("discretization.tolerance = 1e-15 not met"), std::string::npos) << text;
+  EXPECT_NE(text.find("discretization.N = 300"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(bad / "critical.json"));
+}
+
+// A traced switch carries its error (figure 6's S -> A switch, nubar 0.235-0.255 at N = 48;
+// the reduced run of EveryYamlRunsAndWritesItsFiles has none): error and along_error finite,
+// non-negative and below 1e-3 (measured 1.6e-5 and 5.0e-6). At N = 48 the switch goes to an A
+// hump at K = 2.40 (51.230) where N = 64 finds the K = 4.94 hump first (49.192): the estimate
+// is that of the branches traced, not of the audit's choice of branch (docs/accuracy.md).
+TEST(Scenes, NeutralCurveSwitchCarriesItsError) {
+  const fs::path out = run_scene("figure6", "--set neutral.from=0.235 --set neutral.to=0.255 --set discretization.N=48 "
+                                            "--set neutral.mu_min=30 --set neutral.mu_max=60 --set output.plot=false");
+  expect_error_column(out / "switches.csv", "error", 1e-3, false, 1);
+  expect_error_column(out / "switches.csv", "along_error", 1e-3, false, 1);
+  expect_error_column(out / "neutral_curve.csv", "error", 1e-3);
 }
