@@ -1,0 +1,80 @@
+#pragma once
+// The gradient of a neutral boundary in the problem's fixed parameters, by the implicit
+// function theorem on the bordered system (neutral_system.hpp); no neutral point is re-solved
+// at a moved parameter.
+//
+// Finite K. A neutral point with optimal K solves g(omega, K, mu; p) = 0 (complex) and
+// Re dOmega/dK = 0. Hold K fixed: g = 0 defines omega(p) and mu(p), and since Re Omega is
+// stationary in K there, the critical value's derivative does not see dK/dp at first order:
+//
+//     [ Re g_omega   Re g_mu ] [ domega/dp ]     [ Re g_p ]
+//     [ Im g_omega   Im g_mu ] [ dmu_c/dp  ] = - [ Im g_p ],
+//
+// g_s = -psi^H (dM/ds) phi (the bordered system's adjoint identity, exact for fixed borders),
+// g_omega = i psi^H B phi. dM/ds is the derivative of M = L(K) - i omega B along the base
+// state's tangent, (x0 + s dx0/ds, p + s e_s) with dx0/ds = -F_x^-1 F_s (AD for F_s and the
+// base Jacobian factored once per point: PencilCache::tangent, one back-substitution per
+// parameter). (dM/ds) phi is never assembled: M phi is the directional derivative of the
+// problem's residual along phi (AD, one pair of directions: apply_operator), and its derivative
+// in s a Richardson-extrapolated central difference of M phi along the tangent (error
+// O(h^4); four residual sweeps of the half grid per parameter).
+//
+// Long wave. A long-wave row solves a2(mu; p) = 0 (long_wave.hpp): dmu_c/dp = -a2_p / a2_mu,
+// a2 of the class pencils moved along the base tangent (PencilCache::moved_class_pencil),
+// central differences.
+//
+// Contract: the point is at the grid and parameters of the cache; the result is finite or
+// `converged` is false with a message naming the point and the last residual.
+#include <string>
+#include <vector>
+
+#include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+
+namespace nc {
+
+// The parameters a boundary's gradient is taken in: every parameter whose YAML path lies in
+// the `material.` or `wall.` section (fixed properties of the problem, not its state).
+std::vector<int> gradient_parameters(const PdeProblem& problem);
+
+// (L(K) - Omega B) v for the full-grid vector v (field-major, as linearize) at the base state
+// (x, p), p with or without its base unknowns (taken from x), matrix-free: each node's residual
+// differentiated along v by AD. Rows of nodes below first_node are zero. Wall-row variant 0.
+Eigen::VectorXcd apply_operator(const BaseSystem& system, const Eigen::VectorXd& x, const std::vector<double>& p,
+                                cd Omega, double K, const Eigen::VectorXcd& v, int first_node = 0);
+
+struct BoundaryGradient {
+  std::vector<int> parameters;  // indices p_k
+  std::vector<double> dmu_dp;   // d mu_c / d p_k, in the order of `parameters`
+  double residual = 0;          // max-norm of the neutral system where the gradient was taken
+  bool converged = false;
+  std::string message;
+};
+
+// At a finite-K neutral point z = (omega, K, mu) of ns (ns's borders near the point's null
+// vectors): the point polished by ns.solve (usually no step), then the IFT above.
+BoundaryGradient finite_k_gradient(NeutralSystem& ns, const Eigen::Vector3d& z, const std::vector<int>& parameters);
+
+// At a long-wave point (a2 = 0 at p, unknown mu in class `s`); q0 chooses the expansion's
+// branch when L0 has several null vectors (empty: the branch with the smallest |a2|), and is
+// replaced by this point's q0 (the next row's guess).
+BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double>& p, int mu, Symmetry s,
+                                    const std::vector<int>& parameters, Eigen::VectorXcd& q0);
+
+// Every row of a traced curve: d mu_c / d p_k for the rows in order (each row re-solved warm on
+// `grid` from the previous row of its branch; the first row of a branch takes its borders from
+// one dense eigensolve). Throws SolveError naming the row and the last residual if one fails.
+std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                              int along, int mu, const NeutralCurve& curve,
+                                              const std::vector<int>& parameters);
+
+// A switch's movement: with branch 1 neutral at mu = m1(along, p) and branch 2 at m2(along, p),
+// the switch (m1 = m2) moves by d along/dp = -(m1_p - m2_p) / (m1_along - m2_along) and its
+// mu by m1_p + m1_along d along/dp. Inputs: each branch's gradient in {along, p_k...} at the
+// switch (the first entry in `along`).
+struct SwitchGradient {
+  std::vector<double> dalong_dp, dmu_dp;
+};
+SwitchGradient switch_gradient(const BoundaryGradient& from, const BoundaryGradient& to);
+
+}  // namespace nc

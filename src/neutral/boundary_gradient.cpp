@@ -1,0 +1,246 @@
+#include "neutral/neutral/boundary_gradient.hpp"
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "neutral/stability/dispersion.hpp"
+#include "neutral/stability/long_wave.hpp"
+#include "neutral/stability/spectrum.hpp"
+
+namespace nc {
+
+std::vector<int> gradient_parameters(const PdeProblem& problem) {
+  std::vector<int> out;
+  const auto info = problem.parameters();
+  for (size_t k = 0; k < info.size(); ++k) {
+    const std::string& y = info[k].yaml_path;
+    if (y.rfind("material.", 0) == 0 || y.rfind("wall.", 0) == 0) out.push_back(static_cast<int>(k));
+  }
+  return out;
+}
+
+Eigen::VectorXcd apply_operator(const BaseSystem& system, const Eigen::VectorXd& x, const std::vector<double>& p0,
+                                cd Omega, double K, const Eigen::VectorXcd& v, int first_node) {
+  const PdeProblem& problem = system.problem();
+  const Grid& g = system.grid();
+  const int n = g.n_nodes(), nf = problem.n_fields();
+  const auto base = system.full_state(x, p0);
+  const std::vector<double> pu = system.with_unknowns(x, p0);
+  const std::vector<Fad> p(pu.begin(), pu.end());
+  // The same wall-row placement as linearize's variant 0.
+  std::vector<int> wall_source(nf, -1);
+  const std::vector<int> slots = problem.wall_rows();
+  const std::vector<int> target = problem.wall_row_variants().at(0);
+  for (size_t k = 0; k < slots.size(); ++k) wall_source[target[k]] = slots[k];
+  // Per field: v, dv/dY, d2v/dY2 (the perturbation's X-dependence exp(i K X) gives d/dX = i K).
+  std::vector<Eigen::VectorXcd> d0(nf), d1(nf), d2(nf);
+  for (int f = 0; f < nf; ++f) {
+    d0[f] = v.segment(f * n, n);
+    const Eigen::VectorXd re = d0[f].real(), im = d0[f].imag();
+    d1[f] = (g.D1 * re).cast<cd>() + cd(0, 1) * (g.D1 * im).cast<cd>();
+    d2[f] = (g.D2 * re).cast<cd>() + cd(0, 1) * (g.D2 * im).cast<cd>();
+  }
+  // Two AD directions: the real and the imaginary part of the perturbation.
+  auto jet = [](double value, cd d) {
+    Fad a(2, value);
+    a.fastAccessDx(0) = d.real();
+    a.fastAccessDx(1) = d.imag();
+    return a;
+  };
+  const cd iK(0, K);
+  Eigen::VectorXcd out = Eigen::VectorXcd::Zero(nf * n);
+  std::vector<Jet<Fad>> q(nf);
+  std::vector<Fad> qt(nf), r(nf), rw(nf);
+  for (int i = first_node; i < n; ++i) {
+    for (int f = 0; f < nf; ++f) {
+      const Jet<double>& b = base[i][f];
+      const cd a = d0[f](i), ay = d1[f](i), ayy = d2[f](i);
+      q[f] = Jet<Fad>(jet(b.v, a), jet(0.0, iK * a), jet(b.y, ay), jet(0.0, -K * K * a), jet(0.0, iK * ay), jet(b.yy, ayy));
+      qt[f] = jet(0.0, Omega * a);
+    }
+    problem.interior(p.data(), q.data(), qt.data(), r.data());
+    const bool at_wall = (i == 0 || i == g.N);
+    if (at_wall) problem.wall(i == 0 ? -1 : +1, p.data(), q.data(), rw.data());
+    for (int row = 0; row < nf; ++row) {
+      const bool bc = at_wall && wall_source[row] >= 0;
+      const Fad& res = bc ? rw[wall_source[row]] : r[row];
+      out(row * n + i) = cd(res.dx(0), res.dx(1));
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::string point_text(const PdeProblem& problem, const std::vector<double>& p) {
+  std::ostringstream s;
+  s.precision(10);
+  const auto info = problem.parameters();
+  bool first = true;
+  for (size_t k = 0; k < info.size(); ++k) {
+    if (info[k].yaml_path.empty()) continue;
+    s << (first ? "" : ", ") << info[k].name << " = " << p[k];
+    first = false;
+  }
+  return s.str();
+}
+
+// The step of a central difference in parameter k at value v: relative to the value, at least
+// 1e-4 absolute (parameters of order one, e.g. restitution coefficients near 1).
+double step(double v, double relative) { return relative * std::max(1.0, std::abs(v)); }
+
+// d/ds [psi^H M(s) phi] along the base tangent in parameter k, M(s) = L(K) - Omega B at
+// (x0 + s t, p + s e_k): Richardson on central differences with steps h and h/2 of the
+// matrix-free M phi. At h = 1e-3 relative the O(h^4) remainder is below 1e-11 relative for the
+// granular channel's restitution coefficients (1 - e of order 0.05), and round-off (1e-16
+// times the rows' cancellation, about 1e4 at N = 64, over h) below 1e-9.
+cd derivative_along_tangent(PencilCache& cache, const std::vector<double>& p, int k, cd Omega, double K,
+                            const Eigen::VectorXcd& phi_full, const Eigen::VectorXcd& psi_rows) {
+  const Eigen::VectorXd t = cache.tangent(p, k);
+  const BaseState& st = cache.at(p).state;
+  const BaseSystem& sys = cache.system();
+  const int first = sys.grid().N / 2;
+  auto value = [&](double h) {
+    std::vector<double> q = st.p;
+    q[k] += h;
+    return psi_rows.dot(apply_operator(sys, st.x + h * t, q, Omega, K, phi_full, first));
+  };
+  const double h = step(st.p[k], 1e-3);
+  const cd d1 = (value(h) - value(-h)) / (2 * h);
+  const cd d2 = (value(h / 2) - value(-h / 2)) / h;
+  return (4.0 * d2 - d1) / 3.0;
+}
+
+}  // namespace
+
+BoundaryGradient finite_k_gradient(NeutralSystem& ns, const Eigen::Vector3d& z, const std::vector<int>& parameters) {
+  BoundaryGradient out;
+  out.parameters = parameters;
+  const PdeProblem& problem = ns.cache().problem();
+  const NeutralPoint np = ns.solve(z, 1e-10, 8);
+  if (!np.converged) {
+    out.residual = np.residuals.empty() ? HUGE_VAL : np.residuals.back();
+    out.message = "neutral point at " + point_text(problem, ns.parameters_at(z(2))) + " not re-solved: " + np.message;
+    return out;
+  }
+  const std::vector<double> p = ns.parameters_at(np.mu);
+  const ClassPencil& cp = ns.cache().class_pencil(p, ns.symmetry());
+  const NeutralEvaluation e = ns.evaluate_at(cp.pencil, np.omega, np.K);
+  out.residual = e.F.lpNorm<Eigen::Infinity>();
+  const cd Omega(0, np.omega);
+  const Eigen::VectorXcd phi_full = cp.expand.cast<cd>() * e.phi;
+  const Eigen::VectorXcd psi_rows = cp.restrict_rows.transpose().cast<cd>() * e.psi;
+  auto g_of = [&](int k) { return -derivative_along_tangent(ns.cache(), p, k, Omega, np.K, phi_full, psi_rows); };
+  const cd g_omega = cd(0, 1) * e.psi.dot(cp.pencil.B * e.phi);
+  const cd g_mu = g_of(ns.mu_index());
+  Eigen::Matrix2d A;
+  A << g_omega.real(), g_mu.real(), g_omega.imag(), g_mu.imag();
+  const Eigen::PartialPivLU<Eigen::Matrix2d> lu(A);
+  for (int k : parameters) {
+    const cd g_p = g_of(k);
+    const Eigen::Vector2d d = lu.solve(Eigen::Vector2d(-g_p.real(), -g_p.imag()));
+    out.dmu_dp.push_back(d(1));
+  }
+  for (double d : out.dmu_dp)
+    if (!std::isfinite(d)) {
+      out.dmu_dp.clear();
+      out.message = "non-finite gradient at " + point_text(problem, p) + " (singular neutral system: g_omega, g_mu parallel)";
+      return out;
+    }
+  out.converged = true;
+  return out;
+}
+
+BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double>& p, int mu, Symmetry s,
+                                    const std::vector<int>& parameters, Eigen::VectorXcd& q0) {
+  BoundaryGradient out;
+  out.parameters = parameters;
+  const PdeProblem& problem = cache.problem();
+  try {
+    const Pencil& P = cache.class_pencil(p, s).pencil;
+    LongWaveExpansion at;
+    if (q0.size() == 0) {
+      const auto branches = long_wave_branches(P, 2);
+      const LongWaveExpansion* best = nullptr;
+      for (const auto& b : branches)
+        if (!best || std::abs(b.a2) < std::abs(best->a2)) best = &b;
+      at = *best;
+    } else {
+      at = long_wave_expansion(P, 2, &q0);
+    }
+    q0 = at.q[0];
+    out.residual = std::abs(at.a2);
+    auto a2_derivative = [&](int k) {
+      // Central differences of a2 on the pencils moved along the tangent: at h = 1e-4 relative
+      // the O(h^2) remainder is about 1e-8 relative and a2's round-off floor (near 1e-8 at
+      // width 60) contributes 1e-8 / (2 h) absolute.
+      const double h = step(p[k], 1e-4);
+      const double ap = long_wave_expansion(cache.moved_class_pencil(p, s, k, h).pencil, 2, &q0, at.null_dimension).a2;
+      const double am = long_wave_expansion(cache.moved_class_pencil(p, s, k, -h).pencil, 2, &q0, at.null_dimension).a2;
+      return (ap - am) / (2 * h);
+    };
+    const double a2_mu = a2_derivative(mu);
+    for (int k : parameters) out.dmu_dp.push_back(-a2_derivative(k) / a2_mu);
+  } catch (const std::exception& ex) {
+    out.dmu_dp.clear();
+    out.message = "long-wave gradient at " + point_text(problem, p) + ": " + ex.what();
+    return out;
+  }
+  for (double d : out.dmu_dp)
+    if (!std::isfinite(d)) {
+      out.dmu_dp.clear();
+      out.message = "non-finite long-wave gradient at " + point_text(problem, p) + " (da2/dmu = 0)";
+      return out;
+    }
+  out.converged = true;
+  return out;
+}
+
+std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                              int along, int mu, const NeutralCurve& curve,
+                                              const std::vector<int>& parameters) {
+  auto cache = std::make_shared<PencilCache>(problem, grid);
+  std::map<int, std::unique_ptr<NeutralSystem>> systems;  // finite-K branches: warm borders
+  std::map<int, Eigen::VectorXcd> mass_modes;             // long-wave branches: the last q0
+  std::vector<BoundaryGradient> out;
+  for (const CurvePoint& row : curve.points) {
+    std::vector<double> q = p;
+    q[along] = row.along;
+    q[mu] = row.mu;
+    BoundaryGradient g;
+    if (row.long_wave) {
+      g = long_wave_gradient(*cache, q, mu, row.symmetry, parameters, mass_modes[row.branch]);
+    } else {
+      auto& ns = systems[row.branch];
+      if (!ns) {
+        // The branch's first row: borders from the eigenpair of its pencil at the row's Omega.
+        ns = std::make_unique<NeutralSystem>(cache, q, mu, row.symmetry);
+        const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
+        const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
+        if (raw.empty()) throw SolveError("boundary gradient: no finite eigenvalue at the row " + std::to_string(row.along));
+        const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
+        ns->set_borders(e.right, e.left);
+      }
+      ns->set_parameter(along, row.along);
+      g = finite_k_gradient(*ns, Eigen::Vector3d(row.omega, row.K, row.mu), parameters);
+    }
+    if (!g.converged) throw SolveError("boundary gradient: " + g.message);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+SwitchGradient switch_gradient(const BoundaryGradient& from, const BoundaryGradient& to) {
+  SwitchGradient s;
+  const double slope = from.dmu_dp.at(0) - to.dmu_dp.at(0);
+  for (size_t k = 1; k < from.dmu_dp.size(); ++k) {
+    const double da = -(from.dmu_dp[k] - to.dmu_dp.at(k)) / slope;
+    s.dalong_dp.push_back(da);
+    s.dmu_dp.push_back(from.dmu_dp[k] + from.dmu_dp[0] * da);
+  }
+  return s;
+}
+
+}  // namespace nc

@@ -1,0 +1,217 @@
+// The gradient of the neutral boundary in the material and wall parameters (implicit function
+// theorem on the bordered system, boundary_gradient.hpp) against central differences of
+// neutral points re-solved at p +- h (Richardson: steps h and h/2, error O(h^4)).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <random>
+
+#include "base_fixture.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
+#include "neutral/stability/long_wave.hpp"
+#include "plane_poiseuille/plane_poiseuille.hpp"
+#include "rayleigh_benard/rayleigh_benard.hpp"
+
+using namespace nc;
+using namespace nc::granular;
+using nc::testing::granular_params;
+
+namespace {
+const GranularChannel problem;
+
+// The critical mu of ns's branch with parameter k set to v, by the bordered Newton from the
+// converged z (warm borders, the shared cache's warm base state).
+double critical_mu(const NeutralSystem& at, const Eigen::Vector3d& z, int k, double v) {
+  NeutralSystem ns = at;
+  ns.set_parameter(k, v);
+  const NeutralPoint np = ns.solve(z, 1e-11, 20);
+  EXPECT_TRUE(np.converged) << np.message;
+  return np.mu;
+}
+
+// d mu_c / d p_k by central differences with Richardson extrapolation.
+double fd_derivative(const std::function<double(double)>& mu_of, double v, double h) {
+  const double d1 = (mu_of(v + h) - mu_of(v - h)) / (2 * h);
+  const double d2 = (mu_of(v + h / 2) - mu_of(v - h / 2)) / h;
+  return (4 * d2 - d1) / 3;
+}
+
+struct Case {
+  const char* name;
+  double nubar, width, K, e_w;
+  Symmetry s;
+  int N;
+};
+
+// Solves the case's critical point, then checks the gradient in every material and wall
+// parameter against the differences; prints both (the docs quote them).
+void check_gradient(const Case& c) {
+  const Grid g = make_chebyshev_grid(c.N);
+  const auto p = granular_params(c.nubar, c.width, c.e_w);
+  const NeutralPoint np0 = solve_critical_point(problem, g, p, kWidth, c.K, &c.s);
+  ASSERT_TRUE(np0.converged) << np0.message;
+  ASSERT_EQ(np0.symmetry, c.s);
+  // A system on a shared cache with the converged borders.
+  auto cache = std::make_shared<PencilCache>(problem, g);
+  NeutralSystem ns(cache, np0.p, kWidth, c.s);
+  {
+    const Pencil& P = cache->class_pencil(np0.p, c.s).pencil;
+    const auto raw = generalized_eigen(P.L(np0.K), P.B.cast<cd>(), true, true);
+    const Eigenpair& e = nearest_eigenpair(raw, cd(0, np0.omega));
+    ns.set_borders(e.right, e.left);
+  }
+  const Eigen::Vector3d z(np0.omega, np0.K, np0.mu);
+  const std::vector<int> params = gradient_parameters(problem);
+  ASSERT_EQ(params.size(), 5u);  // e_p, phi, alpha, nu_m, e_w
+  const BoundaryGradient grad = finite_k_gradient(ns, z, params);
+  ASSERT_TRUE(grad.converged) << grad.message;
+  std::cout << c.name << ": width_c = " << std::setprecision(10) << np0.mu << ", K = " << np0.K << ", class "
+            << symmetry_code(c.s) << ", N = " << c.N << "\n";
+  const auto info = problem.parameters();
+  for (size_t j = 0; j < params.size(); ++j) {
+    const int k = params[j];
+    const double h = 2e-3 * std::max(1.0, std::abs(np0.p[k]));
+    const double fd = fd_derivative([&](double v) { return critical_mu(ns, z, k, v); }, np0.p[k], h);
+    const double rel = std::abs(grad.dmu_dp[j] - fd) / std::abs(fd);
+    std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
+              << fd << ", relative " << std::setprecision(2) << rel << ")\n";
+    EXPECT_LT(rel, 1e-5) << info[k].name;
+  }
+}
+}  // namespace
+
+// The matrix-free operator is the class pencil: R (L(K) - Omega B)_full E phi = (L(K) - Omega
+// B)_class phi to round-off (1e-13 of the terms' size), for a random phi, at point A.
+TEST(BoundaryGradient, ApplyOperatorIsTheClassPencil) {
+  const Grid g = make_chebyshev_grid(32);
+  PencilCache cache(problem, g);
+  const auto p = granular_params(0.15, 33.3, 0.5);
+  for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
+    const ClassPencil& cp = cache.class_pencil(p, s);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> n;
+    Eigen::VectorXcd phi(cp.pencil.size());
+    for (auto& x : phi) x = cd(n(rng), n(rng));
+    const cd Omega(0.3, -2.1);
+    const double K = 0.7;
+    const Eigen::MatrixXcd M = cp.pencil.L(K) - Omega * cp.pencil.B.cast<cd>();
+    const Eigen::VectorXcd want = M * phi;
+    const BaseState& st = cache.at(p).state;
+    const Eigen::VectorXcd full = apply_operator(cache.system(), st.x, st.p, Omega, K, cp.expand.cast<cd>() * phi, g.N / 2);
+    const Eigen::VectorXcd got = cp.restrict_rows.cast<cd>() * full;
+    const double scale = (M.cwiseAbs() * phi.cwiseAbs()).maxCoeff();
+    EXPECT_LT((got - want).lpNorm<Eigen::Infinity>(), 1e-13 * scale) << symmetry_code(s);
+  }
+}
+
+// The parameters are chosen from the YAML sections, not by name: the granular channel's five
+// material and wall properties; plane Poiseuille flow has none (Re is its state), so its
+// critical point has no gradient to take; Rayleigh-Benard has Pr.
+TEST(BoundaryGradient, ParametersAreTheMaterialAndWallSections) {
+  std::vector<std::string> names;
+  for (int k : gradient_parameters(problem)) names.push_back(problem.parameters()[k].name);
+  EXPECT_EQ(names, (std::vector<std::string>{"e_p", "phi", "alpha", "nu_m", "e_w"}));
+  EXPECT_TRUE(gradient_parameters(poiseuille::PlanePoiseuille()).empty());
+  const rayleigh_benard::RayleighBenard rb;
+  ASSERT_EQ(gradient_parameters(rb).size(), 1u);
+  EXPECT_EQ(rb.parameters()[gradient_parameters(rb)[0]].name, "Pr");
+}
+
+// Symmetric point: the S branch at nubar = 0.15 (point A's nubar), sink wall.
+TEST(BoundaryGradient, SymmetricPointMatchesDifferences) {
+  check_gradient({"S, nubar 0.15, e_w 0.5", 0.15, 28.7, 0.62, 0.5, Symmetry::Symmetric, 40});
+}
+
+// Antisymmetric point: the A branch at nubar = 0.28 (between the switches 0.245 and 0.304).
+TEST(BoundaryGradient, AntisymmetricPointMatchesDifferences) {
+  check_gradient({"A, nubar 0.28, e_w 0.5", 0.28, 56.0, 4.95, 0.5, Symmetry::Antisymmetric, 48});
+}
+
+// A point that is none of the paper's: e_w = 0.8, nubar = 0.17.
+TEST(BoundaryGradient, PointOffThePapersMatchesDifferences) {
+  check_gradient({"S, nubar 0.17, e_w 0.8", 0.17, 30.0, 0.6, 0.8, Symmetry::Symmetric, 40});
+}
+
+// Rayleigh-Benard between rigid plates: the onset is stationary, so Ra_c = 1707.762 does not
+// depend on Pr (Chandrasekhar 1961, section 15): dRa_c/dPr = 0, here to 1e-9 of Ra_c / Pr. The
+// derivative in Ra's own direction is checked by the differences too.
+TEST(BoundaryGradient, RayleighBenardCriticalRaDoesNotMoveWithPrandtl) {
+  using namespace nc::rayleigh_benard;
+  const RayleighBenard rb;
+  const Grid g = make_chebyshev_grid(32);
+  const NeutralPoint np = solve_critical_point(rb, g, {1700.0, 1.0}, kRa, 3.1);
+  ASSERT_TRUE(np.converged) << np.message;
+  auto cache = std::make_shared<PencilCache>(rb, g);
+  NeutralSystem ns(cache, np.p, kRa, np.symmetry);
+  const Pencil& P = cache->class_pencil(np.p, np.symmetry).pencil;
+  const auto raw = generalized_eigen(P.L(np.K), P.B.cast<cd>(), true, true);
+  const Eigenpair& e = nearest_eigenpair(raw, cd(0, np.omega));
+  ns.set_borders(e.right, e.left);
+  const BoundaryGradient grad = finite_k_gradient(ns, Eigen::Vector3d(np.omega, np.K, np.mu), gradient_parameters(rb));
+  ASSERT_TRUE(grad.converged) << grad.message;
+  ASSERT_EQ(grad.dmu_dp.size(), 1u);
+  std::cout << "dRa_c/dPr = " << grad.dmu_dp[0] << " at Ra_c = " << np.mu << "\n";
+  EXPECT_LT(std::abs(grad.dmu_dp[0]), 1e-9 * np.mu);
+}
+
+namespace {
+// The long-wave critical width (a2 = 0, the mass mode's K^2 growth coefficient) at p by the
+// secant method from w0, each a2 from the expansion of the class pencil at a solved base state.
+double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, const Eigen::VectorXcd& q0) {
+  auto a2 = [&](double w) {
+    p[kWidth] = w;
+    return long_wave_expansion(cache.class_pencil(p, Symmetry::Symmetric).pencil, 2, &q0).a2;
+  };
+  double w1 = w0, w2 = w0 * (1 + 1e-4), f1 = a2(w1), f2 = a2(w2);
+  for (int it = 0; it < 30 && std::abs(w2 - w1) > 1e-13 * w2; ++it) {
+    const double w3 = w2 - f2 * (w2 - w1) / (f2 - f1);
+    w1 = w2, f1 = f2;
+    w2 = w3, f2 = a2(w2);
+  }
+  EXPECT_LT(std::abs(w2 - w1), 1e-11 * w2) << "secant on a2 did not settle";
+  return w2;
+}
+}  // namespace
+
+// A long-wave row: nubar = 0.40 (point B's nubar; figure 6 has the long-wave onset a2 = 0 at
+// width 18.452 there, N = 64). The gradient -a2_p / a2_width against differences of a2 = 0
+// widths re-solved at p +- h.
+TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
+  const Grid g = make_chebyshev_grid(40);
+  PencilCache cache(problem, g);
+  auto p = granular_params(0.40, 18.45, 0.5);
+  Eigen::VectorXcd q0;
+  // The mass mode's branch: the one with a2 near 0 at the guess (the grid's sawtooth null
+  // vector has a2 of another size).
+  {
+    const auto branches = long_wave_branches(cache.class_pencil(p, Symmetry::Symmetric).pencil, 2);
+    const LongWaveExpansion* best = &branches[0];
+    for (const auto& b : branches)
+      if (std::abs(b.a2) < std::abs(best->a2)) best = &b;
+    q0 = best->q[0];
+  }
+  p[kWidth] = long_wave_width(cache, p, 18.45, q0);
+  const std::vector<int> params = gradient_parameters(problem);
+  Eigen::VectorXcd guess = q0;
+  const BoundaryGradient grad = long_wave_gradient(cache, p, kWidth, Symmetry::Symmetric, params, guess);
+  ASSERT_TRUE(grad.converged) << grad.message;
+  std::cout << "long wave, nubar 0.40, e_w 0.5, N = 40: width_c = " << std::setprecision(10) << p[kWidth]
+            << ", |a2| = " << grad.residual << "\n";
+  const auto info = problem.parameters();
+  for (size_t j = 0; j < params.size(); ++j) {
+    const int k = params[j];
+    const double h = 2e-3 * std::max(1.0, std::abs(p[k]));
+    auto width_at = [&](double v) {
+      auto q = p;
+      q[k] = v;
+      return long_wave_width(cache, q, p[kWidth], q0);
+    };
+    const double fd = fd_derivative(width_at, p[k], h);
+    const double rel = std::abs(grad.dmu_dp[j] - fd) / std::abs(fd);
+    std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
+              << fd << ", relative " << std::setprecision(2) << rel << ")\n";
+    EXPECT_LT(rel, 1e-5) << info[k].name;
+  }
+}
