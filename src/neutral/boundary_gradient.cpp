@@ -87,15 +87,16 @@ std::string point_text(const PdeProblem& problem, const std::vector<double>& p) 
   return s.str();
 }
 
-// The step of a central difference in parameter k at value v: relative to the value, at least
-// 1e-4 absolute (parameters of order one, e.g. restitution coefficients near 1).
+// The step of a central difference at parameter value v: `relative` times the value, and no
+// less than `relative` itself (parameters of order one, e.g. restitution coefficients).
 double step(double v, double relative) { return relative * std::max(1.0, std::abs(v)); }
 
 // d/ds [psi^H M(s) phi] along the base tangent in parameter k, M(s) = L(K) - Omega B at
 // (x0 + s t, p + s e_k): Richardson on central differences with steps h and h/2 of the
-// matrix-free M phi. At h = 1e-3 relative the O(h^4) remainder is below 1e-11 relative for the
-// granular channel's restitution coefficients (1 - e of order 0.05), and round-off (1e-16
-// times the rows' cancellation, about 1e4 at N = 64, over h) below 1e-9.
+// matrix-free M phi, h = 3e-4 relative. Measured on dwidth/de_p (the most curved direction):
+// at the A point (nubar 0.28, width 55.8, N = 48) h = 1e-2 is 2.5e-4 off, 1e-3 2e-8 and 1e-4
+// agrees with 1e-3 to 2e-8 (the O(h^4) remainder); at the S point (nubar 0.15) 1e-3 and 1e-4
+// agree to 1e-10 (round-off is not yet visible at 1e-4).
 cd derivative_along_tangent(PencilCache& cache, const std::vector<double>& p, int k, cd Omega, double K,
                             const Eigen::VectorXcd& phi_full, const Eigen::VectorXcd& psi_rows) {
   const Eigen::VectorXd t = cache.tangent(p, k);
@@ -107,7 +108,7 @@ cd derivative_along_tangent(PencilCache& cache, const std::vector<double>& p, in
     q[k] += h;
     return psi_rows.dot(apply_operator(sys, st.x + h * t, q, Omega, K, phi_full, first));
   };
-  const double h = step(st.p[k], 1e-3);
+  const double h = step(st.p[k], 3e-4);
   const cd d1 = (value(h) - value(-h)) / (2 * h);
   const cd d2 = (value(h / 2) - value(-h / 2)) / h;
   return (4.0 * d2 - d1) / 3.0;
@@ -173,13 +174,17 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
     q0 = at.q[0];
     out.residual = std::abs(at.a2);
     auto a2_derivative = [&](int k) {
-      // Central differences of a2 on the pencils moved along the tangent: at h = 1e-4 relative
-      // the O(h^2) remainder is about 1e-8 relative and a2's round-off floor (near 1e-8 at
-      // width 60) contributes 1e-8 / (2 h) absolute.
+      // Richardson on central differences of a2 on the pencils moved along the tangent (steps
+      // h and h/2, h = 1e-4 relative). Plain central differences at nubar 0.40 (N = 40) were off
+      // by 80 h^2 relative in e_p (7e-6 at h = 3e-4, 8e-7 at 1e-4); the extrapolation removes
+      // that, and a2's round-off floor (near 1e-8 at width 60) adds 1e-8 / h absolute.
+      auto a2_at = [&](double h) {
+        return long_wave_expansion(cache.moved_class_pencil(p, s, k, h).pencil, 2, &q0, at.null_dimension).a2;
+      };
       const double h = step(p[k], 1e-4);
-      const double ap = long_wave_expansion(cache.moved_class_pencil(p, s, k, h).pencil, 2, &q0, at.null_dimension).a2;
-      const double am = long_wave_expansion(cache.moved_class_pencil(p, s, k, -h).pencil, 2, &q0, at.null_dimension).a2;
-      return (ap - am) / (2 * h);
+      const double d1 = (a2_at(h) - a2_at(-h)) / (2 * h);
+      const double d2 = (a2_at(h / 2) - a2_at(-h / 2)) / h;
+      return (4 * d2 - d1) / 3;
     };
     const double a2_mu = a2_derivative(mu);
     for (int k : parameters) out.dmu_dp.push_back(-a2_derivative(k) / a2_mu);

@@ -72,7 +72,7 @@ void check_gradient(const Case& c) {
   const auto info = problem.parameters();
   for (size_t j = 0; j < params.size(); ++j) {
     const int k = params[j];
-    const double h = 2e-3 * std::max(1.0, std::abs(np0.p[k]));
+    const double h = 1e-3 * std::max(1.0, std::abs(np0.p[k]));
     const double fd = fd_derivative([&](double v) { return critical_mu(ns, z, k, v); }, np0.p[k], h);
     const double rel = std::abs(grad.dmu_dp[j] - fd) / std::abs(fd);
     std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
@@ -202,7 +202,7 @@ TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
   const auto info = problem.parameters();
   for (size_t j = 0; j < params.size(); ++j) {
     const int k = params[j];
-    const double h = 2e-3 * std::max(1.0, std::abs(p[k]));
+    const double h = 1e-3 * std::max(1.0, std::abs(p[k]));
     auto width_at = [&](double v) {
       auto q = p;
       q[k] = v;
