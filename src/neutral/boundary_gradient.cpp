@@ -114,7 +114,24 @@ cd derivative_along_tangent(PencilCache& cache, const std::vector<double>& p, in
   return (4.0 * d2 - d1) / 3.0;
 }
 
+// Borders of ns from the eigenpair nearest i omega of its class pencil at (K, mu): one QZ.
+void set_borders_from_spectrum(NeutralSystem& ns, double omega, double K, double mu) {
+  const Pencil& P = ns.cache().class_pencil(ns.parameters_at(mu), ns.symmetry()).pencil;
+  const auto raw = generalized_eigen(P.L(K), P.B.cast<cd>(), true, true);
+  if (raw.empty())
+    throw SolveError("boundary gradient: no finite eigenvalue at " + point_text(ns.cache().problem(), ns.parameters_at(mu)));
+  const Eigenpair& e = nearest_eigenpair(raw, cd(0, omega));
+  ns.set_borders(e.right, e.left);
+}
+
 }  // namespace
+
+BoundaryGradient critical_point_gradient(const PdeProblem& problem, const Grid& grid, const NeutralPoint& np, int mu,
+                                         const std::vector<int>& parameters) {
+  NeutralSystem ns(std::make_shared<PencilCache>(problem, grid), np.p, mu, np.symmetry);
+  set_borders_from_spectrum(ns, np.omega, np.K, np.mu);
+  return finite_k_gradient(ns, Eigen::Vector3d(np.omega, np.K, np.mu), parameters);
+}
 
 BoundaryGradient finite_k_gradient(NeutralSystem& ns, const Eigen::Vector3d& z, const std::vector<int>& parameters) {
   BoundaryGradient out;
@@ -222,11 +239,7 @@ std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const G
       if (!ns) {
         // The branch's first row: borders from the eigenpair of its pencil at the row's Omega.
         ns = std::make_unique<NeutralSystem>(cache, q, mu, row.symmetry);
-        const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
-        const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
-        if (raw.empty()) throw SolveError("boundary gradient: no finite eigenvalue at the row " + std::to_string(row.along));
-        const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
-        ns->set_borders(e.right, e.left);
+        set_borders_from_spectrum(*ns, row.omega, row.K, row.mu);
       }
       ns->set_parameter(along, row.along);
       g = finite_k_gradient(*ns, Eigen::Vector3d(row.omega, row.K, row.mu), parameters);

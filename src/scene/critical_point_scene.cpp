@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/neutral_system.hpp"
 
 namespace nc {
@@ -41,7 +42,18 @@ int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream&
   const NeutralPoint np = solve_critical_point(*in.problem, grid, p, imu, K, cls == "either" ? nullptr : &only);
   if (!np.converged) throw SolveError("critical point: " + np.message);
   const auto params = in.problem->parameters();
-  out.write_json("critical.json", critical_point_json(*in.problem, grid, np, imu));
+  nlohmann::json j = critical_point_json(*in.problem, grid, np, imu);
+  // The critical point's gradient in every material and wall parameter but mu itself
+  // (boundary_gradient.hpp): keys d<mu>_d<p>, appended. Plane Poiseuille flow has none.
+  std::vector<int> gp;
+  for (int k : gradient_parameters(*in.problem))
+    if (k != imu) gp.push_back(k);
+  if (!gp.empty()) {
+    const BoundaryGradient g = critical_point_gradient(*in.problem, grid, np, imu, gp);
+    if (!g.converged) throw SolveError("critical point gradient: " + g.message);
+    for (size_t i = 0; i < gp.size(); ++i) j["d" + params[imu].name + "_d" + params[gp[i]].name] = g.dmu_dp[i];
+  }
+  out.write_json("critical.json", j);
   log << std::setprecision(9) << "critical point (" << in.problem->name() << ", " << grid.describe()
       << "): " << params[imu].name << " = " << np.mu << ", " << in.problem->wavenumber_name() << " = " << np.K << ", "
       << in.problem->speed_name() << " = " << np.speed() << ", class " << symmetry_code(np.symmetry) << ", "

@@ -1,5 +1,6 @@
 // Scene neutral_curve: the stability boundary traced directly by bordered continuation, with
 // branch switches (figure 6 of Wang, Jackson & Sundaresan 1997).
+#include <chrono>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "kinds.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/work_counters.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 
 namespace nc {
@@ -24,9 +26,22 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   nlohmann::json summary;
   summary["cases"] = nlohmann::json::array();
   bool header = false;
+  // The boundary's gradient in every material and wall parameter (boundary_gradient.hpp), and
+  // in `along` (the curve's own slope, which a switch's movement needs): appended columns.
+  std::vector<int> gparams = {o.along};
+  for (int k : gradient_parameters(*in.problem)) gparams.push_back(k);
+  auto dname = [&](const std::string& of, int k) { return "d" + of + "_d" + params[k].name; };
+  double trace_seconds = 0, gradient_seconds = 0;
   for (const auto& c : in.cases) {
-    const NeutralCurve curve = trace_neutral_curve(*in.problem, in.grid.make(), c.p, o);
+    const Grid grid = in.grid.make();
+    const auto t0 = std::chrono::steady_clock::now();
+    const NeutralCurve curve = trace_neutral_curve(*in.problem, grid, c.p, o);
     if (!curve.complete) throw SolveError("neutral curve" + (c.varying.empty() ? "" : " at " + c.label()) + ": " + curve.message);
+    const auto t1 = std::chrono::steady_clock::now();
+    const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
+    const auto t2 = std::chrono::steady_clock::now();
+    trace_seconds += std::chrono::duration<double>(t1 - t0).count();
+    gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
     auto derived = [&](double along, double mu) {
       std::vector<double> p = c.p;
       p[o.along] = along;
@@ -38,23 +53,44 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       csv << a << "," << m;
       sw << a << "," << m;
       for (const auto& d : derived(o.from, 1.0)) csv << "," << d.first, sw << "," << d.first;
-      csv << ",K,frequency,speed,symmetry,branch,onset\n";
-      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to\n";
+      csv << ",K,frequency,speed,symmetry,branch,onset";
+      for (size_t j = 1; j < gparams.size(); ++j) csv << "," << dname(m, gparams[j]);
+      csv << "," << dname(m, o.along) << "\n";
+      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to";
+      for (size_t j = 1; j < gparams.size(); ++j) sw << "," << dname(a, gparams[j]) << "," << dname(m, gparams[j]);
+      sw << "\n";
       header = true;
     }
-    for (const auto& pt : curve.points) {
+    for (size_t i = 0; i < curve.points.size(); ++i) {
+      const CurvePoint& pt = curve.points[i];
       for (const auto& v : c.varying) csv << num(v.second) << ",";
       csv << num(pt.along) << "," << num(pt.mu);
       for (const auto& d : derived(pt.along, pt.mu)) csv << "," << num(d.second);
       csv << "," << num(pt.K) << "," << num(pt.omega) << "," << num(pt.speed) << "," << symmetry_code(pt.symmetry)
-          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "\n";
+          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K");
+      for (size_t j = 1; j < gparams.size(); ++j) csv << "," << num(grads[i].dmu_dp[j]);
+      csv << "," << num(grads[i].dmu_dp[0]) << "\n";
     }
+    // A switch's movement from the rows of both branches at it (the tracer writes the row of
+    // each branch at the switch).
+    auto row_at = [&](const BranchSwitch& s, int branch) -> const BoundaryGradient* {
+      for (size_t i = 0; i < curve.points.size(); ++i)
+        if (curve.points[i].branch == branch && std::abs(curve.points[i].along - s.along) <= 1e-12 * std::abs(s.along))
+          return &grads[i];
+      return nullptr;
+    };
     for (const auto& s : curve.switches) {
+      const BoundaryGradient* gf = row_at(s, s.from_branch);
+      const BoundaryGradient* gt = row_at(s, s.to_branch);
+      if (!gf || !gt) throw SolveError("neutral curve: no row of both branches at the switch at " + a + " = " + num(s.along));
+      const SwitchGradient sg = switch_gradient(*gf, *gt);
       for (const auto& v : c.varying) sw << num(v.second) << ",";
       sw << num(s.along) << "," << num(s.mu);
       for (const auto& d : derived(s.along, s.mu)) sw << "," << num(d.second);
       sw << "," << s.from_branch << "," << s.to_branch << "," << symmetry_code(s.from_symmetry) << ","
-         << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to) << "\n";
+         << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to);
+      for (size_t j = 0; j < sg.dalong_dp.size(); ++j) sw << "," << num(sg.dalong_dp[j]) << "," << num(sg.dmu_dp[j]);
+      sw << "\n";
     }
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
@@ -72,6 +108,8 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
         << " at " << a << " = " << top->along << "\n";
   }
   const WorkCounters& w = work_counters();
+  log << "boundary gradient in " << gparams.size() - 1 << " parameters: " << std::setprecision(3) << gradient_seconds
+      << " s on top of " << trace_seconds << " s of tracing (" << 100 * gradient_seconds / trace_seconds << "%)\n";
   summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
                      {"linearizations", w.linearizations.load()}, {"bordered_lus", w.bordered_lus.load()},
                      {"dense_spectra", w.dense_spectra.load()}};

@@ -192,9 +192,15 @@ TEST(Scenes, EigenfunctionHeader) {
 
 TEST(Scenes, NeutralCurveHeaders) {
   const fs::path out = run_scene("figure6");
-  EXPECT_EQ(first_line(out / "neutral_curve.csv"), "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset");
+  // The boundary's gradient (issue 13) is appended: the material and wall parameters, then the
+  // curve's own slope.
+  EXPECT_EQ(first_line(out / "neutral_curve.csv"),
+            "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset,"
+            "dwidth_de_p,dwidth_dphi,dwidth_dalpha,dwidth_dnu_m,dwidth_de_w,dwidth_dnubar");
   EXPECT_EQ(first_line(out / "switches.csv"),
-            "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to");
+            "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,"
+            "dnubar_de_p,dwidth_de_p,dnubar_dphi,dwidth_dphi,dnubar_dalpha,dwidth_dalpha,dnubar_dnu_m,dwidth_dnu_m,"
+            "dnubar_de_w,dwidth_de_w");
 }
 
 TEST(Scenes, ContourMapHeader) {
@@ -210,6 +216,19 @@ TEST(Scenes, OrrSommerfeldCriticalJson) {
   EXPECT_NEAR(j["Re"].get<double>(), 5772.22, 0.005);
   EXPECT_NEAR(j["alpha"].get<double>(), 1.02056, 0.00005);
   EXPECT_NEAR(j["c"].get<double>(), 0.264, 0.0005);
+  // Re is its only parameter: no material or wall parameter, so no gradient keys (issue 13).
+  for (const auto& [key, value] : j.items()) EXPECT_NE(key.rfind("dRe_d", 0), 0u) << key;
+}
+
+// yaml/rayleigh_benard.yaml: the critical point's gradient in Pr, dRa_dPr, is zero (the onset
+// is stationary, Ra_c = 1707.762 for every Pr: Chandrasekhar 1961, section 15).
+TEST(Scenes, RayleighBenardCriticalJsonHasTheGradientInPr) {
+  const fs::path out = run_scene("rayleigh_benard");
+  nlohmann::json j;
+  std::ifstream(out / "critical.json") >> j;
+  EXPECT_NEAR(j["Ra"].get<double>(), 1707.762, 0.001);
+  ASSERT_TRUE(j.contains("dRa_dPr"));
+  EXPECT_LT(std::abs(j["dRa_dPr"].get<double>()), 1e-6);
 }
 
 // The neutral curves of the verification scenes: CSV headers in the problems' own names, and

@@ -55,6 +55,11 @@ struct BoundaryGradient {
 // vectors): the point polished by ns.solve (usually no step), then the IFT above.
 BoundaryGradient finite_k_gradient(NeutralSystem& ns, const Eigen::Vector3d& z, const std::vector<int>& parameters);
 
+// At a converged critical point (solve_critical_point): borders from one dense eigensolve of
+// its class pencil, then finite_k_gradient.
+BoundaryGradient critical_point_gradient(const PdeProblem& problem, const Grid& grid, const NeutralPoint& np, int mu,
+                                         const std::vector<int>& parameters);
+
 // At a long-wave point (a2 = 0 at p, unknown mu in class `s`); q0 chooses the expansion's
 // branch when L0 has several null vectors (empty: the branch with the smallest |a2|), and is
 // replaced by this point's q0 (the next row's guess).
