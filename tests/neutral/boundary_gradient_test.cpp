@@ -215,3 +215,48 @@ TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
     EXPECT_LT(rel, 1e-5) << info[k].name;
   }
 }
+
+// Every row of a test trace (nubar 0.09 -> 0.11, S finite K, N = 32): curve_gradients (each row
+// re-solved warm, the post-pass of the neutral_curve scene) against differences of the row's
+// critical point re-solved at p +- h, for each parameter; and its slope d width / d nubar
+// against the differences in nubar likewise. Measured: 9 rows, worst 1.3e-6 relative, at the
+// row nearest the width minimum (nubar 0.1027, slope 0.00999: the relative measure is hardest
+// there). The difference step is 1e-3 of the value: with 1e-3 absolute (1% of nubar) the
+// differences' own O(h^4) remainder was 2.7e-5 of that small slope.
+TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
+  const Grid g = make_chebyshev_grid(32);
+  const TraceOptions o = nc::testing::nubar_trace(0.09, 0.11, 15, 45, 0.02, 0.02, 20);
+  const auto p = granular_params(0.1, 30, 0.5);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_GE(curve.points.size(), 3u);
+  std::vector<int> params = {kNubar};
+  for (int k : gradient_parameters(problem)) params.push_back(k);
+  const std::vector<BoundaryGradient> grads = curve_gradients(problem, g, p, kNubar, kWidth, curve, params);
+  ASSERT_EQ(grads.size(), curve.points.size());
+  auto cache = std::make_shared<PencilCache>(problem, g);
+  double worst = 0;
+  for (size_t i = 0; i < curve.points.size(); ++i) {
+    const CurvePoint& row = curve.points[i];
+    auto q = p;
+    q[kNubar] = row.along;
+    q[kWidth] = row.mu;
+    NeutralSystem ns(cache, q, kWidth, row.symmetry);
+    const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
+    const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
+    const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
+    ns.set_borders(e.right, e.left);
+    const Eigen::Vector3d z(row.omega, row.K, row.mu);
+    for (size_t j = 0; j < params.size(); ++j) {
+      const int k = params[j];
+      const double h = 1e-3 * std::abs(q[k]);
+      const double fd = fd_derivative([&](double v) { return critical_mu(ns, z, k, v); }, q[k], h);
+      const double rel = std::abs(grads[i].dmu_dp[j] - fd) / std::abs(fd);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 1e-5) << "row " << i << " nubar " << row.along << ", " << problem.parameters()[k].name << ": "
+                           << grads[i].dmu_dp[j] << " against " << fd;
+    }
+  }
+  std::cout << curve.points.size() << " rows x " << params.size() << " parameters: worst relative difference " << worst
+            << "\n";
+}
