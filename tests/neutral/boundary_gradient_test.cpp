@@ -43,6 +43,7 @@ struct Case {
   double nubar, width, K, e_w;
   Symmetry s;
   int N;
+  double dwidth_de_p, dwidth_de_w;  // the expected values (stored answer; the differences check them)
 };
 
 // Solves the case's critical point, then checks the gradient in every material and wall
@@ -78,6 +79,8 @@ void check_gradient(const Case& c) {
     std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
               << fd << ", relative " << std::setprecision(2) << rel << ")\n";
     EXPECT_LT(rel, 1e-5) << info[k].name;
+    if (info[k].name == "e_p") EXPECT_NEAR(grad.dmu_dp[j], c.dwidth_de_p, 1e-6 * std::abs(c.dwidth_de_p));
+    if (info[k].name == "e_w") EXPECT_NEAR(grad.dmu_dp[j], c.dwidth_de_w, 1e-6 * std::abs(c.dwidth_de_w));
   }
 }
 }  // namespace
@@ -119,19 +122,25 @@ TEST(BoundaryGradient, ParametersAreTheMaterialAndWallSections) {
   EXPECT_EQ(rb.parameters()[gradient_parameters(rb)[0]].name, "Pr");
 }
 
-// Symmetric point: the S branch at nubar = 0.15 (point A's nubar), sink wall.
+// Symmetric point: the S branch at nubar = 0.15 (point A's nubar), sink wall. Critical width
+// 28.665166 at N = 40 (28.6652 at N = 64, docs/validation.md); measured dwidth/de_p = 304.0987,
+// dwidth/de_w = 0.75223, the differences agreeing to 2e-8.
 TEST(BoundaryGradient, SymmetricPointMatchesDifferences) {
-  check_gradient({"S, nubar 0.15, e_w 0.5", 0.15, 28.7, 0.62, 0.5, Symmetry::Symmetric, 40});
+  check_gradient({"S, nubar 0.15, e_w 0.5", 0.15, 28.7, 0.62, 0.5, Symmetry::Symmetric, 40, 304.0987382, 0.7522297896});
 }
 
-// Antisymmetric point: the A branch at nubar = 0.28 (between the switches 0.245 and 0.304).
+// Antisymmetric point: the A branch at nubar = 0.28 (between the switches 0.245 and 0.304),
+// critical width 55.82979 at N = 48; measured dwidth/de_p = 525.7416, dwidth/de_w = -0.20299
+// (a less dissipative wall lowers the A branch's width, raises the S branch's), differences
+// agreeing to 2e-8.
 TEST(BoundaryGradient, AntisymmetricPointMatchesDifferences) {
-  check_gradient({"A, nubar 0.28, e_w 0.5", 0.28, 56.0, 4.95, 0.5, Symmetry::Antisymmetric, 48});
+  check_gradient({"A, nubar 0.28, e_w 0.5", 0.28, 56.0, 4.95, 0.5, Symmetry::Antisymmetric, 48, 525.7416039, -0.2029896015});
 }
 
-// A point that is none of the paper's: e_w = 0.8, nubar = 0.17.
+// A point that is none of the paper's: e_w = 0.8, nubar = 0.17, critical width 31.278922 at
+// N = 40; measured dwidth/de_p = 334.6855, dwidth/de_w = 2.08424, differences agreeing to 7e-8.
 TEST(BoundaryGradient, PointOffThePapersMatchesDifferences) {
-  check_gradient({"S, nubar 0.17, e_w 0.8", 0.17, 30.0, 0.6, 0.8, Symmetry::Symmetric, 40});
+  check_gradient({"S, nubar 0.17, e_w 0.8", 0.17, 30.0, 0.6, 0.8, Symmetry::Symmetric, 40, 334.6854566, 2.084240252});
 }
 
 // Rayleigh-Benard between rigid plates: the onset is stationary, so Ra_c = 1707.762 does not
@@ -176,8 +185,9 @@ double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, con
 }  // namespace
 
 // A long-wave row: nubar = 0.40 (point B's nubar; figure 6 has the long-wave onset a2 = 0 at
-// width 18.452 there, N = 64). The gradient -a2_p / a2_width against differences of a2 = 0
-// widths re-solved at p +- h.
+// width 18.452 there, N = 64; 18.452390 at N = 40). The gradient -a2_p / a2_width against
+// differences of a2 = 0 widths re-solved at p +- h; measured dwidth/de_p = 216.7497,
+// dwidth/de_w = -2.56994, the differences agreeing to 2e-7 (a2's round-off floor).
 TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
   const Grid g = make_chebyshev_grid(40);
   PencilCache cache(problem, g);
@@ -213,6 +223,8 @@ TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
     std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
               << fd << ", relative " << std::setprecision(2) << rel << ")\n";
     EXPECT_LT(rel, 1e-5) << info[k].name;
+    if (info[k].name == "e_p") EXPECT_NEAR(grad.dmu_dp[j], 216.7496985, 1e-6 * 216.7);
+    if (info[k].name == "e_w") EXPECT_NEAR(grad.dmu_dp[j], -2.569942174, 1e-6 * 2.57);
   }
 }
 
