@@ -3,8 +3,11 @@
 // Build with -DNEUTRAL_BUILD_BENCH=ON; run build/bench/neutral_bench.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include "base_fixture.hpp"
 #include "neutral/core/work_counters.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/brute_force.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
@@ -104,6 +107,40 @@ void Figure6Boundary(benchmark::State& state) {
   }
 }
 BENCHMARK(Figure6Boundary)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The same trace, then the boundary's gradient at every row in the five material and wall
+// parameters and in nubar (curve_gradients, the neutral_curve scene's post-pass), timed apart
+// in the same run: the counter `ratio` is gradient / trace (issue 13: at most 0.2).
+void Figure6BoundaryGradient(benchmark::State& state) {
+  const Grid g = make_chebyshev_grid(64);
+  const auto p = nc::testing::granular_params(0.05, 33.3, 0.5);
+  std::vector<int> params = {kNubar};
+  for (int k : gradient_parameters(problem)) params.push_back(k);
+  for (auto _ : state) {
+    const WorkCounters& w = work_counters();
+    const auto t0 = std::chrono::steady_clock::now();
+    const NeutralCurve c = trace_neutral_curve(problem, g, p, figure6_options());
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!c.complete) state.SkipWithError(c.message.c_str());
+    const long l0 = w.linearizations, b0 = w.bordered_lus, d0 = w.dense_spectra, s0 = w.base_solves;
+    const auto grads = curve_gradients(problem, g, p, kNubar, kWidth, c, params);
+    const auto t2 = std::chrono::steady_clock::now();
+    const double trace = std::chrono::duration<double>(t1 - t0).count(), grad = std::chrono::duration<double>(t2 - t1).count();
+    int long_wave = 0;
+    for (const auto& pt : c.points) long_wave += pt.long_wave;
+    state.counters["points"] = static_cast<double>(c.points.size());
+    state.counters["long_wave_points"] = long_wave;
+    state.counters["trace_s"] = trace;
+    state.counters["gradient_s"] = grad;
+    state.counters["ratio"] = grad / trace;
+    state.counters["gradient_linearizations"] = static_cast<double>(w.linearizations - l0);
+    state.counters["gradient_bordered_lus"] = static_cast<double>(w.bordered_lus - b0);
+    state.counters["gradient_dense_spectra"] = static_cast<double>(w.dense_spectra - d0);
+    state.counters["gradient_base_solves"] = static_cast<double>(w.base_solves - s0);
+    benchmark::DoNotOptimize(grads.data());
+  }
+}
+BENCHMARK(Figure6BoundaryGradient)->Iterations(1)->Unit(benchmark::kSecond);
 
 // The brute-force way to one boundary point at the traced curve's accuracy: bisection on the
 // dominant growth (40 K, both classes, N = 64) to 1e-4 in width at nubar = 0.15 (one run).
