@@ -192,13 +192,15 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
     out.residual = std::abs(at.a2);
     auto a2_derivative = [&](int k) {
       // Richardson on central differences of a2 on the pencils moved along the tangent (steps
-      // h and h/2, h = 1e-4 relative). Plain central differences at nubar 0.40 (N = 40) were off
+      // h and h/2, h = 2e-3 relative). Plain central differences at nubar 0.40 (N = 40) were off
       // by 80 h^2 relative in e_p (7e-6 at h = 3e-4, 8e-7 at 1e-4); the extrapolation removes
-      // that, and a2's round-off floor (near 1e-8 at width 60) adds 1e-8 / h absolute.
+      // that. What is left is a2's round-off (|a2| converges to 3e-12 at width 18, 1.5e-9 at
+      // width 35, N = 64) over h: at h = 1e-4 it gave 2e-7 at width 18 and 4e-4 in dwidth/dphi
+      // at width 35; at 2e-3, 3e-8 and 3e-6 (BoundaryGradient.*LongWave*).
       auto a2_at = [&](double h) {
         return long_wave_expansion(cache.moved_class_pencil(p, s, k, h).pencil, 2, &q0, at.null_dimension).a2;
       };
-      const double h = step(p[k], 1e-4);
+      const double h = step(p[k], 2e-3);
       const double d1 = (a2_at(h) - a2_at(-h)) / (2 * h);
       const double d2 = (a2_at(h / 2) - a2_at(-h / 2)) / h;
       return (4 * d2 - d1) / 3;
@@ -207,7 +209,10 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
     for (int k : parameters) out.dmu_dp.push_back(-a2_derivative(k) / a2_mu);
   } catch (const std::exception& ex) {
     out.dmu_dp.clear();
-    out.message = "long-wave gradient at " + point_text(problem, p) + ": " + ex.what();
+    std::ostringstream m;
+    m << "long-wave gradient at " << point_text(problem, p) << ": " << ex.what();
+    if (out.residual > 0) m << " (|a2| there " << out.residual << ")";
+    out.message = m.str();
     return out;
   }
   for (double d : out.dmu_dp)

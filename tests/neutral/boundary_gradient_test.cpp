@@ -174,24 +174,29 @@ double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, con
     return long_wave_expansion(cache.class_pencil(p, Symmetry::Symmetric).pencil, 2, &q0).a2;
   };
   double w1 = w0, w2 = w0 * (1 + 1e-4), f1 = a2(w1), f2 = a2(w2);
-  for (int it = 0; it < 30 && std::abs(w2 - w1) > 1e-13 * w2; ++it) {
+  double best = w2, f_best = std::abs(f2);
+  for (int it = 0; it < 30 && std::abs(w2 - w1) > 1e-11 * w2 && f2 != f1; ++it) {
     const double w3 = w2 - f2 * (w2 - w1) / (f2 - f1);
     w1 = w2, f1 = f2;
     w2 = w3, f2 = a2(w2);
+    if (std::abs(f2) < f_best) best = w2, f_best = std::abs(f2);
   }
-  EXPECT_LT(std::abs(w2 - w1), 1e-11 * w2) << "secant on a2 did not settle";
-  return w2;
+  // Settled at a2's round-off: 3e-12 at width 18 (N = 40), 1.5e-9 at width 35 (N = 64), where
+  // the secant's last steps wander by 1e-9 relative in width.
+  EXPECT_LT(f_best, 1e-8) << "secant on a2 did not settle";
+  return best;
 }
 }  // namespace
 
 // A long-wave row: nubar = 0.40 (point B's nubar; figure 6 has the long-wave onset a2 = 0 at
 // width 18.452 there, N = 64; 18.452390 at N = 40). The gradient -a2_p / a2_width against
 // differences of a2 = 0 widths re-solved at p +- h; measured dwidth/de_p = 216.7497,
-// dwidth/de_w = -2.56994, the differences agreeing to 2e-7 (a2's round-off floor).
-TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
-  const Grid g = make_chebyshev_grid(40);
+// dwidth/de_w = -2.56994, the differences agreeing to 3e-8.
+// Checks the long-wave gradient at (nubar, width guess) against the differences; returns it.
+std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3) {
+  const Grid g = make_chebyshev_grid(N);
   PencilCache cache(problem, g);
-  auto p = granular_params(0.40, 18.45, 0.5);
+  auto p = granular_params(nubar, width, 0.5);
   Eigen::VectorXcd q0;
   // The mass mode's branch: the one with a2 near 0 at the guess (the grid's sawtooth null
   // vector has a2 of another size).
@@ -202,17 +207,18 @@ TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
       if (std::abs(b.a2) < std::abs(best->a2)) best = &b;
     q0 = best->q[0];
   }
-  p[kWidth] = long_wave_width(cache, p, 18.45, q0);
+  p[kWidth] = long_wave_width(cache, p, width, q0);
   const std::vector<int> params = gradient_parameters(problem);
   Eigen::VectorXcd guess = q0;
   const BoundaryGradient grad = long_wave_gradient(cache, p, kWidth, Symmetry::Symmetric, params, guess);
-  ASSERT_TRUE(grad.converged) << grad.message;
-  std::cout << "long wave, nubar 0.40, e_w 0.5, N = 40: width_c = " << std::setprecision(10) << p[kWidth]
-            << ", |a2| = " << grad.residual << "\n";
+  EXPECT_TRUE(grad.converged) << grad.message;
+  if (!grad.converged) return {};
+  std::cout << "long wave, nubar " << nubar << ", e_w 0.5, N = " << N << ": width_c = " << std::setprecision(10)
+            << p[kWidth] << ", |a2| = " << grad.residual << "\n";
   const auto info = problem.parameters();
   for (size_t j = 0; j < params.size(); ++j) {
     const int k = params[j];
-    const double h = 1e-3 * std::max(1.0, std::abs(p[k]));
+    const double h = fd_step * std::max(1.0, std::abs(p[k]));
     auto width_at = [&](double v) {
       auto q = p;
       q[k] = v;
@@ -223,9 +229,29 @@ TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
     std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
               << fd << ", relative " << std::setprecision(2) << rel << ")\n";
     EXPECT_LT(rel, 1e-5) << info[k].name;
-    if (info[k].name == "e_p") EXPECT_NEAR(grad.dmu_dp[j], 216.7496985, 1e-6 * 216.7);
-    if (info[k].name == "e_w") EXPECT_NEAR(grad.dmu_dp[j], -2.569942174, 1e-6 * 2.57);
   }
+  return grad.dmu_dp;
+}
+
+TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
+  const std::vector<double> d = check_long_wave(0.40, 18.45, 40);
+  ASSERT_EQ(d.size(), 5u);
+  EXPECT_NEAR(d[0], 216.7496941, 1e-6 * 216.7);   // e_p
+  EXPECT_NEAR(d[4], -2.569941629, 1e-6 * 2.57);  // e_w
+}
+
+// The wide end of the long-wave branch, where a2's round-off weighs most (width 34.85 at
+// nubar 0.3144, the first long-wave row after the A -> long-wave switch of figure 6, N = 64).
+// Measured (gradient step 2e-3, differences 2e-3): e_p 1.7e-7, phi' 3.1e-6, alpha 7.3e-7,
+// nu_m 7.1e-7, e_w 6e-7 relative. This is the floor here: a2 converges only to |a2| = 1.5e-9
+// at this width (3e-12 at width 18), and dwidth/dphi' = 0.15298, the derivative the width
+// feels least (d ln width / d ln phi' = 0.0026), moves by 5e-6 relative when the width it is
+// taken at moves by 1e-9 (the secant's wander). With a secant that stopped on its step alone
+// (not on its best |a2|), the differences were 1.5e-5 off in phi'.
+TEST(BoundaryGradient, WideLongWavePointMatchesDifferences) {
+  const std::vector<double> d = check_long_wave(0.3144402832, 34.85, 64, 2e-3);
+  ASSERT_EQ(d.size(), 5u);
+  EXPECT_NEAR(d[0], 401.75, 1e-5 * 401.75);  // e_p
 }
 
 // Every row of a test trace (nubar 0.09 -> 0.11, S finite K, N = 32): curve_gradients (each row
@@ -271,4 +297,19 @@ TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
   }
   std::cout << curve.points.size() << " rows x " << params.size() << " parameters: worst relative difference " << worst
             << "\n";
+}
+
+// The switch's movement from both branches' gradients: for two planes m1 = 50 + 300 (a - 0.25)
+// + 4 p and m2 = 50 - 100 (a - 0.25) + 0.2 p (a = along), the switch m1 = m2 sits at
+// a = 0.25 - 3.8 p / 400, so d a/dp = -0.0095 and d m/dp = 4 + 300 (-0.0095) = 1.15.
+TEST(BoundaryGradient, SwitchMovesWhereBothBranchesStayEqual) {
+  BoundaryGradient from, to;
+  from.dmu_dp = {300.0, 4.0};
+  to.dmu_dp = {-100.0, 0.2};
+  const SwitchGradient s = switch_gradient(from, to);
+  ASSERT_EQ(s.dalong_dp.size(), 1u);
+  EXPECT_NEAR(s.dalong_dp[0], -0.0095, 1e-15);
+  EXPECT_NEAR(s.dmu_dp[0], 1.15, 1e-13);
+  // The other branch's plane gives the same width there.
+  EXPECT_NEAR(to.dmu_dp[1] + to.dmu_dp[0] * s.dalong_dp[0], s.dmu_dp[0], 1e-13);
 }
