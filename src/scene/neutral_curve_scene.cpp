@@ -72,7 +72,9 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       csv << "," << num(grads[i].dmu_dp[0]) << "\n";
     }
     // A switch's movement from the rows of both branches at it (the tracer writes the row of
-    // each branch at the switch).
+    // each branch at a crossing of two branches). Where it does not (a long-wave onset turning
+    // into a finite-K one where a4 = 0, e.g. the source wall at nubar 0.109: the two branches
+    // meet tangentially there and the crossing formula does not apply) the cells stay empty.
     auto row_at = [&](const BranchSwitch& s, int branch) -> const BoundaryGradient* {
       for (size_t i = 0; i < curve.points.size(); ++i)
         if (curve.points[i].branch == branch && std::abs(curve.points[i].along - s.along) <= 1e-12 * std::abs(s.along))
@@ -82,14 +84,18 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     for (const auto& s : curve.switches) {
       const BoundaryGradient* gf = row_at(s, s.from_branch);
       const BoundaryGradient* gt = row_at(s, s.to_branch);
-      if (!gf || !gt) throw SolveError("neutral curve: no row of both branches at the switch at " + a + " = " + num(s.along));
-      const SwitchGradient sg = switch_gradient(*gf, *gt);
+      SwitchGradient sg;
+      if (gf && gt) sg = switch_gradient(*gf, *gt);
       for (const auto& v : c.varying) sw << num(v.second) << ",";
       sw << num(s.along) << "," << num(s.mu);
       for (const auto& d : derived(s.along, s.mu)) sw << "," << num(d.second);
       sw << "," << s.from_branch << "," << s.to_branch << "," << symmetry_code(s.from_symmetry) << ","
          << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to);
-      for (size_t j = 0; j < sg.dalong_dp.size(); ++j) sw << "," << num(sg.dalong_dp[j]) << "," << num(sg.dmu_dp[j]);
+      for (size_t j = 1; j < gparams.size(); ++j)
+        if (sg.dalong_dp.empty())
+          sw << ",,";
+        else
+          sw << "," << num(sg.dalong_dp[j - 1]) << "," << num(sg.dmu_dp[j - 1]);
       sw << "\n";
     }
     nlohmann::json j;
