@@ -8,6 +8,7 @@
 
 #include "kinds.hpp"
 #include "neutral/neutral/neutral_errors.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/neutral_system.hpp"
 
 namespace nc {
@@ -70,6 +71,16 @@ int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream&
   nlohmann::json j = critical_point_json(*in.problem, grid, np, imu);
   add_point_errors(j, *in.problem, err, imu);
   if (tolerance > 0) j["tolerance"] = tolerance;
+  // The critical point's gradient in every material and wall parameter but mu itself
+  // (boundary_gradient.hpp): keys d<mu>_d<p>, appended. Plane Poiseuille flow has none.
+  std::vector<int> gp;
+  for (int k : gradient_parameters(*in.problem))
+    if (k != imu) gp.push_back(k);
+  if (!gp.empty()) {
+    const BoundaryGradient g = critical_point_gradient(*in.problem, grid, np, imu, gp);
+    if (!g.converged) throw SolveError("critical point gradient: " + g.message);
+    for (size_t i = 0; i < gp.size(); ++i) j["d" + params[imu].name + "_d" + params[gp[i]].name] = g.dmu_dp[i];
+  }
   out.write_json("critical.json", j);
   log << std::setprecision(9) << "critical point (" << in.problem->name() << ", " << grid.describe()
       << "): " << params[imu].name << " = " << np.mu << ", " << in.problem->wavenumber_name() << " = " << np.K << ", "

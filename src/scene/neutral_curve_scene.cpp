@@ -1,5 +1,6 @@
 // Scene neutral_curve: the stability boundary traced directly by bordered continuation, with
 // branch switches (figure 6 of Wang, Jackson & Sundaresan 1997).
+#include <chrono>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "kinds.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/work_counters.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 #include "neutral/neutral/neutral_errors.hpp"
 
@@ -26,10 +28,22 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   summary["cases"] = nlohmann::json::array();
   bool header = false;
   double largest_error = 0;
+  // The boundary's gradient in every material and wall parameter (boundary_gradient.hpp), and
+  // in `along` (the curve's own slope, which a switch's movement needs): appended columns.
+  std::vector<int> gparams = {o.along};
+  for (int k : gradient_parameters(*in.problem)) gparams.push_back(k);
+  auto dname = [&](const std::string& of, int k) { return "d" + of + "_d" + params[k].name; };
+  double trace_seconds = 0, gradient_seconds = 0;
   for (const auto& c : in.cases) {
     const Grid grid = in.grid.make();
+    const auto t0 = std::chrono::steady_clock::now();
     const NeutralCurve curve = trace_neutral_curve(*in.problem, grid, c.p, o);
     if (!curve.complete) throw SolveError("neutral curve" + (c.varying.empty() ? "" : " at " + c.label()) + ": " + curve.message);
+    const auto t1 = std::chrono::steady_clock::now();
+    const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
+    const auto t2 = std::chrono::steady_clock::now();
+    trace_seconds += std::chrono::duration<double>(t1 - t0).count();
+    gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
     // Every row and switch re-converged on the check grid (issue 10): relative errors of mu.
     const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
     auto derived = [&](double along, double mu) {
@@ -43,27 +57,53 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       csv << a << "," << m;
       sw << a << "," << m;
       for (const auto& d : derived(o.from, 1.0)) csv << "," << d.first, sw << "," << d.first;
-      csv << ",K,frequency,speed,symmetry,branch,onset,error,K_error\n";
-      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,error,along_error\n";
+      csv << ",K,frequency,speed,symmetry,branch,onset,error,K_error";
+      for (size_t j = 1; j < gparams.size(); ++j) csv << "," << dname(m, gparams[j]);
+      csv << "," << dname(m, o.along) << "\n";
+      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,error,along_error";
+      for (size_t j = 1; j < gparams.size(); ++j) sw << "," << dname(a, gparams[j]) << "," << dname(m, gparams[j]);
+      sw << "\n";
       header = true;
     }
-    for (size_t r = 0; r < curve.points.size(); ++r) {
-      const CurvePoint& pt = curve.points[r];
+    for (size_t i = 0; i < curve.points.size(); ++i) {
+      const CurvePoint& pt = curve.points[i];
       for (const auto& v : c.varying) csv << num(v.second) << ",";
       csv << num(pt.along) << "," << num(pt.mu);
       for (const auto& d : derived(pt.along, pt.mu)) csv << "," << num(d.second);
       csv << "," << num(pt.K) << "," << num(pt.omega) << "," << num(pt.speed) << "," << symmetry_code(pt.symmetry)
-          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[r]) << ","
-          << num(err.rows_K[r]) << "\n";
+          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[i]) << ","
+          << num(err.rows_K[i]);
+      for (size_t j = 1; j < gparams.size(); ++j) csv << "," << num(grads[i].dmu_dp[j]);
+      csv << "," << num(grads[i].dmu_dp[0]) << "\n";
     }
+    // A switch's movement from the rows of both branches at it (the tracer writes the row of
+    // each branch at a crossing of two branches). Where it does not (a long-wave onset turning
+    // into a finite-K one where a4 = 0, e.g. the source wall at nubar 0.109: the two branches
+    // meet tangentially there and the crossing formula does not apply) the cells stay empty.
+    auto row_at = [&](const BranchSwitch& s, int branch) -> const BoundaryGradient* {
+      for (size_t i = 0; i < curve.points.size(); ++i)
+        if (curve.points[i].branch == branch && std::abs(curve.points[i].along - s.along) <= 1e-12 * std::abs(s.along))
+          return &grads[i];
+      return nullptr;
+    };
     for (size_t k = 0; k < curve.switches.size(); ++k) {
       const BranchSwitch& s = curve.switches[k];
+      const BoundaryGradient* gf = row_at(s, s.from_branch);
+      const BoundaryGradient* gt = row_at(s, s.to_branch);
+      SwitchGradient sg;
+      if (gf && gt) sg = switch_gradient(*gf, *gt);
       for (const auto& v : c.varying) sw << num(v.second) << ",";
       sw << num(s.along) << "," << num(s.mu);
       for (const auto& d : derived(s.along, s.mu)) sw << "," << num(d.second);
       sw << "," << s.from_branch << "," << s.to_branch << "," << symmetry_code(s.from_symmetry) << ","
          << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to) << "," << num(err.switches[k]) << ","
-         << num(err.switches_along[k]) << "\n";
+         << num(err.switches_along[k]);
+      for (size_t j = 1; j < gparams.size(); ++j)
+        if (sg.dalong_dp.empty())
+          sw << ",,";
+        else
+          sw << "," << num(sg.dalong_dp[j - 1]) << "," << num(sg.dmu_dp[j - 1]);
+      sw << "\n";
     }
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
@@ -96,6 +136,8 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
         << " in " << std::setprecision(3) << err.seconds << " s)\n";
   }
   const WorkCounters& w = work_counters();
+  log << "boundary gradient in " << gparams.size() - 1 << " parameters: " << std::setprecision(3) << gradient_seconds
+      << " s on top of " << trace_seconds << " s of tracing (" << 100 * gradient_seconds / trace_seconds << "%)\n";
   summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
                      {"linearizations", w.linearizations.load()}, {"bordered_lus", w.bordered_lus.load()},
                      {"dense_spectra", w.dense_spectra.load()}};
