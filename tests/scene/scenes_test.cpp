@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -57,6 +58,41 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 0) << cmd;
   return out;
+}
+
+// The rows of a CSV file as maps from its header's names to the text of each cell (so that a
+// column appended later does not move what a test reads).
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  std::string line;
+  std::getline(in, line);
+  const auto header = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double cell(const std::map<std::string, std::string>& row, const std::string& name) {
+  const auto it = row.find(name);
+  EXPECT_NE(it, row.end()) << "no column " << name;
+  return it == row.end() ? NAN : std::stod(it->second);
+}
+
+// Relative agreement to 1e-9: a stored answer printed with 10 significant digits (%.10g).
+void expect_digits(double actual, double stored, const std::string& what) {
+  EXPECT_NEAR(actual, stored, 1e-9 * std::abs(stored)) << what;
 }
 
 const std::map<std::string, std::vector<std::string>> kFiles = {
@@ -185,21 +221,60 @@ TEST(Scenes, DispersionOutputs) {
   EXPECT_NEAR(j["speed"].get<double>(), -j["frequency"].get<double>() / j["K"].get<double>(), 1e-12);
 }
 
+// figure14.yaml at n_X = n_Y = 21 (run_scene): growth, speed and class of the six panels'
+// modes and the first value of the density table, stored from main at 33a4f0e.
 TEST(Scenes, EigenfunctionHeader) {
   const fs::path out = run_scene("figure14");
   EXPECT_EQ(first_line(out / "eigenfunction.csv"), "panel,X,Y,nu");
+  nlohmann::json j;
+  std::ifstream(out / "modes.json") >> j;
+  const double growth[] = {0.08000947199897111, 0.05870291932382748, 0.0857580016934252,
+                           0.11892458742220345, 1.8201131292806092,  2.0235013316380965};
+  const double speed[] = {7.173337175422732, 6.954241069388228, 1.0406115777207188,
+                          1.6900835925562683, 10.791793795427749, 10.347374320886724};
+  ASSERT_EQ(j["panels"].size(), 6u);
+  for (size_t i = 0; i < 6; ++i) {
+    expect_digits(j["panels"][i]["growth"].get<double>(), growth[i], "growth of panel " + std::to_string(i));
+    expect_digits(j["panels"][i]["speed"].get<double>(), speed[i], "speed of panel " + std::to_string(i));
+    EXPECT_EQ(j["panels"][i]["symmetry"], i < 4 ? "S" : "A") << i;
+  }
+  const auto rows = read_csv(out / "eigenfunction.csv");
+  ASSERT_EQ(rows.size(), 6u * 21 * 21);
+  expect_digits(cell(rows[0], "nu"), 0.1856790256, "nu at panel 0, X = 0, Y = -1/2");
 }
 
+// figure6.yaml reduced (run_scene: nubar 0.05 to 0.09, N = 32, n_K = 20): 7 rows of one
+// symmetric finite-K branch, no switch; the ends stored from main at 33a4f0e.
 TEST(Scenes, NeutralCurveHeaders) {
   const fs::path out = run_scene("figure6");
   EXPECT_EQ(first_line(out / "neutral_curve.csv"), "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset");
   EXPECT_EQ(first_line(out / "switches.csv"),
             "nubar,width,d_over_delta,from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to");
+  const auto rows = read_csv(out / "neutral_curve.csv");
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_TRUE(read_csv(out / "switches.csv").empty());
+  expect_digits(cell(rows.front(), "width"), 33.37804173, "width at nubar 0.05");
+  expect_digits(cell(rows.front(), "K"), 0.8018352646, "K at nubar 0.05");
+  expect_digits(cell(rows.front(), "frequency"), -3.409167418, "frequency at nubar 0.05");
+  expect_digits(cell(rows.back(), "nubar"), 0.09, "last nubar");
+  expect_digits(cell(rows.back(), "width"), 26.48173658, "width at nubar 0.09");
+  expect_digits(cell(rows.back(), "speed"), 4.988945788, "speed at nubar 0.09");
+  for (const auto& r : rows) EXPECT_EQ(r.at("symmetry") + r.at("branch") + r.at("onset"), "S0finite-K");
 }
 
+// contour_map.yaml reduced (run_scene: a 2 x 2 grid, n_K = 8, N = 32): the dominant growth at
+// each point, stored from main at 33a4f0e; only (nubar 0.4, d/Delta 0.04) is unstable.
 TEST(Scenes, ContourMapHeader) {
   const fs::path out = run_scene("contour_map");
   EXPECT_EQ(first_line(out / "contour_map.csv"), "nubar,width,d_over_delta,growth,K,symmetry");
+  const auto rows = read_csv(out / "contour_map.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  const double growth[] = {-0.0001314274231, 0.0425393312, -6.828186545e-05, -0.0001029361908};
+  const double K[] = {0.01, 0.1657259534, 0.01, 0.01};
+  for (size_t i = 0; i < 4; ++i) {
+    expect_digits(cell(rows[i], "growth"), growth[i], "growth at point " + std::to_string(i));
+    expect_digits(cell(rows[i], "K"), K[i], "K at point " + std::to_string(i));
+  }
 }
 
 // yaml/orr_sommerfeld.yaml: critical.json under the problem's own names, Orszag's digits.
@@ -235,9 +310,58 @@ TEST(Scenes, WavenumberCurves) {
   EXPECT_NEAR(jr["k"].get<double>(), 3.1163, 0.0001);
 }
 
+// convergence.yaml and convergence_orr_sommerfeld.yaml reduced (run_scene: Chebyshev 24, 40;
+// fd4 40): the critical value of each row, stored from main at 33a4f0e. Orr-Sommerfeld at
+// Chebyshev N = 40 is Re_c = 5772.234 (Orszag: 5772.22); fd4 at N = 40 is far off (17177).
 TEST(Scenes, ConvergenceHeader) {
   const fs::path out = run_scene("convergence");
   EXPECT_EQ(first_line(out / "convergence.csv"), "method,N,seconds,K,mu,frequency,error");
+  auto expect_rows = [](const fs::path& csv, const std::vector<std::pair<std::string, double>>& mu) {
+    const auto rows = read_csv(csv);
+    ASSERT_EQ(rows.size(), mu.size()) << csv;
+    for (size_t i = 0; i < mu.size(); ++i) {
+      EXPECT_EQ(rows[i].at("method") + "," + rows[i].at("N"), mu[i].first) << csv;
+      expect_digits(cell(rows[i], "mu"), mu[i].second, csv.string() + " row " + mu[i].first);
+    }
+  };
+  expect_rows(out / "convergence.csv", {{"chebyshev,24", 28.66544875}, {"chebyshev,40", 28.66516602}, {"fd4,40", 28.71038898}});
+  const fs::path os = run_scene("convergence_orr_sommerfeld");
+  expect_rows(os / "convergence.csv", {{"chebyshev,24", 6146.971895}, {"chebyshev,40", 5772.233961}, {"fd4,40", 17176.93047}});
+}
+
+// rayleigh_benard.yaml at its own N = 32: Ra_c = 1707.762, k_c = 3.1163 (Reid & Harris 1958),
+// stationary; the stored digits from main at 33a4f0e are 1707.7617771047, 3.1163235548.
+TEST(Scenes, RayleighBenardCriticalJson) {
+  const fs::path out = run_scene("rayleigh_benard");
+  nlohmann::json j;
+  std::ifstream(out / "critical.json") >> j;
+  EXPECT_NEAR(j["Ra"].get<double>(), 1707.762, 0.001);
+  EXPECT_NEAR(j["k"].get<double>(), 3.1163, 0.0001);
+  expect_digits(j["Ra"].get<double>(), 1707.7617771047328, "Ra");
+  expect_digits(j["k"].get<double>(), 3.1163235548211228, "k");
+  EXPECT_LT(std::abs(j["frequency"].get<double>()), 1e-12);
+  EXPECT_EQ(j["symmetry"], "S");
+}
+
+// sensitivity.yaml reduced (run_scene: nubar 0.08 to 0.1, mu 15 to 40, e_p 0.95 and 1, e_w 0.5,
+// steps 0): e_p = 0.95 and e_w = 0.5 are the same curve (the scene's own values), 5 rows each,
+// its width at nubar 0.1 stored from main at 33a4f0e; at e_p = 1 no boundary lies below
+// mu_max = 40 (section 5 of the paper: e_p = 1 stable at every width tried), largest growth
+// there -5.863e-4.
+TEST(Scenes, SensitivityFamilies) {
+  const fs::path out = run_scene("sensitivity");
+  const auto rows = read_csv(out / "families.csv");
+  ASSERT_EQ(rows.size(), 10u);
+  for (const auto& r : rows) EXPECT_NE(r.at("value"), "1");
+  expect_digits(cell(rows[4], "nubar"), 0.1, "e_p = 0.95, last nubar");
+  expect_digits(cell(rows[4], "width"), 26.24178298, "e_p = 0.95, width at nubar 0.1");
+  expect_digits(cell(rows[9], "width"), 26.24178298, "e_w = 0.5, width at nubar 0.1");
+  nlohmann::json j;
+  std::ifstream(out / "summary.json") >> j;
+  ASSERT_EQ(j["families"].size(), 3u);
+  EXPECT_TRUE(j["families"][1]["stable_below_mu_max"].get<bool>());
+  expect_digits(j["families"][1]["largest_growth_at_mu_max"].get<double>(), -0.0005863039770986878, "e_p = 1 growth");
+  EXPECT_TRUE(read_csv(out / "sensitivity.csv").empty());
 }
 
 // A curve that leaves the allowed range (nubar must stay below nu_m = 0.65): the trace stops
