@@ -13,15 +13,16 @@ std::vector<FieldInfo> GranularChannel::fields() const {
 std::vector<ParamInfo> GranularChannel::parameters() const {
   const double inf = HUGE_VAL;
   // Defaults: table 2 of the paper; nu_m = 0.65 (section 2).
+  using R = ParamRole;
   return {
-      {"A", "", 1.0, 0.0, inf, false, false, "(g Delta rho_p / N)^1/2, eq. (14a): a base-state unknown"},
-      {"width", "state.width", 33.3, 0.0, inf, false, false, "Delta/d, channel width in particle diameters (1/C, eq. 14b)"},
-      {"nubar", "state.nubar", 0.15, 0.0, 1.0, false, false, "mean solids fraction, eq. (22a); 0 < nubar < nu_m"},
-      {"e_p", "material.e_p", 0.95, 0.0, 1.0, true, true, "particle-particle coefficient of restitution (table 2)"},
-      {"phi", "material.phi", 0.6, 0.0, 1.0, false, true, "specularity factor phi' of the wall, eq. (7) (table 2); phi = 0 has no steady flow"},
-      {"alpha", "material.alpha", 1.6, 0.0, 100.0, true, true, "parameter alpha of the stress closure, eq. (4) (table 2)"},
-      {"nu_m", "material.nu_m", 0.65, 0.0, 1.0, false, false, "solids fraction at closest random packing (section 2)"},
-      {"e_w", "wall.e_w", 0.5, 0.0, 1.0, true, true, "particle-wall coefficient of restitution, eq. (8); 0.5 (a sink wall) is the wall of figure 6"},
+      {"A", R::BaseUnknown, 1.0, {0.0, inf, false, false}, "(g Delta rho_p / N)^1/2, eq. (14a): a base-state unknown"},
+      {"width", R::State, 33.3, {0.0, inf, false, false}, "Delta/d, channel width in particle diameters (1/C, eq. 14b)"},
+      {"nubar", R::State, 0.15, {0.0, 1.0, false, false}, "mean solids fraction, eq. (22a); 0 < nubar < nu_m"},
+      {"e_p", R::Material, 0.95, {0.0, 1.0, true, true}, "particle-particle coefficient of restitution (table 2)"},
+      {"phi", R::Material, 0.6, {0.0, 1.0, false, true}, "specularity factor phi' of the wall, eq. (7) (table 2); phi = 0 has no steady flow"},
+      {"alpha", R::Material, 1.6, {0.0, 100.0, true, true}, "parameter alpha of the stress closure, eq. (4) (table 2)"},
+      {"nu_m", R::Material, 0.65, {0.0, 1.0, false, false}, "solids fraction at closest random packing (section 2)"},
+      {"e_w", R::Wall, 0.5, {0.0, 1.0, true, true}, "particle-wall coefficient of restitution, eq. (8); 0.5 (a sink wall) is the wall of figure 6"},
   };
 }
 

@@ -29,7 +29,7 @@ class PlanePoiseuille : public ProblemModel<PlanePoiseuille> {
     return {{"u", Parity::Odd}, {"v", Parity::Even}, {"p", Parity::Odd}};
   }
   std::vector<ParamInfo> parameters() const override {
-    return {{"Re", "state.Re", 5772.22, 0.0, 1e9, false, true, "Reynolds number U_c h / nu"}};
+    return {{"Re", ParamRole::State, 5772.22, {0.0, 1e9, false, true}, "Reynolds number U_c h / nu"}};
   }
   std::vector<int> wall_rows() const override { return {kU, kV}; }
   std::vector<std::vector<int>> wall_row_variants() const override { return {{kU, kV}, {kU, kP}}; }

@@ -27,8 +27,8 @@ class RayleighBenard : public ProblemModel<RayleighBenard> {
     return {{"u", Parity::Odd}, {"w", Parity::Even}, {"P", Parity::Odd}, {"T", Parity::Even}, {"z", Parity::Odd}};
   }
   std::vector<ParamInfo> parameters() const override {
-    return {{"Ra", "state.Ra", 1700.0, 0.0, 1e12, false, true, "Rayleigh number g beta dT d^3 / (nu kappa)"},
-            {"Pr", "material.Pr", 1.0, 0.0, 1e6, false, true, "Prandtl number nu / kappa"}};
+    return {{"Ra", ParamRole::State, 1700.0, {0.0, 1e12, false, true}, "Rayleigh number g beta dT d^3 / (nu kappa)"},
+            {"Pr", ParamRole::Material, 1.0, {0.0, 1e6, false, true}, "Prandtl number nu / kappa"}};
   }
   std::vector<int> wall_rows() const override { return {kU, kW, kT, kZ}; }
   std::vector<std::vector<int>> wall_row_variants() const override { return {{kU, kW, kT, kZ}, {kU, kP, kT, kZ}}; }

@@ -15,7 +15,7 @@ std::string describe(const BaseSystem& s, const std::vector<double>& p) {
   std::ostringstream o;
   const auto info = s.problem().parameters();
   for (size_t k = 0; k < info.size(); ++k)
-    if (!info[k].yaml_path.empty()) o << (o.tellp() ? ", " : "") << info[k].name << " = " << p[k];
+    if (info[k].user_set()) o << (o.tellp() ? ", " : "") << info[k].name << " = " << p[k];
   o << ", " << s.grid().describe();
   return o.str();
 }
@@ -143,7 +143,7 @@ BaseState solve_base_state(const BaseSystem& system, const std::vector<double>& 
     throw SolveError("base state: Newton failed from the guess (" + r.message + ", " + residual_text(r) +
                      ") and at the defaults, at " + describe(system, p));
   for (size_t k = 0; k < info.size(); ++k) {
-    if (info[k].yaml_path.empty() || q[k] == p[k]) continue;
+    if (!info[k].user_set() || q[k] == p[k]) continue;
     ArclengthOptions o;
     o.parameter = info[k].name;
     o.start = q[k];

@@ -4,6 +4,16 @@
 
 namespace nc {
 
+std::string ParamInfo::yaml_path() const {
+  switch (role) {
+    case ParamRole::Material: return "material." + name;
+    case ParamRole::State: return "state." + name;
+    case ParamRole::Wall: return "wall." + name;
+    case ParamRole::BaseUnknown: break;
+  }
+  return "";
+}
+
 int PdeProblem::param_index(const std::string& name) const {
   const auto ps = parameters();
   for (size_t i = 0; i < ps.size(); ++i)

@@ -19,7 +19,7 @@ std::string case_title(const SceneInput& in, const Case& c) {
   std::ostringstream o;
   const auto params = in.problem->parameters();
   for (size_t k = 0; k < params.size(); ++k) {
-    if (params[k].yaml_path.rfind("state.", 0) != 0) continue;
+    if (params[k].role != ParamRole::State) continue;
     o << (o.tellp() ? ", " : "") << params[k].name << " = " << c.p[k];
   }
   return o.str();

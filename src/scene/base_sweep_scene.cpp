@@ -193,16 +193,14 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
 }
 
 void check_sweep(const SceneInput& in) {
-  check_parameter_key(in, "sweep.parameter", "nubar");
+  check_parameter_key(in, "sweep.parameter");
   const std::string par = in.file.string("sweep.parameter", "nubar");
   const auto params = in.problem->parameters();
   const int ip = in.problem->param_index(par);
   const auto& info = params[ip];
   for (const std::string key : {"sweep.from", "sweep.to"}) {
     const double v = in.file.number(key, 0);
-    const bool low = info.min_inclusive ? v < info.min : v <= info.min;
-    const bool high = info.max_inclusive ? v > info.max : v >= info.max;
-    if (low || high) in.file.fail(key, "'" + key + "' = " + num(v) + " is outside the range of " + par + " (" + info.help + ")");
+    if (!info.range.contains(v)) in.file.fail(key, "'" + key + "' = " + num(v) + " is outside the range of " + par + " (" + info.help + ")");
     for (const auto& c : in.cases) {
       std::vector<double> p = c.p;
       p[ip] = v;

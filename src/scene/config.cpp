@@ -24,12 +24,6 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
-std::string fmt(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
 std::string mark_text(const std::string& file, const YAML::Mark& m) {
   if (m.line < 0) return file;
   return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
@@ -172,15 +166,8 @@ std::string KeySpec::rule() const {
     default: break;
   }
   const std::string kind = type == KeyType::Integer ? "an integer" : "a number";
-  const bool lo = std::isfinite(min), hi = std::isfinite(max);
-  if (lo && hi)
-    o << fmt(min) << (min_inclusive ? " <= " : " < ") << name << (max_inclusive ? " <= " : " < ") << fmt(max);
-  else if (lo)
-    o << name << (min_inclusive ? " >= " : " > ") << fmt(min);
-  else if (hi)
-    o << name << (max_inclusive ? " <= " : " < ") << fmt(max);
-  else
-    o << name << " is " << kind;
+  const std::string bounds = describe(name);
+  o << (bounds.empty() ? name + " is " + kind : bounds);
   if (list_only) o << ", given as a list";
   return o.str();
 }
@@ -268,6 +255,64 @@ std::vector<double> SceneFile::numbers(const std::string& path, const std::vecto
   }
   if (!parse_number(*n, v)) fail(path, "'" + path + "' is not a number");
   return {v};
+}
+
+namespace {
+
+// The declared default of `path`, as a one-value YAML document.
+YAML::Node declared_default(const SceneFile& f, const std::string& path) {
+  for (const auto& k : f.schema)
+    if (k.path == path) {
+      if (k.default_text.empty()) throw std::logic_error("key '" + path + "' is required: it has no default to read");
+      return YAML::Load(k.default_text);
+    }
+  throw std::logic_error("key '" + path + "' is read but not declared in the scene's schema");
+}
+
+[[noreturn]] void bad_default(const std::string& path, const std::string& what) {
+  throw std::logic_error("the declared default of '" + path + "' is not " + what);
+}
+
+}  // namespace
+
+double SceneFile::number(const std::string& path) const {
+  if (find(path)) return number(path, 0);
+  double v;
+  if (!parse_number(declared_default(*this, path), v)) bad_default(path, "a number");
+  return v;
+}
+int SceneFile::integer(const std::string& path) const {
+  if (find(path)) return integer(path, 0);
+  long long v;
+  const YAML::Node d = declared_default(*this, path);
+  if (!d.IsScalar() || !parse_integer(d.Scalar(), v)) bad_default(path, "an integer");
+  return static_cast<int>(v);
+}
+std::string SceneFile::string(const std::string& path) const {
+  if (find(path)) return string(path, "");
+  const YAML::Node d = declared_default(*this, path);
+  if (!d.IsScalar()) bad_default(path, "a single value");
+  return d.Scalar();
+}
+bool SceneFile::boolean(const std::string& path) const {
+  if (find(path)) return boolean(path, false);
+  bool b;
+  const YAML::Node d = declared_default(*this, path);
+  if (!d.IsScalar() || !YAML::convert<bool>::decode(d, b)) bad_default(path, "true or false");
+  return b;
+}
+std::vector<double> SceneFile::numbers(const std::string& path) const {
+  if (find(path)) return numbers(path, {});
+  const YAML::Node d = declared_default(*this, path);
+  std::vector<double> out;
+  double v;
+  if (d.IsScalar() && parse_number(d, v)) return {v};
+  if (!d.IsSequence()) bad_default(path, "a number or a list of numbers");
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (!parse_number(d[i], v)) bad_default(path, "a list of numbers");
+    out.push_back(v);
+  }
+  return out;
 }
 
 SceneFile load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
@@ -382,9 +427,7 @@ void check_scalar(const SceneFile& f, const std::string& path, const YAML::Node&
   } else if (!parse_number(n, v)) {
     bad("'" + path + "' = " + text + " is not a number (" + spec.rule() + ")");
   }
-  const bool low = spec.min_inclusive ? v < spec.min : v <= spec.min;
-  const bool high = spec.max_inclusive ? v > spec.max : v >= spec.max;
-  if (low || high) bad("'" + path + "' = " + text + " breaks the rule " + spec.rule() + " (" + spec.help + ")");
+  if (!spec.contains(v)) bad("'" + path + "' = " + text + " breaks the rule " + spec.rule() + " (" + spec.help + ")");
 }
 
 void walk(const SceneFile& f, const YAML::Node& node, const std::string& prefix, const std::vector<KeySpec>& schema) {

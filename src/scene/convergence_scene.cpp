@@ -44,7 +44,7 @@ std::vector<KeySpec> convergence_keys() {
 }
 
 void check_convergence(const SceneInput& in) {
-  check_parameter_key(in, "convergence.solve_for", "");
+  check_parameter_key(in, "convergence.solve_for");
   if (in.cases.size() != 1) in.file.fail("", "a convergence scene takes single parameter values");
 }
 

@@ -25,7 +25,7 @@ std::vector<KeySpec> critical_keys() {
 }
 
 void check_critical_point(const SceneInput& in) {
-  check_parameter_key(in, "critical.solve_for", "");
+  check_parameter_key(in, "critical.solve_for");
   if (in.cases.size() != 1) in.file.fail("", "a critical_point scene takes single parameter values");
 }
 
@@ -62,7 +62,7 @@ nlohmann::json critical_point_json(const PdeProblem& problem, const Grid& grid, 
   j["N"] = grid.N;
   j["newton_residuals"] = np.residuals;
   for (size_t k = 0; k < params.size(); ++k)
-    if (static_cast<int>(k) != mu && !params[k].yaml_path.empty()) j[params[k].name] = np.p[k];
+    if (static_cast<int>(k) != mu && params[k].user_set()) j[params[k].name] = np.p[k];
   return j;
 }
 

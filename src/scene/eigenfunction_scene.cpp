@@ -69,19 +69,17 @@ std::vector<Panel> read_panels(const SceneInput& in) {
       }
       int k = -1;
       for (size_t m = 0; m < params.size(); ++m)
-        if (params[m].name == key && !params[m].yaml_path.empty()) k = static_cast<int>(m);
+        if (params[m].name == key && params[m].user_set()) k = static_cast<int>(m);
       if (k < 0) in.file.fail_at(it->first, "unknown key '" + key + "' in 'panels[" + std::to_string(i) + "]' (" + eigenfunction_keys()[0].help + ")");
       const auto& info = params[k];
-      const bool low = info.min_inclusive ? x < info.min : x <= info.min;
-      const bool high = info.max_inclusive ? x > info.max : x >= info.max;
-      if (low || high) in.file.fail_at(v, "'panels[" + std::to_string(i) + "]." + key + "' = " + v.Scalar() + " is out of range (" + info.help + ")");
+      if (!info.range.contains(x)) in.file.fail_at(v, "'panels[" + std::to_string(i) + "]." + key + "' = " + v.Scalar() + " is out of range (" + info.help + ")");
       panel.p[k] = x;
     }
     if (!has_k) in.file.fail_at(e, "'panels[" + std::to_string(i) + "]' needs a wavenumber K");
     const auto [name, rule] = in.problem->check_parameters(panel.p.data());
     if (!name.empty()) in.file.fail_at(e, "'panels[" + std::to_string(i) + "]' breaks the rule " + rule);
     for (size_t m = 0; m < params.size(); ++m)
-      if (params[m].yaml_path.rfind("state.", 0) == 0 || params[m].name == "e_w") title << params[m].name << "=" << panel.p[m] << " ";
+      if (params[m].role == ParamRole::State || params[m].role == ParamRole::Wall) title << params[m].name << "=" << panel.p[m] << " ";
     title << "K=" << panel.K;
     panel.title = title.str();
     panels.push_back(panel);

@@ -29,8 +29,9 @@ std::vector<int> tolerance_ladder(int N, int cap);
 // The exit-1 message when the ladder ends without meeting the tolerance.
 std::string tolerance_not_met(const SceneInput& in, const std::string& where, double reached, int N, const std::string& what);
 
-// Refuses `key` (default `fallback`) unless it names a parameter of the scene's problem.
-void check_parameter_key(const SceneInput& in, const std::string& key, const std::string& fallback);
+// Refuses `key` (its value, or its declared default) unless it names a parameter of the
+// scene's problem.
+void check_parameter_key(const SceneInput& in, const std::string& key);
 
 // The `neutral:` keys shared by the boundary-tracing scenes, and the options they set.
 std::vector<KeySpec> neutral_trace_keys();

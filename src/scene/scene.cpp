@@ -41,13 +41,10 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
   prob.help = "the registered problem to solve";
   keys.push_back(prob);
   for (const auto& p : problem.parameters()) {
-    if (p.yaml_path.empty()) continue;
-    KeySpec k{p.yaml_path, KeyType::Number};
+    if (!p.user_set()) continue;
+    KeySpec k{p.yaml_path(), KeyType::Number};
     k.list_allowed = true;
-    k.min = p.min;
-    k.max = p.max;
-    k.min_inclusive = p.min_inclusive;
-    k.max_inclusive = p.max_inclusive;
+    static_cast<Range&>(k) = p.range;
     std::ostringstream d;
     d << p.default_value;
     k.default_text = d.str();
@@ -108,6 +105,7 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   }
   std::vector<KeySpec> schema = common_keys(*in.problem);
   for (auto& k : kind->keys()) schema.push_back(k);
+  in.file.schema = schema;
   validate(f, schema);
 
   in.grid.method = f.string("discretization.method", "chebyshev") == "fd" ? Method::FiniteDifference : Method::Chebyshev;
@@ -124,12 +122,12 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   double count = 1;
   std::string lists, first_list;
   for (const auto& info : params) {
-    if (info.yaml_path.empty()) continue;
-    const auto node = f.find(info.yaml_path);
+    if (!info.user_set()) continue;
+    const auto node = f.find(info.yaml_path());
     if (node && node->IsSequence() && node->size() > 1) {
       count *= static_cast<double>(node->size());
-      lists += (lists.empty() ? "" : " x ") + std::to_string(node->size()) + " (" + info.yaml_path + ")";
-      if (first_list.empty()) first_list = info.yaml_path;
+      lists += (lists.empty() ? "" : " x ") + std::to_string(node->size()) + " (" + info.yaml_path() + ")";
+      if (first_list.empty()) first_list = info.yaml_path();
     }
   }
   const double points = kind->points_per_case ? kind->points_per_case(f) : 1;
@@ -150,8 +148,8 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   std::vector<std::pair<int, std::vector<double>>> plists;
   for (size_t k = 0; k < params.size(); ++k) {
     base[k] = params[k].default_value;
-    if (params[k].yaml_path.empty()) continue;
-    const auto values = f.numbers(params[k].yaml_path, {params[k].default_value});
+    if (!params[k].user_set()) continue;
+    const auto values = f.numbers(params[k].yaml_path(), {params[k].default_value});
     base[k] = values.front();
     if (values.size() > 1) {
       plists.push_back({static_cast<int>(k), values});
@@ -175,7 +173,7 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
     if (!name.empty()) {
       std::string yaml_path = name;
       for (const auto& p : params)
-        if (p.name == name) yaml_path = p.yaml_path;
+        if (p.name == name) yaml_path = p.yaml_path();
       f.fail(yaml_path, "'" + yaml_path + "' breaks the rule " + rule + (c.varying.empty() ? "" : " at " + c.label()));
     }
   }
@@ -196,14 +194,14 @@ SceneInput read_scene(const std::string& path, const std::vector<std::string>& o
   }
 }
 
-void check_parameter_key(const SceneInput& in, const std::string& key, const std::string& fallback) {
-  const std::string name = in.file.string(key, fallback);
+void check_parameter_key(const SceneInput& in, const std::string& key) {
+  const std::string name = in.file.string(key);
   for (const auto& p : in.problem->parameters())
-    if (p.name == name && !p.yaml_path.empty()) return;
+    if (p.name == name && p.user_set()) return;
   std::vector<std::string> names;
   std::string list;
   for (const auto& p : in.problem->parameters())
-    if (!p.yaml_path.empty()) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
+    if (p.user_set()) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
   in.file.fail(key, "'" + key + "' = " + name + " is not a parameter of problem " + in.problem->name() + " (one of " + list + ")");
 }
 

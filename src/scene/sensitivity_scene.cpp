@@ -58,7 +58,7 @@ void check_sensitivity(const SceneInput& in) {
   if (in.cases.size() <= 1) return;
   for (const auto& info : in.problem->parameters())
     if (info.name == in.varying_names.at(0))
-      in.file.fail(info.yaml_path, "a sensitivity scene takes single parameter values; list e_p or e_w under sensitivity:");
+      in.file.fail(info.yaml_path(), "a sensitivity scene takes single parameter values; list e_p or e_w under sensitivity:");
 }
 
 struct Extreme {

@@ -1,12 +1,25 @@
 // The `neutral:` keys of the scenes that trace stability boundaries (neutral_curve,
 // sensitivity), declared and read in one place.
 #include <cmath>
+#include <sstream>
 
 #include "kinds.hpp"
 
 namespace nc {
 
+namespace {
+// A default of TraceOptions as the schema prints it.
+std::string shown_default(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+}  // namespace
+
+// The defaults of the tracer's own options are TraceOptions' (written once, there); the K grid
+// is the scene's, declared here.
 std::vector<KeySpec> neutral_trace_keys() {
+  const TraceOptions d;
   KeySpec along{"neutral.along", KeyType::String};
   along.choices = {"nubar", "width", "e_p", "e_w"};
   along.default_text = "nubar";
@@ -21,36 +34,36 @@ std::vector<KeySpec> neutral_trace_keys() {
   to.help = "end of the range of `along`";
   const KeySpec nk = integer_key("neutral.n_K", "24", 5, 1000, "wavenumbers of the start scan and the audits (geometric from K_min to K_max)");
   return {along, mu, from, to,
-          positive_key("neutral.mu_min", "5", "lower end of the bracket for the first critical value"),
-          positive_key("neutral.mu_max", "60", "upper end of the bracket for the first critical value"),
-          positive_key("neutral.chunk", "0.05", "audits (full spectra at 3/4 N) every chunk in `along`"),
-          positive_key("neutral.max_step", "0.02", "largest arclength step"),
+          positive_key("neutral.mu_min", shown_default(d.mu_min), "lower end of the bracket for the first critical value"),
+          positive_key("neutral.mu_max", shown_default(d.mu_max), "upper end of the bracket for the first critical value"),
+          positive_key("neutral.chunk", shown_default(d.chunk), "audits (full spectra at 3/4 N) every chunk in `along`"),
+          positive_key("neutral.max_step", shown_default(d.max_step), "largest arclength step"),
           positive_key("neutral.K_min", "0.01", "smallest K of the scan and the audits"),
           positive_key("neutral.K_max", "8", "largest K of the scan and the audits"), nk,
-          positive_key("neutral.long_wave_K", "0.02", "an optimal K below this is a long-wave onset")};
+          positive_key("neutral.long_wave_K", shown_default(d.long_wave_K), "an optimal K below this is a long-wave onset")};
 }
 
 void check_trace_keys(const SceneInput& in) {
-  check_parameter_key(in, "neutral.along", "nubar");
-  check_parameter_key(in, "neutral.solve_for", "width");
-  if (in.file.string("neutral.along", "nubar") == in.file.string("neutral.solve_for", "width"))
+  check_parameter_key(in, "neutral.along");
+  check_parameter_key(in, "neutral.solve_for");
+  if (in.file.string("neutral.along") == in.file.string("neutral.solve_for"))
     in.file.fail("neutral.solve_for", "'neutral.solve_for' must differ from 'neutral.along'");
 }
 
 TraceOptions read_trace_options(const SceneInput& in) {
   TraceOptions o;
   const auto& f = in.file;
-  o.along = in.problem->param_index(f.string("neutral.along", "nubar"));
-  o.mu = in.problem->param_index(f.string("neutral.solve_for", "width"));
-  o.from = f.number("neutral.from", 0);
-  o.to = f.number("neutral.to", 0);
-  o.mu_min = f.number("neutral.mu_min", 5);
-  o.mu_max = f.number("neutral.mu_max", 60);
-  o.chunk = f.number("neutral.chunk", 0.05);
-  o.max_step = f.number("neutral.max_step", 0.02);
-  o.long_wave_K = f.number("neutral.long_wave_K", 0.02);
-  const double kmin = f.number("neutral.K_min", 0.01), kmax = f.number("neutral.K_max", 8);
-  const int nk = f.integer("neutral.n_K", 24);
+  o.along = in.problem->param_index(f.string("neutral.along"));
+  o.mu = in.problem->param_index(f.string("neutral.solve_for"));
+  o.from = f.number("neutral.from");
+  o.to = f.number("neutral.to");
+  o.mu_min = f.number("neutral.mu_min");
+  o.mu_max = f.number("neutral.mu_max");
+  o.chunk = f.number("neutral.chunk");
+  o.max_step = f.number("neutral.max_step");
+  o.long_wave_K = f.number("neutral.long_wave_K");
+  const double kmin = f.number("neutral.K_min"), kmax = f.number("neutral.K_max");
+  const int nk = f.integer("neutral.n_K");
   for (int k = 0; k < nk; ++k) o.K_grid.push_back(kmin * std::pow(kmax / kmin, static_cast<double>(k) / (nk - 1)));
   return o;
 }

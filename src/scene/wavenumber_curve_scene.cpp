@@ -44,7 +44,7 @@ void check_curve(const SceneInput& in) {
   const std::string name = f.string("curve.solve_for", "");
   const auto params = in.problem->parameters();
   const auto it = std::find_if(params.begin(), params.end(), [&](const ParamInfo& p) { return p.name == name; });
-  if (it == params.end() || it->yaml_path.empty())
+  if (it == params.end() || !it->user_set())
     f.fail("curve.solve_for", "'curve.solve_for' = " + name + " is not a parameter of problem " + in.problem->name());
   const double K = f.number("curve.K", 1), lo = f.number("curve.K_min", 0.1), hi = f.number("curve.K_max", 10);
   if (!(lo < K)) f.fail("curve.K_min", "'curve.K_min' must be below curve.K");

@@ -18,10 +18,8 @@ PencilCache::Entry& PencilCache::at(const std::vector<double>& p) {
   if (it != entries_.end()) return it->second;
   const auto info = problem_.parameters();
   for (size_t k = 0; k < info.size(); ++k) {
-    if (info[k].yaml_path.empty()) continue;
-    const bool low = info[k].min_inclusive ? p[k] < info[k].min : p[k] <= info[k].min;
-    const bool high = info[k].max_inclusive ? p[k] > info[k].max : p[k] >= info[k].max;
-    if (low || high) throw SolveError(info[k].name + " = " + std::to_string(p[k]) + " is outside its range");
+    if (info[k].user_set() && !info[k].range.contains(p[k]))
+      throw SolveError(info[k].name + " = " + std::to_string(p[k]) + " is outside its range");
   }
   const auto joint = problem_.check_parameters(p.data());
   if (!joint.first.empty()) throw SolveError("outside the parameters' joint range: " + joint.second);

@@ -90,6 +90,11 @@ double cell(const std::map<std::string, std::string>& row, const std::string& na
   return it == row.end() ? NAN : std::stod(it->second);
 }
 
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
 // Relative agreement to 1e-9: a stored answer printed with 10 significant digits (%.10g).
 void expect_digits(double actual, double stored, const std::string& what) {
   EXPECT_NEAR(actual, stored, 1e-9 * std::abs(stored)) << what;
@@ -226,8 +231,7 @@ TEST(Scenes, DispersionOutputs) {
 TEST(Scenes, EigenfunctionHeader) {
   const fs::path out = run_scene("figure14");
   EXPECT_EQ(first_line(out / "eigenfunction.csv"), "panel,X,Y,nu");
-  nlohmann::json j;
-  std::ifstream(out / "modes.json") >> j;
+  const nlohmann::json j = read_json(out / "modes.json");
   const double growth[] = {0.08000947199897111, 0.05870291932382748, 0.0857580016934252,
                            0.11892458742220345, 1.8201131292806092,  2.0235013316380965};
   const double speed[] = {7.173337175422732, 6.954241069388228, 1.0406115777207188,
@@ -332,9 +336,7 @@ TEST(Scenes, ConvergenceHeader) {
 // rayleigh_benard.yaml at its own N = 32: Ra_c = 1707.762, k_c = 3.1163 (Reid & Harris 1958),
 // stationary; the stored digits from main at 33a4f0e are 1707.7617771047, 3.1163235548.
 TEST(Scenes, RayleighBenardCriticalJson) {
-  const fs::path out = run_scene("rayleigh_benard");
-  nlohmann::json j;
-  std::ifstream(out / "critical.json") >> j;
+  const nlohmann::json j = read_json(run_scene("rayleigh_benard") / "critical.json");
   EXPECT_NEAR(j["Ra"].get<double>(), 1707.762, 0.001);
   EXPECT_NEAR(j["k"].get<double>(), 3.1163, 0.0001);
   expect_digits(j["Ra"].get<double>(), 1707.7617771047328, "Ra");
@@ -356,8 +358,7 @@ TEST(Scenes, SensitivityFamilies) {
   expect_digits(cell(rows[4], "nubar"), 0.1, "e_p = 0.95, last nubar");
   expect_digits(cell(rows[4], "width"), 26.24178298, "e_p = 0.95, width at nubar 0.1");
   expect_digits(cell(rows[9], "width"), 26.24178298, "e_w = 0.5, width at nubar 0.1");
-  nlohmann::json j;
-  std::ifstream(out / "summary.json") >> j;
+  const nlohmann::json j = read_json(out / "summary.json");
   ASSERT_EQ(j["families"].size(), 3u);
   EXPECT_TRUE(j["families"][1]["stable_below_mu_max"].get<bool>());
   expect_digits(j["families"][1]["largest_growth_at_mu_max"].get<double>(), -0.0005863039770986878, "e_p = 1 growth");

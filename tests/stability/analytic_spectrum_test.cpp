@@ -18,7 +18,7 @@ class AdvectionDiffusion : public ProblemModel<AdvectionDiffusion> {
   std::string name() const override { return "advection_diffusion"; }
   std::string citation() const override { return "textbook"; }
   std::vector<FieldInfo> fields() const override { return {{"u", Parity::Even}}; }
-  std::vector<ParamInfo> parameters() const override { return {{"c", "state.c", 2.5, -1e9, 1e9, true, true, "speed"}}; }
+  std::vector<ParamInfo> parameters() const override { return {{"c", ParamRole::State, 2.5, {-1e9, 1e9, true, true}, "speed"}}; }
   std::vector<int> wall_rows() const override { return {0}; }
   std::vector<std::string> base_fields() const override { return {"u"}; }
   std::vector<int> base_rows() const override { return {0}; }

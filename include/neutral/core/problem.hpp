@@ -24,6 +24,7 @@
 #include <Sacado.hpp>
 
 #include "neutral/core/jet.hpp"
+#include "neutral/core/range.hpp"
 
 namespace nc {
 
@@ -46,14 +47,25 @@ struct FieldInfo {
   Parity symmetric_parity;  // parity under Y -> -Y in the symmetric class (S); opposite in A
 };
 
-// A parameter as a user sets it: its YAML path, default, allowed range and help line.
+// What a parameter is to the user. Material, state and wall parameters are set in a scene under
+// the YAML group of that name (material.e_p, state.nubar, wall.e_w) and may be listed; a
+// base-state unknown (granular flow's A) is solved for with the base state, fixed by one of
+// base_constraints(), and never set by the user (its default seeds nothing but the vector).
+enum class ParamRole { Material, State, Wall, BaseUnknown };
+
+// A parameter of a problem, declared once: its name in the residual's parameter vector (the
+// paper's symbol), role, default, admissible range and help line. Scene keys, their
+// validation and --keys are made from this list.
 struct ParamInfo {
-  std::string name;        // name in the residual's parameter vector (the paper's symbol)
-  std::string yaml_path;   // e.g. "material.e_p"; empty for a base-state unknown
+  std::string name;
+  ParamRole role;
   double default_value;
-  double min, max;
-  bool min_inclusive, max_inclusive;
+  Range range;
   std::string help;
+
+  bool user_set() const { return role != ParamRole::BaseUnknown; }
+  // "state.nubar": the group of the role and the name; empty for a base-state unknown.
+  std::string yaml_path() const;
 };
 
 struct BaseConstraint {

@@ -49,9 +49,9 @@ struct BranchSwitch {
 struct TraceOptions {
   int along = 0, mu = 0;            // parameter indices
   double from = 0, to = 0;          // range of `along`
-  double mu_min = 0, mu_max = 0;    // where to look for the first boundary point
+  double mu_min = 5, mu_max = 60;   // where to look for the first boundary point
   double chunk = 0.05;              // audits every `chunk` in `along`
-  double max_step = 0.01;
+  double max_step = 0.02;           // largest arclength step
   std::vector<double> K_grid;       // for the start scan and the audits
   double long_wave_K = 0.02;        // optimal K below this: long-wave onset
   double stable_side = 1e-3;        // audits look at mu (1 - stable_side)

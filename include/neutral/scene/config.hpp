@@ -11,6 +11,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "neutral/core/range.hpp"
+
 namespace nc {
 
 class ConfigError : public std::runtime_error {
@@ -21,14 +23,13 @@ class ConfigError : public std::runtime_error {
 // Table: a list of maps, checked by the scene that declares it (SceneFile::fail_at for marks).
 enum class KeyType { Number, Integer, String, Bool, Table };
 
-struct KeySpec {
+// A key's range (Range: min, max, min_inclusive, max_inclusive) applies to numbers and integers.
+struct KeySpec : Range {
   KeySpec(std::string path_, KeyType type_) : path(std::move(path_)), type(type_) {}
   std::string path;            // dotted, e.g. "wall.e_w"
   KeyType type = KeyType::Number;
   bool list_allowed = false;   // a list of values is accepted (the scene runs each)
   bool list_only = false;      // must be a list
-  double min = -HUGE_VAL, max = HUGE_VAL;
-  bool min_inclusive = true, max_inclusive = true;
   std::vector<std::string> choices;  // for strings
   std::string default_text;          // empty: required
   std::string help;
@@ -45,6 +46,7 @@ struct SceneFile {
   std::string path;
   YAML::Node root;
   std::map<std::string, std::string> overridden;  // dotted path -> "--set PATH=VALUE"
+  std::vector<KeySpec> schema;                     // the keys the file was validated against
 
   // "FILE:LINE:COL" of the node at `path` (or of its nearest ancestor), or the --set argument.
   std::string where(const std::string& path) const;
@@ -59,6 +61,15 @@ struct SceneFile {
   std::string string(const std::string& path, const std::string& fallback) const;
   bool boolean(const std::string& path, bool fallback) const;
   std::vector<double> numbers(const std::string& path, const std::vector<double>& fallback) const;
+  // The same reads, absent keys taking the default `schema` declares for them, so that each
+  // default is written once, in its KeySpec. Reading a key the schema does not declare, or an
+  // absent key whose default is not a value (required, or "(to - from)/40"), is a programmer
+  // error (std::logic_error).
+  double number(const std::string& path) const;
+  int integer(const std::string& path) const;
+  std::string string(const std::string& path) const;
+  bool boolean(const std::string& path) const;
+  std::vector<double> numbers(const std::string& path) const;
 };
 
 // Reads the file and applies the overrides ("a.b.c=value", value in YAML syntax). Refused
