@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   std::string scene_path, out_dir;
   std::vector<std::string> sets;
   bool show_schema = false, check_only = false, verbose = false;
+  std::string keys_problem = "granular_channel";
   std::string kinds;
   for (const auto& k : nc::scene_kinds()) kinds += "  " + k.name + ": " + k.summary + "\n";
   CLI::App app{"neutral_curve: continuation and stability of channel flows (Wang, Jackson & Sundaresan 1997)"};
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory (default out/<scene file stem>/)");
   app.add_option("--set", sets, "replace the value at a dotted key path, e.g. --set wall.e_w=0.97")->take_all();
   app.add_flag("--keys", show_schema, "print every scene key with its default, range and help, and exit");
+  app.add_option("--problem", keys_problem, "with --keys: the registered problem whose keys to print (default granular_channel)");
   app.add_flag("--check", check_only, "check the scene, the overrides and --out, print the number of cases, compute nothing");
   app.add_flag("--verbose", verbose, "let LOCA's and NOX's own warnings through to stderr");
   try {
@@ -62,7 +64,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (show_schema) {
-    std::cout << nc::describe_schema();
+    try {
+      std::cout << nc::describe_schema(keys_problem);
+    } catch (const std::exception& e) {
+      err << one_line(e.what()) << "\n";
+      return 2;
+    }
     return 0;
   }
   if (scene_path.empty()) {

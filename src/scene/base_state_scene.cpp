@@ -131,7 +131,7 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
 
 SceneKind base_state_scene() {
   return {"base_state", "fully developed profiles (profile.csv, summary.json, profile.png); figures 2-4",
-          [] { return std::vector<KeySpec>{tolerance_key()}; }, nullptr, run_base_state};
+          [](const PdeProblem&) { return std::vector<KeySpec>{tolerance_key()}; }, nullptr, run_base_state};
 }
 
 }  // namespace nc

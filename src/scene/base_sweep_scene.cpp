@@ -17,11 +17,8 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> sweep_keys() {
-  KeySpec par{"sweep.parameter", KeyType::String};
-  par.choices = {"nubar", "width", "e_p", "e_w", "phi", "alpha"};
-  par.default_text = "nubar";
-  par.help = "the parameter to continue in";
+std::vector<KeySpec> sweep_keys(const PdeProblem& problem) {
+  const KeySpec par = parameter_key(problem, "sweep.parameter", "nubar", "the parameter to continue in");
   KeySpec from{"sweep.from", KeyType::Number};
   from.help = "start value of the continuation parameter";
   KeySpec to{"sweep.to", KeyType::Number};

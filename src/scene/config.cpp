@@ -157,7 +157,7 @@ std::string KeySpec::rule() const {
   const std::string name = path.substr(path.rfind('.') + 1);
   switch (type) {
     case KeyType::String: {
-      o << name << " is one of";
+      o << name << " is " << (choice_noun.empty() ? "" : choice_noun + ", ") << "one of";
       for (size_t i = 0; i < choices.size(); ++i) o << (i ? ", " : " ") << choices[i];
       return o.str();
     }
@@ -408,6 +408,12 @@ void check_scalar(const SceneFile& f, const std::string& path, const YAML::Node&
     case KeyType::String: {
       for (const auto& c : spec.choices)
         if (c == n.Scalar()) return;
+      if (!spec.choice_noun.empty()) {
+        std::string list;
+        for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+        bad("'" + path + "' = " + text + " is not " + spec.choice_noun + " (one of " + list + ")" +
+            did_you_mean(n.Scalar(), spec.choices));
+      }
       bad("'" + path + "' = " + text + " breaks the rule: " + spec.rule() + did_you_mean(n.Scalar(), spec.choices));
       return;
     }

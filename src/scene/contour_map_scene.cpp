@@ -20,7 +20,7 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> map_keys() {
+std::vector<KeySpec> map_keys(const PdeProblem&) {
   return {positive_key("map.nubar_min", "0.05", "smallest nubar"), positive_key("map.nubar_max", "0.6", "largest nubar"),
           integer_key("map.n_nubar", "12", 2, 10000, "nubar values"), positive_key("map.d_min", "0.01", "smallest d/Delta (widest channel)"),
           positive_key("map.d_max", "0.09", "largest d/Delta"), integer_key("map.n_d", "9", 2, 10000, "d/Delta values"),

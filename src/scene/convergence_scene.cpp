@@ -15,10 +15,8 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> convergence_keys() {
-  KeySpec mu{"convergence.solve_for", KeyType::String};
-  mu.choices = {"Re", "width", "nubar"};
-  mu.help = "the parameter solved for (its scene value is the guess)";
+std::vector<KeySpec> convergence_keys(const PdeProblem& problem) {
+  const KeySpec mu = parameter_key(problem, "convergence.solve_for", "", "the parameter solved for (its scene value is the guess)");
   const KeySpec k = positive_key("convergence.K", "", "guess of the wavenumber");
   KeySpec cheb{"convergence.chebyshev_N", KeyType::Integer};
   cheb.list_only = true;

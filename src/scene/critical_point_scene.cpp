@@ -12,10 +12,9 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> critical_keys() {
-  KeySpec mu{"critical.solve_for", KeyType::String};
-  mu.choices = {"Re", "Ra", "width", "nubar", "e_p", "e_w"};
-  mu.help = "the parameter to solve for (its scene value is the starting guess)";
+std::vector<KeySpec> critical_keys(const PdeProblem& problem) {
+  const KeySpec mu =
+      parameter_key(problem, "critical.solve_for", "", "the parameter to solve for (its scene value is the starting guess)");
   const KeySpec k = positive_key("critical.K", "", "starting guess of the wavenumber");
   KeySpec s{"critical.symmetry", KeyType::String};
   s.choices = {"S", "A", "either"};

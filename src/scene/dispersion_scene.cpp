@@ -13,7 +13,7 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> dispersion_keys() {
+std::vector<KeySpec> dispersion_keys(const PdeProblem&) {
   return {positive_key("dispersion.K_min", "0.05", "smallest wavenumber K (K = 0 is the trivial mass mode)"),
           positive_key("dispersion.K_max", "5", "largest wavenumber K"),
           integer_key("dispersion.n_K", "100", 3, 10000, "number of equally spaced K from K_min to K_max"),

@@ -15,9 +15,12 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> eigenfunction_keys() {
+std::vector<KeySpec> eigenfunction_keys(const PdeProblem& problem) {
   KeySpec panels{"panels", KeyType::Table};
-  panels.help = "entries {K: wavenumber, and optionally any of nubar, width, e_p, e_w, phi, alpha, nu_m, symmetry: S|A}";
+  std::string names;
+  for (const auto& p : problem.parameters())
+    if (p.user_set()) names += p.name + ", ";
+  panels.help = "entries {K: wavenumber, and optionally any of " + names + "symmetry: S|A}";
   KeySpec nx{"eigenfunction.n_X", KeyType::Integer};
   nx.min = 4;
   nx.max = 2000;
@@ -70,7 +73,7 @@ std::vector<Panel> read_panels(const SceneInput& in) {
       int k = -1;
       for (size_t m = 0; m < params.size(); ++m)
         if (params[m].name == key && params[m].user_set()) k = static_cast<int>(m);
-      if (k < 0) in.file.fail_at(it->first, "unknown key '" + key + "' in 'panels[" + std::to_string(i) + "]' (" + eigenfunction_keys()[0].help + ")");
+      if (k < 0) in.file.fail_at(it->first, "unknown key '" + key + "' in 'panels[" + std::to_string(i) + "]' (" + eigenfunction_keys(*in.problem)[0].help + ")");
       const auto& info = params[k];
       if (!info.range.contains(x)) in.file.fail_at(v, "'panels[" + std::to_string(i) + "]." + key + "' = " + v.Scalar() + " is out of range (" + info.help + ")");
       panel.p[k] = x;

@@ -29,12 +29,16 @@ std::vector<int> tolerance_ladder(int N, int cap);
 // The exit-1 message when the ladder ends without meeting the tolerance.
 std::string tolerance_not_met(const SceneInput& in, const std::string& where, double reached, int N, const std::string& what);
 
+// A key whose value names a parameter of `problem`: its choices are the problem's user-set
+// parameters. An empty default_text, or one that is not among them, makes it required.
+KeySpec parameter_key(const PdeProblem& problem, const std::string& path, const std::string& default_text,
+                      const std::string& help);
 // Refuses `key` (its value, or its declared default) unless it names a parameter of the
 // scene's problem.
 void check_parameter_key(const SceneInput& in, const std::string& key);
 
 // The `neutral:` keys shared by the boundary-tracing scenes, and the options they set.
-std::vector<KeySpec> neutral_trace_keys();
+std::vector<KeySpec> neutral_trace_keys(const PdeProblem& problem);
 TraceOptions read_trace_options(const SceneInput& in);
 // Their cross-key rules: along and solve_for parameters of the problem, and distinct.
 void check_trace_keys(const SceneInput& in);

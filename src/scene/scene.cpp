@@ -1,5 +1,6 @@
 #include "neutral/scene/scene.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "kinds.hpp"
@@ -104,7 +105,7 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
     f.fail("problem", "unknown problem '" + problem_name + "'" + (hint.empty() ? " (one of " + names + ")" : hint));
   }
   std::vector<KeySpec> schema = common_keys(*in.problem);
-  for (auto& k : kind->keys()) schema.push_back(k);
+  for (auto& k : kind->keys(*in.problem)) schema.push_back(k);
   in.file.schema = schema;
   validate(f, schema);
 
@@ -194,6 +195,18 @@ SceneInput read_scene(const std::string& path, const std::vector<std::string>& o
   }
 }
 
+KeySpec parameter_key(const PdeProblem& problem, const std::string& path, const std::string& default_text,
+                      const std::string& help) {
+  KeySpec k{path, KeyType::String};
+  for (const auto& p : problem.parameters())
+    if (p.user_set()) k.choices.push_back(p.name);
+  k.choice_noun = "a parameter of problem " + problem.name();
+  // A default the problem lacks (granular flow's nubar for plane Poiseuille) makes the key required.
+  if (std::find(k.choices.begin(), k.choices.end(), default_text) != k.choices.end()) k.default_text = default_text;
+  k.help = help;
+  return k;
+}
+
 void check_parameter_key(const SceneInput& in, const std::string& key) {
   const std::string name = in.file.string(key);
   for (const auto& p : in.problem->parameters())
@@ -235,16 +248,22 @@ std::string tolerance_not_met(const SceneInput& in, const std::string& where, do
   return o.str();
 }
 
-std::string describe_schema() {
+std::string describe_schema(const std::string& problem_name) {
   std::ostringstream o;
-  auto problem = make_problem("granular_channel");
-  o << "Keys of every scene (problem granular_channel):\n";
+  const auto problem = make_problem(problem_name);
+  if (!problem) {
+    std::string names;
+    for (const auto& n : problem_names()) names += (names.empty() ? "" : ", ") + n;
+    throw ConfigError("--problem " + problem_name + ": error: unknown problem" + did_you_mean(problem_name, problem_names()) +
+                      " (one of " + names + ")");
+  }
+  o << "Keys of every scene (problem " << problem_name << "):\n";
   for (const auto& k : common_keys(*problem))
     o << "  " << k.path << " = " << (k.default_text.empty() ? "(required)" : k.default_text) << "  [" << k.rule()
       << "]  " << k.help << "\n";
   for (const auto& kind : scene_kinds()) {
     o << "\nscene: " << kind.name << " - " << kind.summary << "\n";
-    for (const auto& k : kind.keys())
+    for (const auto& k : kind.keys(*problem))
       o << "  " << k.path << " = " << (k.default_text.empty() ? "(required)" : k.default_text) << "  [" << k.rule()
         << "]  " << k.help << "\n";
   }

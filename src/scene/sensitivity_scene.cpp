@@ -29,8 +29,8 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> sensitivity_keys() {
-  std::vector<KeySpec> k = neutral_trace_keys();
+std::vector<KeySpec> sensitivity_keys(const PdeProblem& problem) {
+  std::vector<KeySpec> k = neutral_trace_keys(problem);
   for (const char* name : {"sensitivity.e_p", "sensitivity.e_w"}) {
     KeySpec v{name, KeyType::Number};
     v.list_allowed = true;

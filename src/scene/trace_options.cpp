@@ -18,16 +18,11 @@ std::string shown_default(double v) {
 
 // The defaults of the tracer's own options are TraceOptions' (written once, there); the K grid
 // is the scene's, declared here.
-std::vector<KeySpec> neutral_trace_keys() {
+std::vector<KeySpec> neutral_trace_keys(const PdeProblem& problem) {
   const TraceOptions d;
-  KeySpec along{"neutral.along", KeyType::String};
-  along.choices = {"nubar", "width", "e_p", "e_w"};
-  along.default_text = "nubar";
-  along.help = "the parameter the curve is traced along";
-  KeySpec mu{"neutral.solve_for", KeyType::String};
-  mu.choices = {"width", "nubar"};
-  mu.default_text = "width";
-  mu.help = "the parameter solved for at each point (stable below its critical value)";
+  const KeySpec along = parameter_key(problem, "neutral.along", "nubar", "the parameter the curve is traced along");
+  const KeySpec mu = parameter_key(problem, "neutral.solve_for", "width",
+                                   "the parameter solved for at each point (stable below its critical value)");
   KeySpec from{"neutral.from", KeyType::Number};
   from.help = "start of the range of `along`";
   KeySpec to{"neutral.to", KeyType::Number};

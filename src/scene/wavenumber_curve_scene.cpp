@@ -16,10 +16,9 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> curve_keys() {
-  KeySpec mu{"curve.solve_for", KeyType::String};
-  mu.choices = {"Re", "Ra", "width", "nubar", "e_p", "e_w"};
-  mu.help = "the parameter solved for at each wavenumber (its scene value is the guess at curve.K)";
+std::vector<KeySpec> curve_keys(const PdeProblem& problem) {
+  const KeySpec mu = parameter_key(problem, "curve.solve_for", "",
+                                   "the parameter solved for at each wavenumber (its scene value is the guess at curve.K)");
   KeySpec s{"curve.symmetry", KeyType::String};
   s.choices = {"S", "A", "either"};
   s.default_text = "either";

@@ -345,7 +345,8 @@ TEST(Hostile, DidYouMean) {
 TEST(Hostile, ParameterNamesCheckedAgainstTheProblem) {
   const fs::path d = fresh_dir("params");
   const std::string sweep = write_file(d / "a.yaml", "scene: base_sweep\nproblem: plane_poiseuille\nsweep: {from: 1, to: 2}\n");
-  expect_refused(run_tool({sweep, "--check"}), sweep + ":", {"'sweep.parameter' = nubar is not a parameter of problem plane_poiseuille"});
+  // sweep.parameter's default (nubar) is not plane Poiseuille's: the key is required there.
+  expect_refused(run_tool({sweep, "--check"}), sweep + ":", {"missing required key 'sweep.parameter'"});
   const std::string crit = write_file(d / "b.yaml", "scene: critical_point\nproblem: plane_poiseuille\ncritical: {solve_for: width, K: 1}\n");
   expect_refused(run_tool({crit, "--check"}), crit + ":3:", {"not a parameter of problem plane_poiseuille"});
   const std::string trace = write_file(d / "c.yaml", "scene: neutral_curve\nneutral: {from: 0.1, to: 0.2, along: width}\n");

@@ -333,6 +333,35 @@ TEST(Scenes, ConvergenceHeader) {
   expect_rows(os / "convergence.csv", {{"chebyshev,24", 6146.971895}, {"chebyshev,40", 5772.233961}, {"fd4,40", 17176.93047}});
 }
 
+// yaml/rayleigh_benard_convergence.yaml reduced (run_scene: Chebyshev 24, 40; fd4 40): a
+// convergence table in Ra (issue 12: solve_for took only Re, width, nubar). Chebyshev gives
+// Reid & Harris's Ra_c = 1707.762 to its digits (1707.761777); fd4 at N = 40 1707.760408.
+TEST(Scenes, RayleighBenardConvergenceInRa) {
+  const auto rows = read_csv(run_scene("rayleigh_benard_convergence") / "convergence.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  for (size_t i = 0; i < 2; ++i) EXPECT_NEAR(cell(rows[i], "mu"), 1707.762, 0.001) << i;
+  expect_digits(cell(rows[1], "mu"), 1707.761777, "Chebyshev N = 40");
+  expect_digits(cell(rows[2], "mu"), 1707.760408, "fd4 N = 40");
+  EXPECT_NEAR(cell(rows[2], "error"), 9.3e-7, 0.1e-7);
+}
+
+// --keys --problem NAME prints that problem's schema: the parameter-naming keys offer its
+// parameters (plane Poiseuille: Re only), and a granular default it lacks makes a key required.
+TEST(Scenes, KeysPerProblem) {
+  const std::string out = (fs::temp_directory_path() / "neutral_keys_plane_poiseuille.txt").string();
+  const std::string cmd = std::string(NEUTRAL_BINARY) + " --keys --problem plane_poiseuille > " + out;
+  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("state.Re = 5772.22"), std::string::npos) << text;
+  EXPECT_NE(text.find("critical.solve_for = (required)  [solve_for is a parameter of problem plane_poiseuille, one of Re]"),
+            std::string::npos);
+  EXPECT_NE(text.find("neutral.along = (required)"), std::string::npos);
+  EXPECT_NE(text.find("neutral.solve_for = (required)"), std::string::npos);
+  const std::string bad = std::string(NEUTRAL_BINARY) + " --keys --problem plane_poiseulle > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+}
+
 // rayleigh_benard.yaml at its own N = 32: Ra_c = 1707.762, k_c = 3.1163 (Reid & Harris 1958),
 // stationary; the stored digits from main at 33a4f0e are 1707.7617771047, 3.1163235548.
 TEST(Scenes, RayleighBenardCriticalJson) {

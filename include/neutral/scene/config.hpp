@@ -31,6 +31,7 @@ struct KeySpec : Range {
   bool list_allowed = false;   // a list of values is accepted (the scene runs each)
   bool list_only = false;      // must be a list
   std::vector<std::string> choices;  // for strings
+  std::string choice_noun;           // what the choices are ("a parameter of problem X"), for messages
   std::string default_text;          // empty: required
   std::string help;
   std::string rule() const;          // "0 <= e_w <= 1", "one of chebyshev, fd", ...

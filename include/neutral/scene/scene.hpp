@@ -42,7 +42,8 @@ struct SceneInput {
 struct SceneKind {
   std::string name;
   std::string summary;                      // one line for --help
-  std::function<std::vector<KeySpec>()> keys;  // keys beyond the common ones
+  // Keys beyond the common ones; a key that names a parameter takes its choices from the problem.
+  std::function<std::vector<KeySpec>(const PdeProblem&)> keys;
   // Checks beyond the schema (cross-key rules); throws ConfigError via file.fail.
   std::function<void(const SceneInput&)> check;
   // Computes and writes; returns the process exit status. Throws SolveError on a failed solve.
@@ -64,7 +65,8 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem);
 // limits.max_cases.
 SceneInput read_scene(const std::string& path, const std::vector<std::string>& overrides);
 
-// The annotated schema, for --help and docs/scenes.md.
-std::string describe_schema();
+// The annotated schema of every scene kind for one registered problem (--keys [--problem NAME]);
+// throws ConfigError for an unknown problem.
+std::string describe_schema(const std::string& problem_name);
 
 }  // namespace nc
