@@ -14,10 +14,8 @@ namespace nc {
 std::vector<int> gradient_parameters(const PdeProblem& problem) {
   std::vector<int> out;
   const auto info = problem.parameters();
-  for (size_t k = 0; k < info.size(); ++k) {
-    const std::string& y = info[k].yaml_path;
-    if (y.rfind("material.", 0) == 0 || y.rfind("wall.", 0) == 0) out.push_back(static_cast<int>(k));
-  }
+  for (size_t k = 0; k < info.size(); ++k)
+    if (info[k].role == ParamRole::Material || info[k].role == ParamRole::Wall) out.push_back(static_cast<int>(k));
   return out;
 }
 
@@ -80,7 +78,7 @@ std::string point_text(const PdeProblem& problem, const std::vector<double>& p) 
   const auto info = problem.parameters();
   bool first = true;
   for (size_t k = 0; k < info.size(); ++k) {
-    if (info[k].yaml_path.empty()) continue;
+    if (!info[k].user_set()) continue;
     s << (first ? "" : ", ") << info[k].name << " = " << p[k];
     first = false;
   }

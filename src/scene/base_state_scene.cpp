@@ -19,7 +19,7 @@ std::string case_title(const SceneInput& in, const Case& c) {
   std::ostringstream o;
   const auto params = in.problem->parameters();
   for (size_t k = 0; k < params.size(); ++k) {
-    if (params[k].yaml_path.rfind("state.", 0) != 0) continue;
+    if (params[k].role != ParamRole::State) continue;
     o << (o.tellp() ? ", " : "") << params[k].name << " = " << c.p[k];
   }
   return o.str();
@@ -131,7 +131,7 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
 
 SceneKind base_state_scene() {
   return {"base_state", "fully developed profiles (profile.csv, summary.json, profile.png); figures 2-4",
-          [] { return std::vector<KeySpec>{tolerance_key()}; }, nullptr, run_base_state};
+          [](const PdeProblem&) { return std::vector<KeySpec>{tolerance_key()}; }, nullptr, run_base_state};
 }
 
 }  // namespace nc

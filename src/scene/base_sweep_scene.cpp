@@ -17,11 +17,8 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> sweep_keys() {
-  KeySpec par{"sweep.parameter", KeyType::String};
-  par.choices = {"nubar", "width", "e_p", "e_w", "phi", "alpha"};
-  par.default_text = "nubar";
-  par.help = "the parameter to continue in";
+std::vector<KeySpec> sweep_keys(const PdeProblem& problem) {
+  const KeySpec par = parameter_key(problem, "sweep.parameter", "nubar", "the parameter to continue in");
   KeySpec from{"sweep.from", KeyType::Number};
   from.help = "start value of the continuation parameter";
   KeySpec to{"sweep.to", KeyType::Number};
@@ -213,16 +210,14 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
 }
 
 void check_sweep(const SceneInput& in) {
-  check_parameter_key(in, "sweep.parameter", "nubar");
+  check_parameter_key(in, "sweep.parameter");
   const std::string par = in.file.string("sweep.parameter", "nubar");
   const auto params = in.problem->parameters();
   const int ip = in.problem->param_index(par);
   const auto& info = params[ip];
   for (const std::string key : {"sweep.from", "sweep.to"}) {
     const double v = in.file.number(key, 0);
-    const bool low = info.min_inclusive ? v < info.min : v <= info.min;
-    const bool high = info.max_inclusive ? v > info.max : v >= info.max;
-    if (low || high) in.file.fail(key, "'" + key + "' = " + num(v) + " is outside the range of " + par + " (" + info.help + ")");
+    if (!info.range.contains(v)) in.file.fail(key, "'" + key + "' = " + num(v) + " is outside the range of " + par + " (" + info.help + ")");
     for (const auto& c : in.cases) {
       std::vector<double> p = c.p;
       p[ip] = v;

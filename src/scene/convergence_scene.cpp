@@ -15,10 +15,8 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> convergence_keys() {
-  KeySpec mu{"convergence.solve_for", KeyType::String};
-  mu.choices = {"Re", "width", "nubar"};
-  mu.help = "the parameter solved for (its scene value is the guess)";
+std::vector<KeySpec> convergence_keys(const PdeProblem& problem) {
+  const KeySpec mu = parameter_key(problem, "convergence.solve_for", "", "the parameter solved for (its scene value is the guess)");
   const KeySpec k = positive_key("convergence.K", "", "guess of the wavenumber");
   KeySpec cheb{"convergence.chebyshev_N", KeyType::Integer};
   cheb.list_only = true;
@@ -44,7 +42,7 @@ std::vector<KeySpec> convergence_keys() {
 }
 
 void check_convergence(const SceneInput& in) {
-  check_parameter_key(in, "convergence.solve_for", "");
+  check_parameter_key(in, "convergence.solve_for");
   if (in.cases.size() != 1) in.file.fail("", "a convergence scene takes single parameter values");
 }
 

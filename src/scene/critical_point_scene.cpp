@@ -14,10 +14,9 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> critical_keys() {
-  KeySpec mu{"critical.solve_for", KeyType::String};
-  mu.choices = {"Re", "Ra", "width", "nubar", "e_p", "e_w"};
-  mu.help = "the parameter to solve for (its scene value is the starting guess)";
+std::vector<KeySpec> critical_keys(const PdeProblem& problem) {
+  const KeySpec mu =
+      parameter_key(problem, "critical.solve_for", "", "the parameter to solve for (its scene value is the starting guess)");
   const KeySpec k = positive_key("critical.K", "", "starting guess of the wavenumber");
   KeySpec s{"critical.symmetry", KeyType::String};
   s.choices = {"S", "A", "either"};
@@ -27,7 +26,7 @@ std::vector<KeySpec> critical_keys() {
 }
 
 void check_critical_point(const SceneInput& in) {
-  check_parameter_key(in, "critical.solve_for", "");
+  check_parameter_key(in, "critical.solve_for");
   if (in.cases.size() != 1) in.file.fail("", "a critical_point scene takes single parameter values");
 }
 
@@ -103,7 +102,7 @@ nlohmann::json critical_point_json(const PdeProblem& problem, const Grid& grid, 
   j["N"] = grid.N;
   j["newton_residuals"] = np.residuals;
   for (size_t k = 0; k < params.size(); ++k)
-    if (static_cast<int>(k) != mu && !params[k].yaml_path.empty()) j[params[k].name] = np.p[k];
+    if (static_cast<int>(k) != mu && params[k].user_set()) j[params[k].name] = np.p[k];
   return j;
 }
 

@@ -1,5 +1,6 @@
 #include "neutral/scene/scene.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "kinds.hpp"
@@ -41,13 +42,10 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
   prob.help = "the registered problem to solve";
   keys.push_back(prob);
   for (const auto& p : problem.parameters()) {
-    if (p.yaml_path.empty()) continue;
-    KeySpec k{p.yaml_path, KeyType::Number};
+    if (!p.user_set()) continue;
+    KeySpec k{p.yaml_path(), KeyType::Number};
     k.list_allowed = true;
-    k.min = p.min;
-    k.max = p.max;
-    k.min_inclusive = p.min_inclusive;
-    k.max_inclusive = p.max_inclusive;
+    static_cast<Range&>(k) = p.range;
     std::ostringstream d;
     d << p.default_value;
     k.default_text = d.str();
@@ -107,7 +105,8 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
     f.fail("problem", "unknown problem '" + problem_name + "'" + (hint.empty() ? " (one of " + names + ")" : hint));
   }
   std::vector<KeySpec> schema = common_keys(*in.problem);
-  for (auto& k : kind->keys()) schema.push_back(k);
+  for (auto& k : kind->keys(*in.problem)) schema.push_back(k);
+  in.file.schema = schema;
   validate(f, schema);
 
   in.grid.method = f.string("discretization.method", "chebyshev") == "fd" ? Method::FiniteDifference : Method::Chebyshev;
@@ -124,12 +123,12 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   double count = 1;
   std::string lists, first_list;
   for (const auto& info : params) {
-    if (info.yaml_path.empty()) continue;
-    const auto node = f.find(info.yaml_path);
+    if (!info.user_set()) continue;
+    const auto node = f.find(info.yaml_path());
     if (node && node->IsSequence() && node->size() > 1) {
       count *= static_cast<double>(node->size());
-      lists += (lists.empty() ? "" : " x ") + std::to_string(node->size()) + " (" + info.yaml_path + ")";
-      if (first_list.empty()) first_list = info.yaml_path;
+      lists += (lists.empty() ? "" : " x ") + std::to_string(node->size()) + " (" + info.yaml_path() + ")";
+      if (first_list.empty()) first_list = info.yaml_path();
     }
   }
   const double points = kind->points_per_case ? kind->points_per_case(f) : 1;
@@ -150,8 +149,8 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   std::vector<std::pair<int, std::vector<double>>> plists;
   for (size_t k = 0; k < params.size(); ++k) {
     base[k] = params[k].default_value;
-    if (params[k].yaml_path.empty()) continue;
-    const auto values = f.numbers(params[k].yaml_path, {params[k].default_value});
+    if (!params[k].user_set()) continue;
+    const auto values = f.numbers(params[k].yaml_path(), {params[k].default_value});
     base[k] = values.front();
     if (values.size() > 1) {
       plists.push_back({static_cast<int>(k), values});
@@ -175,7 +174,7 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
     if (!name.empty()) {
       std::string yaml_path = name;
       for (const auto& p : params)
-        if (p.name == name) yaml_path = p.yaml_path;
+        if (p.name == name) yaml_path = p.yaml_path();
       f.fail(yaml_path, "'" + yaml_path + "' breaks the rule " + rule + (c.varying.empty() ? "" : " at " + c.label()));
     }
   }
@@ -196,14 +195,26 @@ SceneInput read_scene(const std::string& path, const std::vector<std::string>& o
   }
 }
 
-void check_parameter_key(const SceneInput& in, const std::string& key, const std::string& fallback) {
-  const std::string name = in.file.string(key, fallback);
+KeySpec parameter_key(const PdeProblem& problem, const std::string& path, const std::string& default_text,
+                      const std::string& help) {
+  KeySpec k{path, KeyType::String};
+  for (const auto& p : problem.parameters())
+    if (p.user_set()) k.choices.push_back(p.name);
+  k.choice_noun = "a parameter of problem " + problem.name();
+  // A default the problem lacks (granular flow's nubar for plane Poiseuille) makes the key required.
+  if (std::find(k.choices.begin(), k.choices.end(), default_text) != k.choices.end()) k.default_text = default_text;
+  k.help = help;
+  return k;
+}
+
+void check_parameter_key(const SceneInput& in, const std::string& key) {
+  const std::string name = in.file.string(key);
   for (const auto& p : in.problem->parameters())
-    if (p.name == name && !p.yaml_path.empty()) return;
+    if (p.name == name && p.user_set()) return;
   std::vector<std::string> names;
   std::string list;
   for (const auto& p : in.problem->parameters())
-    if (!p.yaml_path.empty()) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
+    if (p.user_set()) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
   in.file.fail(key, "'" + key + "' = " + name + " is not a parameter of problem " + in.problem->name() + " (one of " + list + ")");
 }
 
@@ -237,16 +248,22 @@ std::string tolerance_not_met(const SceneInput& in, const std::string& where, do
   return o.str();
 }
 
-std::string describe_schema() {
+std::string describe_schema(const std::string& problem_name) {
   std::ostringstream o;
-  auto problem = make_problem("granular_channel");
-  o << "Keys of every scene (problem granular_channel):\n";
+  const auto problem = make_problem(problem_name);
+  if (!problem) {
+    std::string names;
+    for (const auto& n : problem_names()) names += (names.empty() ? "" : ", ") + n;
+    throw ConfigError("--problem " + problem_name + ": error: unknown problem" + did_you_mean(problem_name, problem_names()) +
+                      " (one of " + names + ")");
+  }
+  o << "Keys of every scene (problem " << problem_name << "):\n";
   for (const auto& k : common_keys(*problem))
     o << "  " << k.path << " = " << (k.default_text.empty() ? "(required)" : k.default_text) << "  [" << k.rule()
       << "]  " << k.help << "\n";
   for (const auto& kind : scene_kinds()) {
     o << "\nscene: " << kind.name << " - " << kind.summary << "\n";
-    for (const auto& k : kind.keys())
+    for (const auto& k : kind.keys(*problem))
       o << "  " << k.path << " = " << (k.default_text.empty() ? "(required)" : k.default_text) << "  [" << k.rule()
         << "]  " << k.help << "\n";
   }
