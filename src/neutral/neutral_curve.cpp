@@ -819,7 +819,9 @@ bool Tracer::trace_to(double end) {
   ao.initial_step = std::min(o_.max_step, std::abs(end - along_)) / 2;
   ao.max_step = o_.max_step;
   ao.min_step = 1e-7;
-  ao.tolerance = 1e-9;
+  // |F| <= 1e-11: F's column in mu is about 6e-4 (figure 6, nubar 0.05), so 1e-9 left a row's
+  // width free by 6e-8 relative, and rows at one nubar moved by that with the step path.
+  ao.tolerance = 1e-11;
   adapter.set_trust(along_, br_.z(2), 2 * o_.max_step);
   bool first = true, stop = false;
   ao.on_accept = [&](double a, const Eigen::VectorXd& x) {

@@ -139,7 +139,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       o.progress = [&log](const std::string& line) { log << line << std::endl; };
       const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
       nlohmann::json j{{"parameter", coef}, {"value", v}};
-      if (!c.complete && c.points.empty()) {
+      if (c.points.empty()) {
         const double g = growth_at_top(p, o);
         if (g < 0) {
           j["stable_below_mu_max"] = true;
@@ -192,7 +192,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
         o.to = centre + window;
         o.chunk = window;
         const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
-        if (!c.complete && c.points.empty()) break;
+        if (c.points.empty()) break;
         e = most_stable(c);
         e_error = estimate_curve_errors(*in.problem, grid, p, o, c).largest;
         if (!c.complete) {

@@ -340,8 +340,10 @@ TEST(Scenes, EigenfunctionHeader) {
   expect_digits(cell(rows[0], "nu"), 0.1856790256, "nu at panel 0, X = 0, Y = -1/2");
 }
 
-// figure6.yaml reduced (run_scene: nubar 0.05 to 0.09, N = 32, n_K = 20): 7 rows of one
-// symmetric finite-K branch, no switch; the ends stored from main at 33a4f0e.
+// figure6.yaml reduced (run_scene: nubar 0.05 to 0.09, N = 32, n_K = 20): one symmetric
+// finite-K branch, no switch; the ends stored from main at 33a4f0e. The number of rows is the
+// step control's (7 at 33a4f0e, 4 since LOCA's first step uses the tangent): at least 3, no
+// step above max_step = 0.02.
 TEST(Scenes, NeutralCurveHeaders) {
   const fs::path out = run_scene("figure6");
   // The boundary's gradient (issue 13) is appended: the material and wall parameters, then the
@@ -354,14 +356,18 @@ TEST(Scenes, NeutralCurveHeaders) {
             "dnubar_de_p,dwidth_de_p,dnubar_dphi,dwidth_dphi,dnubar_dalpha,dwidth_dalpha,dnubar_dnu_m,dwidth_dnu_m,"
             "dnubar_de_w,dwidth_de_w");
   const auto rows = read_csv(out / "neutral_curve.csv");
-  ASSERT_EQ(rows.size(), 7u);
+  ASSERT_GE(rows.size(), 3u);
+  for (size_t i = 1; i < rows.size(); ++i)
+    EXPECT_LE(cell(rows[i], "nubar") - cell(rows[i - 1], "nubar"), 0.02 + 1e-12) << "row " << i;
   EXPECT_TRUE(read_csv(out / "switches.csv").empty());
   expect_digits(cell(rows.front(), "width"), 33.37804173, "width at nubar 0.05");
   expect_digits(cell(rows.front(), "K"), 0.8018352646, "K at nubar 0.05");
   expect_digits(cell(rows.front(), "frequency"), -3.409167418, "frequency at nubar 0.05");
   expect_digits(cell(rows.back(), "nubar"), 0.09, "last nubar");
-  expect_digits(cell(rows.back(), "width"), 26.48173658, "width at nubar 0.09");
-  expect_digits(cell(rows.back(), "speed"), 4.988945788, "speed at nubar 0.09");
+  // At nubar 0.09: solve_critical_point alone (N = 32, residual 4e-14) gives 26.4817366204 and
+  // 4.9889457961; 33a4f0e's 26.48173658 and 4.988945788 were LOCA's at |F| <= 1e-9 (1.5e-9 off).
+  expect_digits(cell(rows.back(), "width"), 26.48173662, "width at nubar 0.09");
+  expect_digits(cell(rows.back(), "speed"), 4.988945796, "speed at nubar 0.09");
   for (const auto& r : rows) EXPECT_EQ(r.at("symmetry") + r.at("branch") + r.at("onset"), "S0finite-K");
 }
 
@@ -487,18 +493,24 @@ TEST(Scenes, RayleighBenardCriticalJson) {
 }
 
 // sensitivity.yaml reduced (run_scene: nubar 0.08 to 0.1, mu 15 to 40, e_p 0.95 and 1, e_w 0.5,
-// steps 0): e_p = 0.95 and e_w = 0.5 are the same curve (the scene's own values), 5 rows each,
-// its width at nubar 0.1 stored from main at 33a4f0e; at e_p = 1 no boundary lies below
+// steps 0): e_p = 0.95 and e_w = 0.5 are the same curve (the scene's own values), the same rows
+// in each (5 each at 33a4f0e, 3 since LOCA's first step uses the tangent), its width at nubar
+// 0.1 stored from main at 33a4f0e; at e_p = 1 no boundary lies below
 // mu_max = 40 (section 5 of the paper: e_p = 1 stable at every width tried), largest growth
 // there -5.863e-4.
 TEST(Scenes, SensitivityFamilies) {
   const fs::path out = run_scene("sensitivity");
   const auto rows = read_csv(out / "families.csv");
-  ASSERT_EQ(rows.size(), 10u);
+  ASSERT_TRUE(rows.size() >= 4 && rows.size() % 2 == 0) << rows.size();
   for (const auto& r : rows) EXPECT_NE(r.at("value"), "1");
-  expect_digits(cell(rows[4], "nubar"), 0.1, "e_p = 0.95, last nubar");
-  expect_digits(cell(rows[4], "width"), 26.24178298, "e_p = 0.95, width at nubar 0.1");
-  expect_digits(cell(rows[9], "width"), 26.24178298, "e_w = 0.5, width at nubar 0.1");
+  const size_t half = rows.size() / 2;  // e_p = 0.95 rows, then e_w = 0.5 rows
+  for (size_t i = 0; i < half; ++i) {
+    EXPECT_EQ(rows[i].at("parameter") + rows[half + i].at("parameter"), "e_pe_w");
+    EXPECT_EQ(rows[i].at("width"), rows[half + i].at("width")) << "row " << i;
+  }
+  expect_digits(cell(rows[half - 1], "nubar"), 0.1, "e_p = 0.95, last nubar");
+  expect_digits(cell(rows[half - 1], "width"), 26.24178298, "e_p = 0.95, width at nubar 0.1");
+  expect_digits(cell(rows.back(), "width"), 26.24178298, "e_w = 0.5, width at nubar 0.1");
   const nlohmann::json j = read_json(out / "summary.json");
   ASSERT_EQ(j["families"].size(), 3u);
   EXPECT_TRUE(j["families"][1]["stable_below_mu_max"].get<bool>());
