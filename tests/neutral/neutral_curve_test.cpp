@@ -139,3 +139,45 @@ TEST(NeutralCurve, LongWaveSwitchIsWhereA2VanishesWithTheHumpNeutral) {
     }
 }
 
+
+// e_p = 1 (elastic particles): no boundary below width 40 for nubar 0.1-0.2 (the paper: stable
+// at every width tried). The tracer reports it as a result (complete, no rows, a note) after
+// following every competitor at mu_max along the range; the brute-force dominant growth at
+// width 40 is negative at both ends and in the middle (measured about -1e-3, N = 24).
+TEST(NeutralCurve, NoBoundaryInTheWindowIsAResult) {
+  const Grid g = make_chebyshev_grid(24);
+  const TraceOptions o = nubar_trace(0.1, 0.2, 10, 40, 0.05, 0.02, 12);
+  auto p = granular_params(0.1, 40, 0.5);
+  p[problem.param_index("e_p")] = 1.0;
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  EXPECT_TRUE(curve.complete) << curve.message;
+  EXPECT_TRUE(curve.points.empty());
+  EXPECT_NE(curve.note.find("no boundary in the window"), std::string::npos) << curve.note;
+  for (double nubar : {0.1, 0.15, 0.2}) {
+    p[kNubar] = nubar;
+    EXPECT_LT(dominant_growth(problem, g, p, o.K_grid).mode.growth(), 0) << "nubar " << nubar;
+  }
+}
+
+// The source wall's limit e_w = 1 starts on a steep long-wave branch (width 23.56 at nubar 0.05,
+// 22.17 at 0.06, N = 64), where LOCA's one-unknown corrector wandered off. Traced from 0.05 to
+// 0.07 at N = 32: every row is long-wave, consecutive rows are within max_step, and at the last
+// row the width agrees with bisection on the brute-force growth (K from 0.01: it differs from
+// a2 = 0 by a4 K^2 / (da2/dwidth), about 1e-4 relative here) to 1e-3.
+TEST(NeutralCurve, SteepLongWaveStartAtTheElasticWall) {
+  const Grid g = make_chebyshev_grid(32);
+  const TraceOptions o = nubar_trace(0.05, 0.07, 15, 40, 0.05, 0.01, 16);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, granular_params(0.05, 40, 1.0), o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_GE(curve.points.size(), 3u);
+  for (size_t i = 0; i < curve.points.size(); ++i) {
+    EXPECT_TRUE(curve.points[i].long_wave) << "row " << i;
+    if (i) EXPECT_LE(curve.points[i].along - curve.points[i - 1].along, o.max_step + 1e-12);
+  }
+  const CurvePoint& last = curve.points.back();
+  EXPECT_NEAR(last.along, 0.07, 1e-12);
+  const double W = critical_by_bisection(problem, g, granular_params(last.along, last.mu, 1.0), kWidth, 0.97 * last.mu,
+                                         1.03 * last.mu, o.K_grid, 1e-5);
+  std::cout << "e_w = 1, nubar 0.07: traced " << last.mu << ", bisection " << W << "\n";
+  EXPECT_NEAR(W, last.mu, 1e-3 * last.mu);
+}
