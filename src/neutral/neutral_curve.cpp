@@ -1101,12 +1101,25 @@ bool Tracer::audit() {
   const auto found = humps(at(along_, mu * (1.0 - o_.stable_side)));
   const auto p = at(along_, mu);
   for (const auto& f : found) {
-    bool known = !br_.long_wave() && same_hump(br_.symmetry, br_.z(1), f.symmetry, f.K);
-    for (const auto& c : comps_) known = known || (c.kind == Kind::FiniteK && same_hump(c.mode.symmetry, c.mode.K, f.symmetry, f.K));
-    if (known) continue;
+    if (!br_.long_wave() && same_hump(br_.symmetry, br_.z(1), f.symmetry, f.K)) continue;  // the traced one
+    int followed = -1;
+    for (size_t j = 0; j < comps_.size(); ++j)
+      if (comps_[j].kind == Kind::FiniteK && same_hump(comps_[j].mode.symmetry, comps_[j].mode.K, f.symmetry, f.K))
+        followed = static_cast<int>(j);
     Competitor c = finite_competitor(f);
     if (!evaluate(c, p)) continue;
-    if (c.value <= 0) {
+    if (followed >= 0) {
+      // A competitor at this hump: its state refreshed from the scan. A follow lost at some row
+      // keeps its old K and value (accept_row skips it), so matching K proves nothing; found
+      // unstable here, it was missed (seen: e_p = 0.9, N = 48, an A hump at K = 4.5 with growth
+      // 0.45 below the traced S width at nubar 0.257).
+      c.active_from = comps_[followed].active_from;
+      if (c.value <= 0) {
+        comps_[followed] = c;
+        continue;
+      }
+      comps_.erase(comps_.begin() + followed);
+    } else if (c.value <= 0) {
       comps_.push_back(c);
       continue;
     }

@@ -181,3 +181,30 @@ TEST(NeutralCurve, SteepLongWaveStartAtTheElasticWall) {
   std::cout << "e_w = 1, nubar 0.07: traced " << last.mu << ", bisection " << W << "\n";
   EXPECT_NEAR(W, last.mu, 1e-3 * last.mu);
 }
+
+// e_p = 0.9 at N = 48, traced from nubar 0.24 to 0.26 (one audit at each end). The A hump near
+// K = 4.6 turns unstable below the S boundary near 0.2506 (growth +0.45 at 0.2574, width 40.98,
+// brute force at N = 48). Its competitor's follow was lost on the way and kept its old K, so the
+// audit at 0.26 took the scan's hump for the one followed and missed the crossing: the trace
+// stayed S to 0.26. With the audit refreshing followed humps, the switch is found where the
+// whole trace from 0.05 puts it (0.2505804 at N = 48, 0.2505813 at N = 64), and both modes are
+// neutral there (Brent on QZ spectra: the A hump's largest growth within 1e-6 of zero).
+TEST(NeutralCurve, AuditCatchesAHumpWhoseFollowWasLost) {
+  const Grid g = make_chebyshev_grid(48);
+  TraceOptions o = nubar_trace(0.24, 0.26, 15, 60, 0.02, 0.01, 30);
+  auto p = granular_params(0.24, 60, 0.5);
+  p[problem.param_index("e_p")] = 0.9;
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_EQ(curve.switches.size(), 1u);
+  const BranchSwitch& sw = curve.switches[0];
+  EXPECT_EQ(sw.from_symmetry, Symmetry::Symmetric);
+  EXPECT_EQ(sw.to_symmetry, Symmetry::Antisymmetric);
+  EXPECT_NEAR(sw.along, 0.2505804, 2e-6);
+  auto q = p;
+  q[kNubar] = sw.along;
+  q[kWidth] = sw.mu;
+  const StabilityPoint pt(problem, g, q);
+  const Maximum m = maximise_growth(pt.dispersion(), Symmetry::Antisymmetric, 0.8 * sw.K_to, sw.K_to, 1.25 * sw.K_to, 1e-7);
+  EXPECT_LT(std::abs(m.mode.growth()), 1e-6) << "A hump growth " << m.mode.growth();
+}
