@@ -125,7 +125,8 @@ struct LongWaveState {
 // The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
 // mode's growth, by its regular expansion in K): x = (ln mu), solved by Newton at fixed `along`
 // (trace_long_wave_to); ln mu makes the steep stretch near a switch (65 -> 39 over 0.005 in
-// nubar) as long as the rest. da2/dmu moves the base state along its tangent (one assembly). F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
+// nubar) as long as the rest. da2/dmu moves the base state along its tangent (one assembly).
+// F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
 // F is then the relative error of mu, and a tolerance on it one on the width (a2 itself has a
 // round-off floor near 1e-8 at width 60, where da2/dmu = 0.33: 5e-10 in mu relative).
 class LongWaveAdapter : public TracedAdapter {
@@ -284,6 +285,8 @@ class Tracer {
   std::vector<FollowedMode> humps_on(const Grid& g, const std::vector<double>& p);
   bool evaluate(Competitor& c, const std::vector<double>& p);
   Competitor long_wave_competitor(const std::vector<double>& p);
+  // The humps of a scan at p as competitors, and the long-wave mass mode if p has one.
+  std::vector<Competitor> competitors(const std::vector<FollowedMode>& found, const std::vector<double>& p);
   bool neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::string* why = nullptr);
   Branch promote(const Competitor& c, double along, const Eigen::Vector3d& guess);
   Competitor demote(const Branch& b) const;
@@ -412,6 +415,17 @@ std::vector<FollowedMode> Tracer::humps(const std::vector<double>& p) {
     // unresolved at the coarse resolution: the fine grid decides
   }
   return humps_on(grid_, p);
+}
+
+std::vector<Competitor> Tracer::competitors(const std::vector<FollowedMode>& found, const std::vector<double>& p) {
+  std::vector<Competitor> out;
+  for (const auto& f : found) out.push_back(finite_competitor(f));
+  try {
+    out.push_back(long_wave_competitor(p));
+  } catch (const std::exception&) {
+    // no mass mode (no conserved quantity, or not resolved): no long-wave competitor
+  }
+  return out;
 }
 
 Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
@@ -553,12 +567,7 @@ void Tracer::first_point() {
       mu *= 0.8;
     }
   }
-  for (const auto& f : found) comps_.push_back(finite_competitor(f));
-  try {
-    comps_.push_back(long_wave_competitor(at(along_, mu)));
-  } catch (const std::exception&) {
-    // no mass mode (no conserved quantity, or not resolved): no long-wave competitor
-  }
+  comps_ = competitors(found, at(along_, mu));
   auto any_unstable = [&] {
     for (const auto& c : comps_)
       if (c.value > 0) return true;
@@ -758,13 +767,7 @@ bool Tracer::march_at(double mu) {
     for (auto& c : comps_) lost = !evaluate(c, at(a, mu)) || lost;
     const bool rescan = lost || dir * (a - next_scan) >= -1e-12;
     if (rescan) {
-      comps_.clear();
-      for (const auto& f : humps(at(a, mu))) comps_.push_back(finite_competitor(f));
-      try {
-        comps_.push_back(long_wave_competitor(at(a, mu)));
-      } catch (const std::exception&) {
-        // no mass mode resolved here: no long-wave competitor
-      }
+      comps_ = competitors(humps(at(a, mu)), at(a, mu));
       next_scan = a + dir * o_.chunk;
     }
     int j = -1;
