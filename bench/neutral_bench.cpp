@@ -159,6 +159,9 @@ void Figure6Boundary(benchmark::State& state) {
     state.counters["bordered_lus"] = static_cast<double>(w.bordered_lus - b0);
     state.counters["dense_spectra"] = static_cast<double>(w.dense_spectra - d0);
     state.counters["base_solves"] = static_cast<double>(w.base_solves - s0);
+    state.counters["scan_cpu_s"] = c.scan_cpu;
+    state.counters["competitor_cpu_s"] = c.competitor_cpu;
+    state.counters["total_cpu_s"] = c.total_cpu;
     if (!c.complete) state.SkipWithError(c.message.c_str());
   }
 }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -256,6 +257,25 @@ struct Snapshot {
   int branch_id;
 };
 
+// Adds the process CPU time of its scope to a phase total (nested scopes of one phase count once).
+class PhaseClock {
+ public:
+  explicit PhaseClock(double& total) : total_(total), start_(std::clock()), outer_(depth()++ == 0) {}
+  ~PhaseClock() {
+    --depth();
+    if (outer_) total_ += double(std::clock() - start_) / CLOCKS_PER_SEC;
+  }
+
+ private:
+  static int& depth() {
+    static thread_local int d = 0;
+    return d;
+  }
+  double& total_;
+  std::clock_t start_;
+  bool outer_;
+};
+
 class Tracer {
  public:
   Tracer(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o)
@@ -270,6 +290,7 @@ class Tracer {
   NeutralCurve run();
 
  private:
+  void trace();
   std::vector<double> at(double along, double mu) const {
     std::vector<double> p = p_;
     p[o_.along] = along;
@@ -282,7 +303,9 @@ class Tracer {
   // Dense scan at p: every hump (interior local maximum over K of the least stable resolved
   // mode, per class, and a growing end at K_max) refined on the fine grid into a followed mode.
   std::vector<FollowedMode> humps(const std::vector<double>& p);
-  std::vector<FollowedMode> humps_on(const Grid& g, const std::vector<double>& p);
+  // any_mode: set to whether the scan resolved any mode at all (a long-wave stretch has modes
+  // but no hump).
+  std::vector<FollowedMode> humps_on(const Grid& g, const std::vector<double>& p, bool* any_mode = nullptr);
   bool evaluate(Competitor& c, const std::vector<double>& p);
   Competitor long_wave_competitor(const std::vector<double>& p);
   // The humps of a scan at p as competitors, and the long-wave mass mode if p has one.
@@ -291,6 +314,11 @@ class Tracer {
   Branch promote(const Competitor& c, double along, const Eigen::Vector3d& guess);
   Competitor demote(const Branch& b) const;
   void first_point();
+  // c, known at mu = from (at along_), followed to mu = to < from in steps of at most 4% of
+  // from, halved where it is lost; false (c unchanged) if even 1e-4 steps lose it.
+  bool follow_down(Competitor& c, double from, double to);
+  // The neutral point of c (unstable at mu = hi, at along_) in [floor, hi], into b.
+  bool root_below(Competitor c, double hi, double floor, Branch& b);
   bool march_at(double mu);
   // Traces from along_ to `end`; true if it got there, false on a crossing (crossing_ set) or a
   // failure (curve_.message set).
@@ -301,6 +329,7 @@ class Tracer {
   bool hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1);
   bool audit();
   void row(double along, const Eigen::Vector3d& z);
+  void snapshot();  // the trace's state now, for a restart from here
   void say(const std::string& line) {
     if (o_.progress) o_.progress(line);
     last_line_ = std::chrono::steady_clock::now();
@@ -323,7 +352,9 @@ class Tracer {
   std::vector<Competitor> comps_;
   std::vector<Competitor> at_last_row_;  // comps_ as they were at the last accepted row
   double along_ = 0;
-  std::vector<Snapshot> snapshots_;  // one per audit passed, oldest first
+  // One per audit passed and per accepted row, oldest first: an audit that finds a missed hump
+  // restarts from the last row where that hump was stable, not from the audit before it.
+  std::vector<Snapshot> snapshots_;
   int restores_ = 0;
   int crossing_ = -1;     // competitor that turned unstable in the last trace_to
   double cross_along_ = 0;
@@ -331,7 +362,7 @@ class Tracer {
   std::chrono::steady_clock::time_point last_line_ = std::chrono::steady_clock::now();
 };
 
-std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p) {
+std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p, bool* any_mode) {
   const StabilityPoint pt(problem_, g, p, true);
   const DispersionRelation& d = pt.dispersion();
   const auto& Ks = o_.K_grid;
@@ -362,11 +393,13 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
   Mode unresolved;
   unresolved.omega = cd(-HUGE_VAL, 0);
   double top = -HUGE_VAL;
+  if (any_mode) *any_mode = false;
   for (int c = 0; c < 2; ++c) {
     const Symmetry s = c ? Symmetry::Antisymmetric : Symmetry::Symmetric;
     const auto& gr = scans[c].gr;
     if (scans[c].unresolved.growth() > unresolved.growth()) unresolved = scans[c].unresolved;
     for (size_t k = 0; k < n; ++k) top = std::max(top, gr[k]);
+    if (any_mode && top > -HUGE_VAL) *any_mode = true;
     for (size_t k = 0; k < n; ++k) {
       if (!std::isfinite(gr[k])) continue;
       const bool interior = k > 0 && k + 1 < n && gr[k] >= gr[k - 1] && gr[k] >= gr[k + 1];
@@ -407,9 +440,11 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
 }
 
 std::vector<FollowedMode> Tracer::humps(const std::vector<double>& p) {
+  const PhaseClock clock(curve_.scan_cpu);
   try {
-    auto h = humps_on(audit_grid_, p);
-    if (!h.empty()) return h;
+    bool any_mode = false;
+    auto h = humps_on(audit_grid_, p, &any_mode);
+    if (!h.empty() || any_mode) return h;
     // nothing resolved at the coarse resolution (a wide channel): the fine grid decides
   } catch (const SolveError&) {
     // unresolved at the coarse resolution: the fine grid decides
@@ -429,6 +464,7 @@ std::vector<Competitor> Tracer::competitors(const std::vector<FollowedMode>& fou
 }
 
 Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
+  const PhaseClock clock(curve_.scan_cpu);
   Competitor c;
   c.kind = Kind::LongWave;
   c.mode.symmetry = Symmetry::Symmetric;
@@ -449,6 +485,7 @@ Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
 }
 
 bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
+  const PhaseClock clock(curve_.competitor_cpu);
   const ClassPencil& cp = cache_->class_pencil(p, c.mode.symmetry);
   if (c.kind == Kind::LongWave) {
     try {
@@ -458,14 +495,16 @@ bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
       return false;
     }
   }
+  // A maximum that moves by half its K in one step is another hump (the followed one has
+  // merged into it or died): lost, not moved, and not followed further.
   auto follow = [&](FollowedMode& m) {
-    const FollowResult r = follow_to_maximum(cp.pencil, m, 1e-10, 30, o_.long_wave_K);
+    const FollowResult r = follow_to_maximum(cp.pencil, m, 1e-10, 30, o_.long_wave_K, 1.5, true);
     curve_.competitor_solves += r.solves;
     return r;
   };
   FollowedMode m = c.mode;
   FollowResult r = follow(m);
-  if (!r.converged && r.message.find("long-wave") == std::string::npos) {
+  if (!r.converged && !r.left_window && r.message.find("long-wave") == std::string::npos) {
     // The warm eigenvectors were too far (a long step): the eigenpair nearest the last
     // eigenvalue at the last K from one dense solve, then the same Newton.
     const auto raw = generalized_eigen(cp.pencil.L(c.mode.K), cp.pencil.B.cast<cd>(), true, true);
@@ -477,8 +516,6 @@ bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
     m.left = e.left;
     r = follow(m);
   }
-  // A maximum that moved by half its K in one step is another hump (the followed one has
-  // merged into it or died): lost, not moved.
   if (!r.converged || std::abs(std::log(m.K / c.mode.K)) > std::log(1.5)) return false;
   c.mode = m;
   c.value = m.growth();
@@ -538,6 +575,12 @@ Competitor Tracer::demote(const Branch& b) const {
   return c;
 }
 
+void Tracer::snapshot() {
+  snapshots_.push_back({along_, br_.kind, br_.symmetry, br_.z, br_.ns ? br_.ns->right_border() : Eigen::VectorXcd(),
+                        br_.ns ? br_.ns->left_border() : Eigen::VectorXcd(), br_.lw, comps_, curve_.points.size(),
+                        curve_.switches.size(), branch_id_});
+}
+
 void Tracer::row(double along, const Eigen::Vector3d& z) {
   curve_.points.push_back({along, z(2), z(1), z(0), br_.symmetry, branch_id_, br_.long_wave(),
                            br_.long_wave() ? br_.lw.c1 : -z(0) / z(1)});
@@ -553,6 +596,19 @@ void Tracer::row(double along, const Eigen::Vector3d& z) {
 // become competitors; all are followed down in mu (15% a step, shared base states) until every
 // one is stable; each that was unstable at the step above has its own critical mu there (its
 // followed growth's root, then its bordered Newton), and the smallest is the boundary.
+bool Tracer::follow_down(Competitor& c, double from, double to) {
+  Competitor d = c;
+  double m = from, step = 0.04 * from;
+  while (m > to) {
+    Competitor e = d;
+    const double next = std::max(to, m - step);
+    if (evaluate(e, at(along_, next))) d = e, m = next;
+    else if ((step *= 0.5) < 1e-4 * from) return false;
+  }
+  c = d;
+  return true;
+}
+
 void Tracer::first_point() {
   along_ = o_.from;
   double mu = o_.mu_max;
@@ -589,7 +645,7 @@ void Tracer::first_point() {
     std::vector<Competitor> kept;
     bool lost = false;
     for (auto& c : comps_) {
-      if (evaluate(c, p)) kept.push_back(c);
+      if (evaluate(c, p) || follow_down(c, mu_hi, mu)) kept.push_back(c);
       else lost = lost || c.kind == Kind::FiniteK;
     }
     if (lost) {
@@ -603,63 +659,90 @@ void Tracer::first_point() {
     comps_ = kept;
     if (!any_unstable()) break;
   }
-  // Root of each competitor unstable at mu_hi, in [mu, mu_hi]: Illinois on its followed growth,
-  // then its bordered Newton.
+  // Root of each competitor unstable at mu_hi, in [mu, mu_hi]; the smallest is the boundary.
   double best = HUGE_VAL;
   int best_j = -1;
   Branch best_branch;
   for (size_t j = 0; j < upper.size(); ++j) {
     if (upper[j].value <= 0) continue;
-    // Followed down from mu_hi in steps of at most 4% (halved where it is not followed)
-    // until it is stable: its own bracket.
-    Competitor c = upper[j];
-    double hi = mu_hi, fhi = c.value, lo = hi, flo = fhi, step = 0.04 * hi;
-    while (flo > 0 && lo > mu && step > 1e-4 * hi) {
-      Competitor d = c;
-      const double next = std::max(mu, lo - step);
-      if (!evaluate(d, at(along_, next))) {
-        step *= 0.5;
-        continue;
-      }
-      hi = lo, fhi = flo, c = d;
-      lo = next, flo = d.value;
-    }
-    if (!(flo <= 0)) continue;
-    IllinoisBracket br{lo, hi, flo, fhi};
-    for (int it = 0; it < 40 && br.hi - br.lo > 1e-4 * br.hi; ++it) {
-      const double m = br.next();
-      if (!evaluate(c, at(along_, m))) break;
-      br.update(m, c.value);
-    }
-    lo = br.lo, hi = br.hi, flo = br.flo, fhi = br.fhi;
-    const double guess_mu = lo - flo * (hi - lo) / (fhi - flo);
-    Eigen::Vector3d z(c.mode.omega.imag(), c.mode.K, guess_mu);
-    if (!evaluate(c, at(along_, guess_mu))) continue;
-    z = Eigen::Vector3d(c.mode.omega.imag(), c.mode.K, guess_mu);
-    Branch b = promote(c, along_, z);
-    if (!neutral_point(b, along_, z)) continue;
-    if (z(2) < best) best = z(2), best_j = static_cast<int>(j), b.z = z, best_branch = std::move(b);
+    Branch b;
+    if (root_below(upper[j], mu_hi, mu, b) && b.z(2) < best) best = b.z(2), best_j = static_cast<int>(j), best_branch = std::move(b);
   }
   if (best_j < 0) throw SolveError("no competitor's neutral point converged between " + mu_name() + " = " +
                                    std::to_string(mu) + " and " + std::to_string(mu_hi));
-  br_ = std::move(best_branch);
   // The others at the boundary point, each followed down from mu_hi in steps of at most 4%.
   std::vector<Competitor> rest;
   for (size_t j = 0; j < upper.size(); ++j) {
     if (static_cast<int>(j) == best_j) continue;
     Competitor c = upper[j];
-    double m = mu_hi, step = 0.04 * mu_hi;
-    bool ok = true;
-    while (ok && m > br_.z(2)) {
-      Competitor d = c;
-      const double next = std::max(br_.z(2), m - step);
-      if (evaluate(d, at(along_, next))) c = d, m = next;
-      else if ((step *= 0.5) < 1e-4 * mu_hi) ok = false;
-    }
-    if (ok) rest.push_back(c);
+    if (follow_down(c, mu_hi, best)) rest.push_back(c);
   }
+  // A hump born between mu_max and the boundary and never scanned, unstable just below it,
+  // has its own root lower (seen: e_p = 0.9, N = 48, nubar 0.24: the A root at 35.05 with an
+  // S hump near K = 0.56 unstable at 35.0, born below 36.8 where the descent had no scan).
+  // The scan on the stable side finds every hump there; an unstable one is rooted, and the
+  // smallest root wins, until the scan finds none.
+  for (int pass = 0;; ++pass) {
+    const double below = best * (1.0 - o_.stable_side);
+    std::vector<Competitor> born;
+    for (const auto& f : humps(at(along_, below))) {
+      if (best_branch.kind == Kind::FiniteK && same_hump(best_branch.symmetry, best_branch.z(1), f.symmetry, f.K)) continue;
+      if (!(f.growth() > 0)) continue;
+      // Unstable below the boundary: a competitor at this hump, if any, was lost or stale.
+      for (size_t k = rest.size(); k-- > 0;)
+        if (rest[k].kind == Kind::FiniteK && same_hump(rest[k].mode.symmetry, rest[k].mode.K, f.symmetry, f.K)) rest.erase(rest.begin() + k);
+      born.push_back(finite_competitor(f));
+    }
+    if (born.empty()) break;
+    if (pass == 3) throw SolveError("the first boundary point keeps moving down as scans find new unstable humps");
+    double lowest = HUGE_VAL;
+    Branch lowest_branch;
+    for (const auto& c : born) {
+      Branch b;
+      if (root_below(c, below, mu, b) && b.z(2) < lowest) lowest = b.z(2), lowest_branch = std::move(b);
+    }
+    if (!(lowest < best)) break;  // no root converged below: the scan's humps are the traced one's
+    // The old best becomes a competitor at the new point, with the others.
+    Competitor old = demote(best_branch);
+    if (follow_down(old, best, lowest)) rest.push_back(old);
+    for (auto& c : rest)
+      if (c.kind == Kind::FiniteK) follow_down(c, best, lowest);
+    best = lowest;
+    best_branch = std::move(lowest_branch);
+  }
+  br_ = std::move(best_branch);
   comps_ = rest;
   row(along_, br_.z);
+}
+
+bool Tracer::root_below(Competitor c, double hi, double floor, Branch& b) {
+  // Followed down from hi in steps of at most 4% (halved where it is not followed) until it
+  // is stable: its own bracket; then Illinois on its followed growth, then its bordered Newton.
+  double fhi = c.value, lo = hi, flo = fhi, step = 0.04 * hi;
+  while (flo > 0 && lo > floor && step > 1e-4 * hi) {
+    Competitor d = c;
+    const double next = std::max(floor, lo - step);
+    if (!evaluate(d, at(along_, next))) {
+      step *= 0.5;
+      continue;
+    }
+    hi = lo, fhi = flo, c = d;
+    lo = next, flo = d.value;
+  }
+  if (!(flo <= 0)) return false;
+  IllinoisBracket br{lo, hi, flo, fhi};
+  for (int it = 0; it < 40 && br.hi - br.lo > 1e-4 * br.hi; ++it) {
+    const double m = br.next();
+    if (!evaluate(c, at(along_, m))) break;
+    br.update(m, c.value);
+  }
+  const double guess_mu = br.lo - br.flo * (br.hi - br.lo) / (br.fhi - br.flo);
+  if (!evaluate(c, at(along_, guess_mu))) return false;
+  Eigen::Vector3d z(c.mode.omega.imag(), c.mode.K, guess_mu);
+  b = promote(c, along_, z);
+  if (!neutral_point(b, along_, z)) return false;
+  b.z = z;
+  return true;
 }
 
 // The checks at an accepted point (along a, neutral at z). Competitors: one unstable there
@@ -701,6 +784,7 @@ bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
   br_.z = z;
   along_ = a;
   row(a, z);
+  snapshot();
   return false;
 }
 
@@ -1100,6 +1184,8 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
 // to that audit (rows, switches, branch, competitors) with the new competitor added, and
 // traced again from there. Returns false (message set) if no audit had it stable.
 bool Tracer::audit() {
+  const PhaseClock clock(curve_.scan_cpu);
+  const double audited = along_;
   const double mu = br_.z(2);
   const auto found = humps(at(along_, mu * (1.0 - o_.stable_side)));
   const auto p = at(along_, mu);
@@ -1168,67 +1254,74 @@ bool Tracer::audit() {
         snapshots_.resize(s + 1);
         restored = true;
         std::ostringstream m;
-        m << "  audit at " << along_name() << " = " << along_ << ": a " << symmetry_code(f.symmetry) << " mode at K = " << f.K
+        m << "  audit at " << along_name() << " = " << audited << ": a " << symmetry_code(f.symmetry) << " mode at K = " << f.K
           << " unstable and unseen since " << along_name() << " = " << from_along << "; tracing again from " << along_name()
           << " = " << snap.along;
         say(m.str());
       }
     }
     if (restored && ++restores_ > 8) {
-      curve_.message = "audit at " + along_name() + " = " + std::to_string(along_) + ": tracing again found the same missed mode";
+      curve_.message = "audit at " + along_name() + " = " + std::to_string(audited) + ": tracing again found the same missed mode";
       return false;
     }
     if (!restored) {
-      curve_.message = "audit at " + along_name() + " = " + std::to_string(along_) + ": an unstable " +
+      curve_.message = "audit at " + along_name() + " = " + std::to_string(audited) + ": an unstable " +
                        std::string(1, symmetry_code(f.symmetry)) + " mode at K = " + std::to_string(f.K) +
-                       (stable_found ? " that no audit before it had stable" : " born unstable (the boundary jumps there)");
+                       (stable_found ? " that no row before it had stable" : " born unstable (the boundary jumps there)");
       return false;
     }
     return true;
   }
-  snapshots_.push_back({along_, br_.kind, br_.symmetry, br_.z, br_.ns ? br_.ns->right_border() : Eigen::VectorXcd(),
-                        br_.ns ? br_.ns->left_border() : Eigen::VectorXcd(), br_.lw, comps_, curve_.points.size(),
-                        curve_.switches.size(), branch_id_});
+  snapshot();
   return true;
 }
 
 NeutralCurve Tracer::run() {
+  const std::clock_t start = std::clock();
+  trace();
+  curve_.total_cpu = double(std::clock() - start) / CLOCKS_PER_SEC;
+  return curve_;
+}
+
+void Tracer::trace() {
   try {
     first_point();
   } catch (const std::exception& e) {
     curve_.message = std::string("no starting point: ") + e.what();
-    return curve_;
+    return;
   }
-  if (curve_.points.empty()) return curve_;  // stable in the whole window (curve_.note)
+  if (curve_.points.empty()) return;  // stable in the whole window (curve_.note)
   const double dir = o_.to > o_.from ? 1.0 : -1.0;
   try {
-    if (!audit()) return curve_;
-    double next_audit = along_ + dir * o_.chunk;
+    if (!audit()) return;
+    // Audits on the grid from + k chunk, whatever restart happened: chunk ends are rows, and
+    // the same rows (0.15, 0.25, ... in figure 6) whichever row a restart began from.
+    auto next_on_grid = [&](double a) { return o_.from + dir * o_.chunk * (std::floor(dir * (a - o_.from) / o_.chunk + 1e-9) + 1); };
+    double next_audit = next_on_grid(along_);
     while (dir * (o_.to - along_) > 1e-12) {
       const double end = dir > 0 ? std::min({o_.to, next_audit}) : std::max({o_.to, next_audit});
       if (trace_to(end)) {
         along_ = end;
         if (dir * (next_audit - along_) <= 1e-12) {
-          if (!audit()) return curve_;
-          next_audit = along_ + dir * o_.chunk;  // after a restore: from the audit restored to
+          if (!audit()) return;
+          next_audit = next_on_grid(along_);
         }
         continue;
       }
       if (crossing_ == kHumpLeavesZero) {
-        if (!hump_leaves_zero(along_, br_.z, cross_along_, cross_z_)) return curve_;
+        if (!hump_leaves_zero(along_, br_.z, cross_along_, cross_z_)) return;
         continue;
       }
-      if (crossing_ < 0) return curve_;  // failed; message set
-      if (!switch_between(along_, br_.z, cross_along_, cross_z_, crossing_)) return curve_;
+      if (crossing_ < 0) return;  // failed; message set
+      if (!switch_between(along_, br_.z, cross_along_, cross_z_, crossing_)) return;
     }
   } catch (const std::exception& e) {
     std::ostringstream m;
     m << "tracing stopped after " << along_name() << " = " << along_ << ": " << e.what();
     curve_.message = m.str();
-    return curve_;
+    return;
   }
   curve_.complete = true;
-  return curve_;
 }
 
 }  // namespace

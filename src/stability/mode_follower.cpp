@@ -37,22 +37,44 @@ FollowResult follow_at_K(const Pencil& P, FollowedMode& m, double tol, int max_i
   return r;
 }
 
-FollowResult follow_to_maximum(const Pencil& P, FollowedMode& m, double tol, int max_iterations, double K_floor) {
+FollowResult follow_to_maximum(const Pencil& P, FollowedMode& m, double tol, int max_iterations, double K_floor, double K_ratio, bool growth_only) {
   FollowResult r;
-  BorderedSolve s;
+  const double K0 = m.K;
+  // One Newton on (Omega, K) together: each LU corrects the eigenvalue at K and steps K by
+  // -Re Omega_K / Re Omega_KK at once. Omega_K and Omega_KK taken at an eigenvalue that is
+  // off by |d| are off by O(|d|), so both errors fall together (quadratically near the
+  // maximum); settling the eigenvalue at every intermediate K first cost two to three times
+  // the LUs (7-10 per warm follow against 3-4). While the eigenvalue is far (a cold start,
+  // a long step), the K steps wait until it has settled to `near`.
+  const double near = 1e-2;
+  int stalls = 0;
   for (int it = 0; it < max_iterations; ++it) {
-    if (!eigen_newton(P, m, 1e-9, 12, s, r.solves)) {
+    const Eigen::VectorXcd c = m.right / m.right.squaredNorm(), b = m.left / m.left.norm();
+    BorderedSolve s = bordered_solve(P, m.omega, m.K, b, c);
+    ++r.solves;
+    if (!std::isfinite(std::abs(s.g)) || std::abs(s.psi_B_phi) == 0.0) {
       r.message = "the eigenvalue's Newton did not settle at K = " + std::to_string(m.K);
       return r;
     }
-    // Omega_K and Omega_KK at the settled eigenvalue (the last solve is within 1e-9 of it).
+    const cd d = -s.g / s.psi_B_phi;
+    set_borders(m, s);
+    m.omega += d;
+    const double scale = 1.0 + std::abs(m.omega);
+    if (std::abs(d) > near * scale) {
+      if (++stalls > 12) {
+        r.message = "the eigenvalue's Newton did not settle at K = " + std::to_string(m.K);
+        return r;
+      }
+      continue;
+    }
     const cd wK = s.omega_K, wKK = second_K_derivative(P, s, m.K);
     double dK = wKK.real() < 0 ? -wK.real() / wKK.real() : (wK.real() > 0 ? 0.25 : -0.25) * m.K;
     dK = std::max(-0.25 * m.K, std::min(0.25 * m.K, dK));
-    if (std::abs(dK) <= tol * std::max(1.0, m.K) && wKK.real() < 0) {
-      // Converged in K: settle the eigenvalue to the full tolerance at this K.
-      r.converged = eigen_newton(P, m, tol, 6, s, r.solves);
-      if (!r.converged) r.message = "the eigenvalue's Newton did not settle at the optimal K";
+    // The growth's own error: what the step in K would still gain, 0.5 |Re Omega_K dK| (the
+    // maximum is flat, so K itself is then known to about the square root of it).
+    const bool K_settled = std::abs(dK) <= tol * std::max(1.0, m.K) || (growth_only && 0.5 * std::abs(wK.real() * dK) <= 1e-2 * tol * scale);
+    if (K_settled && wKK.real() < 0 && std::abs(d) <= tol * scale) {
+      r.converged = true;
       return r;
     }
     m.K += dK;
@@ -61,6 +83,14 @@ FollowResult follow_to_maximum(const Pencil& P, FollowedMode& m, double tol, int
       std::ostringstream msg;
       msg << "the largest growth moved to K -> 0 (K = " << m.K << "): a long-wave onset";
       r.message = msg.str();
+      return r;
+    }
+    if (K_ratio > 0 && std::abs(std::log(m.K / K0)) > std::log(K_ratio)) {
+      std::ostringstream msg;
+      msg << "the maximum left the window K0 / " << K_ratio << " .. K0 * " << K_ratio << " (K0 = " << K0 << ", K = " << m.K
+          << "): another hump";
+      r.message = msg.str();
+      r.left_window = true;
       return r;
     }
   }

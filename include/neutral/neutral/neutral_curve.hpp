@@ -68,6 +68,9 @@ struct NeutralCurve {
   std::string note;                 // where the boundary is outside the window (stable below mu_max)
   int safety_checks = 0;            // full-spectrum scans and audits
   int competitor_solves = 0;        // LU factorisations spent following competitors
+  // Process CPU seconds per phase (both cores counted): dense scans and audits, following the
+  // competitors at the rows, and the whole trace (the rest is the traced branch's own solves).
+  double scan_cpu = 0, competitor_cpu = 0, total_cpu = 0;
 };
 
 NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, std::vector<double> p,
