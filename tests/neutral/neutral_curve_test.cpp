@@ -208,3 +208,46 @@ TEST(NeutralCurve, AuditCatchesAHumpWhoseFollowWasLost) {
   const Maximum m = maximise_growth(pt.dispersion(), Symmetry::Antisymmetric, 0.8 * sw.K_to, sw.K_to, 1.25 * sw.K_to, 1e-7);
   EXPECT_LT(std::abs(m.mode.growth()), 1e-6) << "A hump growth " << m.mode.growth();
 }
+
+// A family over the wall and the material (issue 9), none of them a scene's case: (e_w, e_p) =
+// (0.8, 0.92) and (1, 0.93), traced from nubar 0.05 to 0.35 at N = 48. Every
+// switch, and the first and last rows, lie on the brute-force boundary: the dominant growth
+// over the whole K grid (QZ spectra, both classes, N = 64) is negative 0.2% below the traced
+// width and positive 0.2% above it. Measured at N = 48, e_w = 1: long wave -> S 0.13286, S -> A 0.23666,
+// A -> long wave 0.30435 (width 51.303). Coarser grids fail this family: at N = 32 an extra
+// A -> A switch appears at (0.6, 0.95) and A -> long wave is 4% lower in width; at N = 40 the
+// tracer's brute force refuses the A hump near K = 5 as unresolved, and (1, 0.93)
+// stops on the long-wave branch just after the A -> long-wave switch. (0.6, 0.95) at N = 48
+// stops at its audit at 0.25 (an A hump near K = 5 "born unstable"): open, in the notes.
+TEST(NeutralCurve, FamilyOverWallAndMaterialLiesOnTheBruteForceBoundary) {
+  const Grid g = make_chebyshev_grid(48);
+  // The brute force on N = 64: on 48 its strict spurious-mode check (1e-4 against 1.5 N)
+  // refuses the A hump near K = 5 as unresolved at the S -> A switch; the tracer keeps it,
+  // unconfirmed, and 64 resolves it.
+  const Grid check = make_chebyshev_grid(64);
+  struct Case { double e_w, e_p; };
+  for (const Case& cs : {Case{0.8, 0.92}, Case{1.0, 0.93}}) {
+    const TraceOptions o = nubar_trace(0.05, 0.35, 8, 60, 0.1, 0.02, 30);
+    auto p = granular_params(0.05, 33.3, cs.e_w);
+    p[problem.param_index("e_p")] = cs.e_p;
+    const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+    ASSERT_TRUE(curve.complete) << "e_w " << cs.e_w << ": " << curve.message;
+    // e_w = 1 starts on the long-wave branch (as figure 6 at e_w = 1): one switch more, first.
+    const size_t lw = cs.e_w == 1.0 ? 1 : 0;
+    ASSERT_EQ(curve.switches.size(), 2u + lw) << "e_w " << cs.e_w;
+    if (lw) EXPECT_TRUE(curve.switches[0].long_wave_from);
+    EXPECT_EQ(curve.switches[lw].to_symmetry, Symmetry::Antisymmetric);
+    EXPECT_TRUE(curve.switches[lw + 1].long_wave_to);
+    std::vector<std::pair<double, double>> checks = {{curve.points.front().along, curve.points.front().mu},
+                                                     {curve.points.back().along, curve.points.back().mu}};
+    for (const BranchSwitch& s : curve.switches) checks.push_back({s.along, s.mu});
+    for (const auto& [along, mu] : checks) {
+      auto q = p;
+      q[kNubar] = along;
+      q[kWidth] = mu * (1 - 2e-3);
+      EXPECT_LT(dominant_growth(problem, check, q, o.K_grid).mode.growth(), 0.0) << "e_w " << cs.e_w << ", nubar " << along << ", width " << q[kWidth];
+      q[kWidth] = mu * (1 + 2e-3);
+      EXPECT_GT(dominant_growth(problem, check, q, o.K_grid).mode.growth(), 0.0) << "e_w " << cs.e_w << ", nubar " << along << ", width " << q[kWidth];
+    }
+  }
+}
