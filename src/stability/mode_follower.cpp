@@ -43,10 +43,12 @@ FollowResult follow_to_maximum(const Pencil& P, FollowedMode& m, double tol, int
   // One Newton on (Omega, K) together: each LU corrects the eigenvalue at K and steps K by
   // -Re Omega_K / Re Omega_KK at once. Omega_K and Omega_KK taken at an eigenvalue that is
   // off by |d| are off by O(|d|), so both errors fall together (quadratically near the
-  // maximum); settling the eigenvalue at every intermediate K first cost two to three times
-  // the LUs (7-10 per warm follow against 3-4). While the eigenvalue is far (a cold start,
-  // a long step), the K steps wait until it has settled to `near`.
-  const double near = 1e-2;
+  // maximum); settling the eigenvalue to 1e-9 at every intermediate K first, and once more at
+  // the end, cost about twice the LUs. The K steps wait until the eigenvalue has settled to
+  // `near`: with 1e-2 a long step (e_p = 0.9, N = 64, width 36.0 -> 41.1 at nubar 0.25) moved
+  // K on a half-converged eigenvalue onto another branch, and the A hump that makes the S -> A
+  // switch at 0.2506 was lost.
+  const double near = 1e-6;
   int stalls = 0;
   for (int it = 0; it < max_iterations; ++it) {
     const Eigen::VectorXcd c = m.right / m.right.squaredNorm(), b = m.left / m.left.norm();
