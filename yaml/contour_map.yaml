@@ -7,5 +7,5 @@
 scene: contour_map
 problem: granular_channel
 wall: {e_w: 0.5}
-map: {nubar_min: 0.05, nubar_max: 0.6, n_nubar: 12, d_min: 0.02, d_max: 0.09, n_d: 8, n_K: 30, threads: 2}
+map: {x: nubar, x_min: 0.05, x_max: 0.6, n_x: 12, y: d_over_delta, y_min: 0.02, y_max: 0.09, n_y: 8, n_K: 30, threads: 2}
 discretization: {method: chebyshev, N: 64}

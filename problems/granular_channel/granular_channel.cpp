@@ -62,7 +62,20 @@ std::vector<std::pair<std::string, double>> GranularChannel::base_summary(
 }
 
 namespace {
-const bool registered = register_problem("granular_channel", [] { return std::make_unique<GranularChannel>(); });
+Presentation presentation() {
+  Presentation s;
+  s.profile_fields = {"u", "nu", "T"};
+  s.sweep_columns = {"width", "nubar", "A", "ubar", "flux"};
+  s.derived = {{"d_over_delta", "width", "d/Delta = 1/width, C of eq. (14b): the ordinate of figure 6"}};
+  s.eigenfunction_field = "nu";  // the density perturbation of figures 8, 10, 12 and 14
+  s.along = "nubar";             // figure 6's plane
+  s.solve_for = "width";
+  s.map_x = "nubar";
+  s.map_y = "d_over_delta";
+  return s;
+}
+const bool registered =
+    register_problem("granular_channel", [] { return std::make_unique<GranularChannel>(); }, presentation());
 }
 
 }  // namespace nc::granular

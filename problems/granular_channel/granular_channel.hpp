@@ -74,11 +74,6 @@ class GranularChannel : public ProblemModel<GranularChannel> {
   void base_guess(double* p, double Y, double* b) const override;
   std::vector<std::pair<std::string, double>> base_summary(
       const double* p, const std::vector<std::vector<double>>& q, const std::vector<double>& w) const override;
-  std::vector<int> profile_fields() const override { return {kU, kNu, kT}; }
-  std::vector<std::string> sweep_columns() const override { return {"width", "nubar", "A", "ubar", "flux"}; }
-  std::vector<std::pair<std::string, double>> derived_columns(const double* p) const override {
-    return {{"d_over_delta", 1.0 / p[kWidth]}};  // C of eq. (14b), the ordinate of figure 6
-  }
   std::pair<std::string, std::string> check_parameters(const double* p) const override {
     if (p[kNubar] >= p[kNuM]) return {"nubar", "nubar < nu_m (the mean solids fraction must stay below random close packing)"};
     return {};

@@ -43,10 +43,6 @@ class PlanePoiseuille : public ProblemModel<PlanePoiseuille> {
     for (size_t i = 0; i < w.size(); ++i) flux += w[i] * q[kU][i];
     return {{"u_center", q[kU][w.size() / 2]}, {"ubar", flux}};
   }
-  std::vector<int> profile_fields() const override { return {kU}; }
-  std::vector<std::string> sweep_columns() const override { return {"Re", "ubar"}; }
-  std::string wavenumber_name() const override { return "alpha"; }
-  std::string speed_name() const override { return "c"; }
 
   template <class S>
   void interior_t(const S* p, const Jet<S>* q, const S* q_t, S* r) const {

@@ -43,10 +43,6 @@ class RayleighBenard : public ProblemModel<RayleighBenard> {
                                                            const std::vector<double>&) const override {
     return {{"T_bottom", q[kT].front()}, {"T_top", q[kT].back()}};
   }
-  std::vector<int> profile_fields() const override { return {kT}; }
-  std::vector<std::string> sweep_columns() const override { return {"Ra"}; }
-  std::string wavenumber_name() const override { return "k"; }
-  std::string speed_name() const override { return "c"; }
 
   template <class S>
   void interior_t(const S* p, const Jet<S>* q, const S* q_t, S* r) const {

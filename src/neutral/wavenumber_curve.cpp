@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "neutral/continuation/arclength.hpp"
+#include "neutral/core/presentation.hpp"
 
 namespace nc {
 namespace {
@@ -16,7 +17,7 @@ class FixedWavenumberAdapter : public ParametrizedSystem {
   explicit FixedWavenumberAdapter(NeutralSystem& ns) : ns_(ns) {
     const PdeProblem& problem = ns.system().problem();
     for (const auto& i : problem.parameters()) names_.push_back(i.name);
-    K_name_ = problem.wavenumber_name();
+    K_name_ = presentation_of(problem).wavenumber;
     while (std::find(names_.begin(), names_.end(), K_name_) != names_.end()) K_name_ += "_";
     names_.push_back(K_name_);
   }

@@ -31,13 +31,13 @@ std::string profile_header(const SceneInput& in) {
   for (const auto& n : in.varying_names) h += n + ",";
   h += "Y";
   const auto fields = in.problem->fields();
-  for (int f : in.problem->profile_fields()) h += "," + fields[f].name;
+  for (int f : profile_field_indices(*in.problem)) h += "," + fields[f].name;
   return h + "\n";
 }
 
 std::string profile_plot(const SceneInput& in) {
   const auto fields = in.problem->fields();
-  const auto pf = in.problem->profile_fields();
+  const auto pf = profile_field_indices(*in.problem);
   const int lead = static_cast<int>(in.varying_names.size());
   std::ostringstream g;
   g << "set terminal pngcairo noenhanced size " << 420 * pf.size() << ",420 font 'Sans,10'\nset output OUT\n"
@@ -93,7 +93,7 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
     for (int i = 0; i < system->grid().n_nodes(); ++i) {
       for (const auto& v : c.varying) csv << num(v.second) << ",";
       csv << num(system->grid().y(i));
-      for (int f : in.problem->profile_fields()) csv << "," << num(q[f][i]);
+      for (int f : profile_field_indices(*in.problem)) csv << "," << num(q[f][i]);
       csv << "\n";
     }
     const auto summary = summarize(*system, st);

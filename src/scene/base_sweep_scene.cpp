@@ -18,7 +18,7 @@ namespace nc {
 namespace {
 
 std::vector<KeySpec> sweep_keys(const PdeProblem& problem) {
-  const KeySpec par = parameter_key(problem, "sweep.parameter", "nubar", "the parameter to continue in");
+  const KeySpec par = parameter_key(problem, "sweep.parameter", presentation_of(problem).along, "the parameter to continue in");
   KeySpec from{"sweep.from", KeyType::Number};
   from.help = "start value of the continuation parameter";
   KeySpec to{"sweep.to", KeyType::Number};
@@ -43,13 +43,13 @@ std::pair<double, double> peak(const std::vector<std::vector<double>>& rows, int
 double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const OutputDir& out, std::ostream& log) {
   const BaseSystem system(*in.problem, grid);
   const auto params = in.problem->parameters();
-  const std::string par = in.file.string("sweep.parameter", "nubar");
+  const std::string par = in.file.string("sweep.parameter");
   const int ip = in.problem->param_index(par);
   const double from = in.file.number("sweep.from", 0), to = in.file.number("sweep.to", 0);
   const double max_step = in.file.number("sweep.max_step", std::abs(to - from) / 40);
 
   // Columns: the problem's sweep columns, then the continued and varying parameters not among them.
-  std::vector<std::string> cols = in.problem->sweep_columns();
+  std::vector<std::string> cols = presentation_of(*in.problem).sweep_columns;
   for (const auto& n : in.varying_names)
     if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);
   if (std::find(cols.begin(), cols.end(), par) == cols.end()) cols.push_back(par);
@@ -211,7 +211,7 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
 
 void check_sweep(const SceneInput& in) {
   check_parameter_key(in, "sweep.parameter");
-  const std::string par = in.file.string("sweep.parameter", "nubar");
+  const std::string par = in.file.string("sweep.parameter");
   const auto params = in.problem->parameters();
   const int ip = in.problem->param_index(par);
   const auto& info = params[ip];

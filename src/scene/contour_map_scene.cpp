@@ -1,9 +1,12 @@
-// Scene contour_map: the dominant growth rate on a (along, 1/mu) grid by brute force (full
-// spectra over K at every point), the paper's own way of drawing figure 6. Slow; it is the
-// independent check of the traced neutral curve. Uses every core asked for; progress on a
-// terminal, quiet otherwise.
+// Scene contour_map: the growth rate on a grid of two named axes by brute force (full spectra
+// at every point): two parameters (or a derived column such as granular flow's d/Delta), the
+// dominant mode over a K grid, the paper's own way of drawing figure 6; or a parameter and the
+// wavenumber, the least stable mode at each K (plane Poiseuille flow's (alpha, Re) plane).
+// Slow; it is the independent check of the traced neutral curve. Uses every core asked for;
+// progress on a terminal, quiet otherwise.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <iomanip>
 #include <iostream>
@@ -20,63 +23,150 @@
 namespace nc {
 namespace {
 
-std::vector<KeySpec> map_keys(const PdeProblem&) {
-  return {positive_key("map.nubar_min", "0.05", "smallest nubar"), positive_key("map.nubar_max", "0.6", "largest nubar"),
-          integer_key("map.n_nubar", "12", 2, 10000, "nubar values"), positive_key("map.d_min", "0.01", "smallest d/Delta (widest channel)"),
-          positive_key("map.d_max", "0.09", "largest d/Delta"), integer_key("map.n_d", "9", 2, 10000, "d/Delta values"),
-          positive_key("map.K_min", "0.01", "smallest K"), positive_key("map.K_max", "8", "largest K"),
-          integer_key("map.n_K", "20", 5, 10000, "wavenumbers per point (geometric)"),
+// The names an axis may take: a user-set parameter, a derived column (1/parameter, sampled
+// evenly in itself) or the wavenumber.
+std::vector<std::string> axis_choices(const PdeProblem& problem) {
+  std::vector<std::string> out;
+  for (const auto& p : problem.parameters())
+    if (p.user_set()) out.push_back(p.name);
+  for (const auto& d : presentation_of(problem).derived) out.push_back(d.name);
+  out.push_back(presentation_of(problem).wavenumber);
+  return out;
+}
+
+KeySpec axis_key(const PdeProblem& problem, const std::string& path, const std::string& default_text, const std::string& help) {
+  KeySpec k{path, KeyType::String};
+  k.choices = axis_choices(problem);
+  k.choice_noun = "a parameter, derived column or the wavenumber of problem " + problem.name();
+  if (std::find(k.choices.begin(), k.choices.end(), default_text) != k.choices.end()) k.default_text = default_text;
+  k.help = help;
+  return k;
+}
+
+std::vector<KeySpec> map_keys(const PdeProblem& problem) {
+  const Presentation& show = presentation_of(problem);
+  KeySpec x0{"map.x_min", KeyType::Number}, x1{"map.x_max", KeyType::Number}, y0{"map.y_min", KeyType::Number},
+      y1{"map.y_max", KeyType::Number};
+  x0.help = "first value of the x axis";
+  x1.help = "last value of the x axis";
+  y0.help = "first value of the y axis";
+  y1.help = "last value of the y axis";
+  return {axis_key(problem, "map.x", show.map_x, "the abscissa: a parameter, a derived column or the wavenumber"),
+          x0, x1, integer_key("map.n_x", "12", 2, 10000, "values of the x axis (evenly spaced)"),
+          axis_key(problem, "map.y", show.map_y, "the ordinate: a parameter, a derived column or the wavenumber"),
+          y0, y1, integer_key("map.n_y", "9", 2, 10000, "values of the y axis (evenly spaced)"),
+          positive_key("map.K_min", "0.01", "smallest K (when no axis is the wavenumber)"),
+          positive_key("map.K_max", "8", "largest K (when no axis is the wavenumber)"),
+          integer_key("map.n_K", "20", 5, 10000, "wavenumbers per point (geometric), over which the dominant growth is taken"),
           integer_key("map.threads", "2", 1, 10000, "worker threads")};
 }
 
+// One axis of the map, resolved from its name.
+struct Axis {
+  std::string key, name;
+  int param = -1;           // the parameter it sets; -1: the wavenumber
+  bool reciprocal = false;  // a derived column: the parameter is 1 / the axis value
+  double lo = 0, hi = 0;
+  int n = 2;
+  double value(int i) const { return lo + (hi - lo) * i / (n - 1); }
+  // The parameter's value at an axis value, and the axis value at a parameter value (1/v is
+  // its own inverse).
+  double parameter(double v) const { return reciprocal ? 1.0 / v : v; }
+};
+
+Axis read_axis(const SceneInput& in, const std::string& a) {
+  const auto& f = in.file;
+  Axis ax;
+  ax.key = "map." + a;
+  ax.name = f.string(ax.key);
+  ax.lo = f.number(ax.key + "_min");
+  ax.hi = f.number(ax.key + "_max");
+  ax.n = f.integer("map.n_" + a);
+  for (const auto& d : presentation_of(*in.problem).derived)
+    if (d.name == ax.name) ax.param = in.problem->param_index(d.parameter), ax.reciprocal = true;
+  if (!ax.reciprocal && ax.name != presentation_of(*in.problem).wavenumber) ax.param = in.problem->param_index(ax.name);
+  return ax;
+}
+
+bool wavenumber_axis(const Axis& x, const Axis& y) { return x.param < 0 || y.param < 0; }
+
 void check_contour_map(const SceneInput& in) {
-  for (const char* name : {"nubar", "width"}) {
-    bool found = false;
-    for (const auto& p : in.problem->parameters()) found = found || p.name == name;
-    if (!found) in.file.fail("problem", "a contour map needs a problem with parameters nubar and width");
-  }
   if (in.cases.size() != 1) in.file.fail("", "a contour map takes single parameter values");
+  const Axis x = read_axis(in, "x"), y = read_axis(in, "y");
+  if (x.param == y.param)
+    in.file.fail("map.y", "'map.y' = " + y.name + " sets what 'map.x' = " + x.name + " sets; the axes need two different quantities");
+  const auto params = in.problem->parameters();
+  for (const Axis* ax : {&x, &y}) {
+    for (const std::string end : {"_min", "_max"}) {
+      const std::string key = ax->key + end;
+      const double v = in.file.number(key);
+      if (ax->param < 0) {
+        if (!(v > 0)) in.file.fail(key, "'" + key + "' breaks the rule " + ax->name + " > 0");
+        continue;
+      }
+      const ParamInfo& info = params[ax->param];
+      if (ax->reciprocal && !(v > 0)) in.file.fail(key, "'" + key + "' breaks the rule " + ax->name + " > 0");
+      if (!info.range.contains(ax->parameter(v)))
+        in.file.fail(key, "'" + key + "' = " + num(v) + " puts " + info.name + " outside its range (" + info.range.describe(info.name) + ")");
+    }
+  }
+  if (wavenumber_axis(x, y))
+    for (const char* key : {"map.K_min", "map.K_max", "map.n_K"})
+      if (in.file.find(key))
+        in.file.fail(key, std::string("'") + key + "' is for a map whose axes are parameters; here an axis is the wavenumber");
 }
 
 int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto& f = in.file;
-  const double a0 = f.number("map.nubar_min", 0.05), a1 = f.number("map.nubar_max", 0.6);
-  const double d0 = f.number("map.d_min", 0.01), d1 = f.number("map.d_max", 0.09);
-  const int na = f.integer("map.n_nubar", 12), nd = f.integer("map.n_d", 9), nk = f.integer("map.n_K", 20);
-  const int threads = f.integer("map.threads", 2);
-  const double k0 = f.number("map.K_min", 0.01), k1 = f.number("map.K_max", 8);
+  const Axis x = read_axis(in, "x"), y = read_axis(in, "y");
+  const bool at_K = wavenumber_axis(x, y);
+  const int nk = f.integer("map.n_K");
+  const int threads = f.integer("map.threads");
+  const double k0 = f.number("map.K_min"), k1 = f.number("map.K_max");
   std::vector<double> Ks;
   for (int k = 0; k < nk; ++k) Ks.push_back(k0 * std::pow(k1 / k0, static_cast<double>(k) / (nk - 1)));
-  const int inub = in.problem->param_index("nubar"), iw = in.problem->param_index("width");
-  if (in.cases.size() != 1) f.fail("", "a contour map takes single parameter values");
+  const auto params = in.problem->parameters();
+  auto column = [&](const Axis& a) { return a.param < 0 ? a.name : params[a.param].name; };
   const Grid grid = in.grid.make();
 
   // error: the dominant eigenvalue's relative error estimate (check grid and other wall rows,
   // dispersion.hpp); growth_error = error |Omega|, absolute (the growth crosses zero).
-  struct Cell { double nubar, width, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; std::string error; };
+  // x, y: the parameter values (or K) the axes set.
+  struct Cell { double x, y, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; std::string error; };
   std::vector<Cell> cells;
-  for (int j = 0; j < nd; ++j)
-    for (int i = 0; i < na; ++i) {
+  for (int j = 0; j < y.n; ++j)
+    for (int i = 0; i < x.n; ++i) {
       Cell c;
-      c.nubar = a0 + (a1 - a0) * i / (na - 1);
-      c.width = 1.0 / (d0 + (d1 - d0) * j / (nd - 1));
+      c.x = x.parameter(x.value(i));
+      c.y = y.parameter(y.value(j));
       cells.push_back(c);
     }
+  // The parameter vector of a cell, and its wavenumber if an axis sets it.
+  auto point = [&](const Cell& c, double& K) {
+    std::vector<double> p = in.cases[0].p;
+    for (const auto& [ax, v] : {std::pair<const Axis*, double>{&x, c.x}, {&y, c.y}})
+      if (ax->param < 0)
+        K = v;
+      else
+        p[ax->param] = v;
+    return p;
+  };
   std::atomic<size_t> next{0}, done{0};
   std::mutex io;
   const bool tty = isatty(STDERR_FILENO);
   auto worker = [&] {
     for (size_t k = next++; k < cells.size(); k = next++) {
-      std::vector<double> p = in.cases[0].p;
-      p[inub] = cells[k].nubar;
-      p[iw] = cells[k].width;
+      double K = 0;
+      const std::vector<double> p = point(cells[k], K);
       try {
-        const DominantGrowth d = dominant_growth(*in.problem, grid, p, Ks);
-        cells[k].growth = d.mode.growth();
-        cells[k].K = d.mode.K;
-        cells[k].symmetry = symmetry_code(d.mode.symmetry);
-        cells[k].error_estimate = d.mode.error;
-        cells[k].growth_error = d.mode.error * std::abs(d.mode.omega);
+        // At a wavenumber axis the least stable mode at that K; else the dominant one over Ks.
+        const Mode m = at_K ? least_stable(StabilityPoint(*in.problem, grid, p).dispersion(), K)
+                            : dominant_growth(*in.problem, grid, p, Ks).mode;
+        cells[k].growth = m.growth();
+        cells[k].K = m.K;
+        cells[k].symmetry = symmetry_code(m.symmetry);
+        cells[k].error_estimate = m.error;
+        cells[k].growth_error = m.error * std::abs(m.omega);
       } catch (const std::exception& e) {
         cells[k].error = e.what();
       }
@@ -93,19 +183,30 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   if (tty) std::clog << "\n";
   for (const auto& c : cells)
     if (!c.error.empty())
-      throw SolveError("contour map at nubar = " + num(c.nubar) + ", width = " + num(c.width) + ": " + c.error);
+      throw SolveError("contour map at " + column(x) + " = " + num(c.x) + ", " + column(y) + " = " + num(c.y) + ": " + c.error);
 
+  // Columns: what each axis sets (a parameter, or the wavenumber), the problem's derived
+  // columns, then the mode; K only where it is not an axis.
   std::ostringstream csv, dat;
-  csv << "nubar,width,d_over_delta,growth,K,symmetry,error,growth_error\n";
+  double K_unused = 0;
+  const auto derived_names = derived_values(*in.problem, point(cells[0], K_unused).data());
+  csv << column(x) << "," << column(y);
+  for (const auto& d : derived_names) csv << "," << d.first;
+  csv << ",growth" << (at_K ? "" : ",K") << ",symmetry,error,growth_error\n";
   double largest_error = 0;
   int unstable = 0;
-  for (int j = 0; j < nd; ++j) {
-    for (int i = 0; i < na; ++i) {
-      const Cell& c = cells[j * na + i];
-      csv << num(c.nubar) << "," << num(c.width) << "," << num(1.0 / c.width) << "," << num(c.growth) << "," << num(c.K)
-          << "," << c.symmetry << "," << num(c.error_estimate) << "," << num(c.growth_error) << "\n";
+  for (int j = 0; j < y.n; ++j) {
+    for (int i = 0; i < x.n; ++i) {
+      const Cell& c = cells[j * x.n + i];
+      double K = 0;
+      const std::vector<double> p = point(c, K);
+      csv << num(c.x) << "," << num(c.y);
+      for (const auto& d : derived_values(*in.problem, p.data())) csv << "," << num(d.second);
+      csv << "," << num(c.growth);
+      if (!at_K) csv << "," << num(c.K);
+      csv << "," << c.symmetry << "," << num(c.error_estimate) << "," << num(c.growth_error) << "\n";
       largest_error = std::max(largest_error, c.error_estimate);
-      dat << num(c.nubar) << " " << num(1.0 / c.width) << " " << num(c.growth) << "\n";
+      dat << num(x.parameter(c.x)) << " " << num(y.parameter(c.y)) << " " << num(c.growth) << "\n";
       unstable += c.growth > 0;
     }
     dat << "\n";
@@ -115,18 +216,22 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   j["points"] = cells.size();
   j["unstable"] = unstable;
   j["N"] = in.grid.N;
-  j["n_K"] = nk;
+  if (!at_K) j["n_K"] = nk;
   j["error"] = largest_error;
   out.write_json("summary.json", j);
-  log << "contour map: " << cells.size() << " points, " << unstable << " unstable (" << grid.describe() << ", " << nk
-      << " K per point)\n";
+  log << "contour map: " << cells.size() << " points, " << unstable << " unstable (" << grid.describe();
+  if (at_K)
+    log << ")\n";
+  else
+    log << ", " << nk << " K per point)\n";
   if (in.plot) {
     out.write("contour_map.dat", dat.str());
     std::ostringstream g;
     g << "set terminal pngcairo noenhanced size 800,560 font 'Sans,10'\nset output OUT\n"
       << "set view map\nunset surface\nset contour base\nset cntrparam levels incremental 0,0.1,3\n"
-      << "set xlabel 'nubar'\nset ylabel 'd/Delta'\nset key outside right\n"
-      << "set title 'dominant growth rate Re(Omega) by brute force (contours from 0, step 0.1)'\n"
+      << "set xlabel '" << x.name << "'\nset ylabel '" << y.name << "'\nset key outside right\n"
+      << "set title '" << (at_K ? "growth rate of the least stable mode" : "dominant growth rate")
+      << " Re(Omega) by brute force (contours from 0, step 0.1)'\n"
       << "splot 'contour_map.dat' using 1:2:3 with lines lw 1.5 title ''\n";
     out.plot("contour_map.png", g.str());
   }
@@ -137,10 +242,11 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
 
 SceneKind contour_map_scene() {
   return {"contour_map",
-          "dominant growth rate on a (nubar, d/Delta) grid by brute force (contour_map.csv, summary.json, "
-          "contour_map.png); figure 6 the paper's way",
+          "growth rate on a grid of two parameters (the dominant mode over K) or of a parameter and the wavenumber "
+          "(the least stable mode), by brute force (contour_map.csv, summary.json, contour_map.png); figure 6 the "
+          "paper's way, the (alpha, Re) plane of plane Poiseuille flow",
           map_keys, check_contour_map, run_contour_map,
-          [](const SceneFile& f) { return static_cast<double>(f.integer("map.n_nubar", 12)) * f.integer("map.n_d", 9); }};
+          [](const SceneFile& f) { return static_cast<double>(f.integer("map.n_x")) * f.integer("map.n_y"); }};
 }
 
 }  // namespace nc

@@ -82,8 +82,8 @@ int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream&
   }
   out.write_json("critical.json", j);
   log << std::setprecision(9) << "critical point (" << in.problem->name() << ", " << grid.describe()
-      << "): " << params[imu].name << " = " << np.mu << ", " << in.problem->wavenumber_name() << " = " << np.K << ", "
-      << in.problem->speed_name() << " = " << np.speed() << ", class " << symmetry_code(np.symmetry) << ", "
+      << "): " << params[imu].name << " = " << np.mu << ", " << presentation_of(*in.problem).wavenumber << " = " << np.K << ", "
+      << presentation_of(*in.problem).speed << " = " << np.speed() << ", class " << symmetry_code(np.symmetry) << ", "
       << np.residuals.size() - 1 << " Newton steps; relative error <= " << std::setprecision(2) << err.largest() << " (check grid N = "
       << err.check_N << ")\n";
   return 0;
@@ -95,8 +95,8 @@ nlohmann::json critical_point_json(const PdeProblem& problem, const Grid& grid, 
   const auto params = problem.parameters();
   nlohmann::json j;
   j[params[mu].name] = np.mu;
-  j[problem.wavenumber_name()] = np.K;
-  j[problem.speed_name()] = np.speed();
+  j[presentation_of(problem).wavenumber] = np.K;
+  j[presentation_of(problem).speed] = np.speed();
   j["frequency"] = np.omega;
   j["symmetry"] = std::string(1, symmetry_code(np.symmetry));
   j["N"] = grid.N;
@@ -108,8 +108,8 @@ nlohmann::json critical_point_json(const PdeProblem& problem, const Grid& grid, 
 
 void add_point_errors(nlohmann::json& j, const PdeProblem& problem, const PointErrors& e, int mu) {
   j[problem.parameters()[mu].name + "_error"] = e.mu;
-  j[problem.wavenumber_name() + "_error"] = e.K;
-  j[problem.speed_name() + "_error"] = e.speed;
+  j[presentation_of(problem).wavenumber + "_error"] = e.K;
+  j[presentation_of(problem).speed + "_error"] = e.speed;
   j["frequency_error"] = e.omega;
   j["error"] = e.largest();
   j["N_check"] = e.check_N;

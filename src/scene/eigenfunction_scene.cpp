@@ -1,6 +1,7 @@
-// Scene eigenfunction: the density perturbation Re(nu(Y) exp(i K X)) of the least stable mode
-// on an (X, Y) grid, as the shaded contour maps of figures 8, 10, 12 and 14 of Wang, Jackson &
-// Sundaresan (1997). Each panel is one parameter point and wavenumber.
+// Scene eigenfunction: the perturbation Re(f(Y) exp(i K X)) of one field f of the least stable
+// mode on an (X, Y) grid; for granular flow's density nu, the shaded contour maps of figures 8,
+// 10, 12 and 14 of Wang, Jackson & Sundaresan (1997). Each panel is one parameter point and
+// wavenumber.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -20,7 +21,14 @@ std::vector<KeySpec> eigenfunction_keys(const PdeProblem& problem) {
   std::string names;
   for (const auto& p : problem.parameters())
     if (p.user_set()) names += p.name + ", ";
-  panels.help = "entries {K: wavenumber, and optionally any of " + names + "symmetry: S|A}";
+  const std::string K = presentation_of(problem).wavenumber;
+  panels.help = "entries {" + K + ": wavenumber, and optionally any of " + names + "symmetry: S|A}";
+  KeySpec field{"eigenfunction.field", KeyType::String};
+  for (const auto& f : problem.fields()) field.choices.push_back(f.name);
+  field.choice_noun = "a field of problem " + problem.name();
+  field.default_text = presentation_of(problem).eigenfunction_field.empty() ? field.choices.front()
+                                                                            : presentation_of(problem).eigenfunction_field;
+  field.help = "the field whose perturbation is drawn (the column of eigenfunction.csv)";
   KeySpec nx{"eigenfunction.n_X", KeyType::Integer};
   nx.min = 4;
   nx.max = 2000;
@@ -31,7 +39,7 @@ std::vector<KeySpec> eigenfunction_keys(const PdeProblem& problem) {
   ny.max = 2000;
   ny.default_text = "61";
   ny.help = "equally spaced points across the channel";
-  return {panels, nx, ny};
+  return {panels, field, nx, ny};
 }
 
 struct Panel {
@@ -43,11 +51,13 @@ struct Panel {
 
 std::vector<Panel> read_panels(const SceneInput& in) {
   const auto params = in.problem->parameters();
+  // The wavenumber under the problem's name for it (alpha) or the engine's (K).
+  const std::string K = presentation_of(*in.problem).wavenumber;
   std::vector<Panel> panels;
   const YAML::Node list = *in.file.find("panels");
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node e = list[i];
-    if (!e.IsMap()) in.file.fail_at(e, "each entry of 'panels' is a map such as {K: 0.68, nubar: 0.15}");
+    if (!e.IsMap()) in.file.fail_at(e, "each entry of 'panels' is a map such as {" + K + ": 0.68, nubar: 0.15}");
     Panel panel;
     panel.p = in.cases[0].p;
     bool has_k = false;
@@ -64,8 +74,9 @@ std::vector<Panel> read_panels(const SceneInput& in) {
       double x;
       if (!v.IsScalar() || !YAML::convert<double>::decode(v, x) || !std::isfinite(x))
         in.file.fail_at(v.IsNull() ? it->first : v, "'panels[" + std::to_string(i) + "]." + key + "' is not a number");
-      if (key == "K") {
-        if (x <= 0) in.file.fail_at(v, "'panels[" + std::to_string(i) + "].K' breaks the rule K > 0");
+      if (key == "K" || key == K) {
+        if (has_k) in.file.fail_at(it->first, "'panels[" + std::to_string(i) + "]' gives the wavenumber twice");
+        if (x <= 0) in.file.fail_at(v, "'panels[" + std::to_string(i) + "]." + key + "' breaks the rule " + key + " > 0");
         panel.K = x;
         has_k = true;
         continue;
@@ -78,12 +89,12 @@ std::vector<Panel> read_panels(const SceneInput& in) {
       if (!info.range.contains(x)) in.file.fail_at(v, "'panels[" + std::to_string(i) + "]." + key + "' = " + v.Scalar() + " is out of range (" + info.help + ")");
       panel.p[k] = x;
     }
-    if (!has_k) in.file.fail_at(e, "'panels[" + std::to_string(i) + "]' needs a wavenumber K");
+    if (!has_k) in.file.fail_at(e, "'panels[" + std::to_string(i) + "]' needs a wavenumber " + K);
     const auto [name, rule] = in.problem->check_parameters(panel.p.data());
     if (!name.empty()) in.file.fail_at(e, "'panels[" + std::to_string(i) + "]' breaks the rule " + rule);
     for (size_t m = 0; m < params.size(); ++m)
       if (params[m].role == ParamRole::State || params[m].role == ParamRole::Wall) title << params[m].name << "=" << panel.p[m] << " ";
-    title << "K=" << panel.K;
+    title << K << "=" << panel.K;
     panel.title = title.str();
     panels.push_back(panel);
   }
@@ -98,15 +109,14 @@ void check_eigenfunction(const SceneInput& in) {
 int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto panels = read_panels(in);
   const int nx = in.file.integer("eigenfunction.n_X", 81), ny = in.file.integer("eigenfunction.n_Y", 61);
-  const int nu_field = [&] {
-    const auto f = in.problem->fields();
-    for (size_t i = 0; i < f.size(); ++i)
-      if (f[i].name == "nu") return static_cast<int>(i);
-    return 0;
-  }();
+  const std::string field = in.file.string("eigenfunction.field");
+  const auto fields = in.problem->fields();
+  int nu_field = 0;
+  for (size_t i = 0; i < fields.size(); ++i)
+    if (fields[i].name == field) nu_field = static_cast<int>(i);
   std::ostringstream csv;
   const bool many = panels.size() > 1;
-  csv << (many ? "panel," : "") << "X,Y,nu\n";
+  csv << (many ? "panel," : "") << "X,Y," << field << "\n";
   nlohmann::json modes = nlohmann::json::array();
   double largest_error = 0;
   for (size_t pi = 0; pi < panels.size(); ++pi) {
@@ -119,7 +129,7 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
     Eigen::VectorXcd nu = m.q.segment(nu_field * n, n);
     Eigen::Index imax;
     nu.cwiseAbs().maxCoeff(&imax);
-    nu *= std::abs(nu(imax)) / nu(imax) / std::abs(nu(imax));  // max |nu| = 1, real and positive there
+    nu *= std::abs(nu(imax)) / nu(imax) / std::abs(nu(imax));  // max |f| = 1, real and positive there
     const double lambda = 2 * M_PI / panel.K;
     for (int j = 0; j < ny; ++j) {
       const double Y = -0.5 + static_cast<double>(j) / (ny - 1);
@@ -163,7 +173,8 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
     g << "set terminal pngcairo noenhanced size " << 520 * cols << "," << 300 * rows << " font 'Sans,9'\nset output OUT\n"
       << "set datafile separator ','\nset palette gray negative\nunset colorbox\n"
       << "set xlabel 'x / (2 wavelengths)'\nset ylabel 'Y'\nset xrange [0:1]\nset yrange [-0.5:0.5]\n"
-      << "set multiplot layout " << rows << "," << cols << " title 'density perturbation Re(nu exp(iKX)), darker = denser'\n";
+      << "set multiplot layout " << rows << "," << cols << " title 'perturbation Re(" << field << " exp(i" << presentation_of(*in.problem).wavenumber
+      << " X)), darker = larger'\n";
     for (size_t pi = 0; pi < panels.size(); ++pi) {
       const double two_lambda = 4 * M_PI / panels[pi].K;
       const std::string xcol = many ? "2" : "1";
@@ -183,8 +194,8 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
 
 SceneKind eigenfunction_scene() {
   return {"eigenfunction",
-          "density perturbation of the least stable mode on an (X, Y) grid (eigenfunction.csv, modes.json, "
-          "eigenfunction.png); figures 8, 10, 12, 14",
+          "the perturbation of one field (eigenfunction.field; granular flow: the density nu) of the least stable mode "
+          "on an (X, Y) grid (eigenfunction.csv, modes.json, eigenfunction.png); figures 8, 10, 12, 14",
           eigenfunction_keys, check_eigenfunction, run_eigenfunction};
 }
 

@@ -38,6 +38,10 @@ KeySpec parameter_key(const PdeProblem& problem, const std::string& path, const 
 // scene's problem.
 void check_parameter_key(const SceneInput& in, const std::string& key);
 
+// For SceneKind::not_applicable: empty if `problem` has at least n user-set parameters, else
+// "<what> needs n parameters and the problem has m (a, b)".
+std::string needs_parameters(const PdeProblem& problem, int n, const std::string& what);
+
 // The `neutral:` keys shared by the boundary-tracing scenes, and the options they set.
 std::vector<KeySpec> neutral_trace_keys(const PdeProblem& problem);
 TraceOptions read_trace_options(const SceneInput& in);

@@ -50,7 +50,7 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       std::vector<double> p = c.p;
       p[o.along] = along;
       p[o.mu] = mu;
-      return in.problem->derived_columns(p.data());
+      return derived_values(*in.problem, p.data());
     };
     if (!header) {
       for (const auto& v : in.varying_names) csv << v << ",", sw << v << ",";
@@ -150,12 +150,12 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   if (in.plot && !any_points) log << "no plot: no boundary in the window\n";
   if (in.plot && any_points) {
     const int lead = static_cast<int>(in.varying_names.size());
-    const bool has_derived = !in.problem->derived_columns(in.cases[0].p.data()).empty();
+    const bool has_derived = !derived_values(*in.problem, in.cases[0].p.data()).empty();
     const int ycol = lead + (has_derived ? 3 : 2);
     std::ostringstream g;
     g << "set terminal pngcairo noenhanced size 800,560 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
       << "set grid\nset key top right\nset xlabel '" << a << "'\nset ylabel '"
-      << (has_derived ? in.problem->derived_columns(in.cases[0].p.data())[0].first : m) << "'\n"
+      << (has_derived ? derived_values(*in.problem, in.cases[0].p.data())[0].first : m) << "'\n"
       << "set title 'neutral stability curve (traced by bordered continuation): "
       << (has_derived ? "stable above, unstable below" : "stable below, unstable above") << "'\n"
       << "set label 'stable' at graph 0.45, graph 0.93 font 'Sans,14'\nset label 'unstable' at graph 0.03, graph 0.05 font 'Sans,14'\n";
@@ -187,7 +187,10 @@ SceneKind neutral_curve_scene() {
   return {"neutral_curve",
           "the stability boundary traced by bordered continuation with branch switches (neutral_curve.csv, "
           "switches.csv, summary.json, neutral_curve.png); figure 6",
-          neutral_trace_keys, check_neutral_curve, run_neutral_curve};
+          neutral_trace_keys, check_neutral_curve, run_neutral_curve, nullptr, [](const PdeProblem& p) {
+            const std::string why = needs_parameters(p, 2, "a boundary traced in one parameter while solving for another");
+            return why.empty() ? why : why + "; scene wavenumber_curve traces the neutral curve in (" + presentation_of(p).wavenumber + ", a parameter)";
+          }};
 }
 
 }  // namespace nc

@@ -104,6 +104,10 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
     const std::string hint = did_you_mean(problem_name, problem_names());
     f.fail("problem", "unknown problem '" + problem_name + "'" + (hint.empty() ? " (one of " + names + ")" : hint));
   }
+  if (kind->not_applicable) {
+    const std::string why = kind->not_applicable(*in.problem);
+    if (!why.empty()) f.fail("scene", "scene kind " + kind->name + " does not apply to problem " + problem_name + ": " + why);
+  }
   std::vector<KeySpec> schema = common_keys(*in.problem);
   for (auto& k : kind->keys(*in.problem)) schema.push_back(k);
   in.file.schema = schema;
@@ -218,6 +222,17 @@ void check_parameter_key(const SceneInput& in, const std::string& key) {
   in.file.fail(key, "'" + key + "' = " + name + " is not a parameter of problem " + in.problem->name() + " (one of " + list + ")");
 }
 
+std::string needs_parameters(const PdeProblem& problem, int n, const std::string& what) {
+  std::vector<std::string> names;
+  for (const auto& p : problem.parameters())
+    if (p.user_set()) names.push_back(p.name);
+  if (static_cast<int>(names.size()) >= n) return "";
+  std::string list;
+  for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+  return what + " needs " + std::to_string(n) + " parameters and the problem has " + std::to_string(names.size()) +
+         (names.empty() ? "" : " (" + list + ")");
+}
+
 KeySpec tolerance_key() {
   KeySpec k{"discretization.tolerance", KeyType::Number};
   k.min = 0;
@@ -263,6 +278,11 @@ std::string describe_schema(const std::string& problem_name) {
       << "]  " << k.help << "\n";
   for (const auto& kind : scene_kinds()) {
     o << "\nscene: " << kind.name << " - " << kind.summary << "\n";
+    const std::string why = kind.not_applicable ? kind.not_applicable(*problem) : "";
+    if (!why.empty()) {
+      o << "  does not apply to problem " << problem_name << ": " << why << "\n";
+      continue;
+    }
     for (const auto& k : kind.keys(*problem))
       o << "  " << k.path << " = " << (k.default_text.empty() ? "(required)" : k.default_text) << "  [" << k.rule()
         << "]  " << k.help << "\n";

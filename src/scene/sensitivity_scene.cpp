@@ -1,13 +1,13 @@
-// Scene sensitivity: how the stability boundary moves with the restitution coefficients
-// (section 5 of Wang, Jackson & Sundaresan 1997: the stable domain grows with e_p; at e_p = 1
-// the flow was stable at every width tried).
+// Scene sensitivity: how the stability boundary moves with the material and wall parameters
+// (section 5 of Wang, Jackson & Sundaresan 1997: with the restitution coefficients e_p and e_w;
+// the stable domain grows with e_p; at e_p = 1 the flow was stable at every width tried).
 //
 // 1. Families: a whole neutral curve (the neutral_curve scene's tracer, `neutral:` keys) for
-//    each value listed under sensitivity.e_p and sensitivity.e_w, the other coefficient at the
-//    scene's value.
-// 2. The most stable point of the boundary (the largest critical width, near nubar = `near`)
-//    continued in each coefficient over `steps` values spanning its list: at each value the
-//    boundary is traced over a window of nubar around the previous point's nubar, and its
+//    each value listed under sensitivity.<parameter> (each material and wall parameter of the
+//    problem may be listed), the other parameters at the scene's values.
+// 2. The most stable point of the boundary (the largest critical `solve_for`, near `along` =
+//    `near`) continued in each listed parameter over `steps` values spanning its list: at each
+//    value the boundary is traced over a window of `along` around the previous point's, and its
 //    maximum taken. A maximum at a branch switch is the codimension-2 point the tracer locates
 //    by secant (exact); a smooth maximum is refined by the parabola through it and its two
 //    neighbours.
@@ -29,36 +29,54 @@
 namespace nc {
 namespace {
 
+// The parameters a sensitivity scene may vary: the material and wall parameters, in the
+// problem's order (the order of the families in families.csv).
+std::vector<int> varied_parameters(const PdeProblem& problem) {
+  std::vector<int> out;
+  const auto params = problem.parameters();
+  for (size_t k = 0; k < params.size(); ++k)
+    if (params[k].role == ParamRole::Material || params[k].role == ParamRole::Wall) out.push_back(static_cast<int>(k));
+  return out;
+}
+
 std::vector<KeySpec> sensitivity_keys(const PdeProblem& problem) {
   std::vector<KeySpec> k = neutral_trace_keys(problem);
-  for (const char* name : {"sensitivity.e_p", "sensitivity.e_w"}) {
-    KeySpec v{name, KeyType::Number};
+  const auto params = problem.parameters();
+  for (int i : varied_parameters(problem)) {
+    KeySpec v{"sensitivity." + params[i].name, KeyType::Number};
     v.list_allowed = true;
-    v.min = 0;
-    v.max = 1;
+    static_cast<Range&>(v) = params[i].range;
     v.default_text = "[]";
-    v.help = std::string("values of ") + (name + 12) + ": one neutral curve each, and the ends of the most stable point's continuation";
+    v.help = "values of " + params[i].name + ": one neutral curve each, and the ends of the most stable point's continuation";
     k.push_back(v);
   }
-  k.push_back(positive_key("sensitivity.near", "0.3", "nubar near which the most stable point is sought"));
-  k.push_back(positive_key("sensitivity.window", "0.04", "half-width in nubar of the local trace at each continuation step"));
+  k.push_back(positive_key("sensitivity.near", "0.3", "value of `along` near which the most stable point is sought"));
+  k.push_back(positive_key("sensitivity.window", "0.04", "half-width in `along` of the local trace at each continuation step"));
   k.push_back(integer_key("sensitivity.steps", "5", 0, 200, "continuation values of the most stable point per coefficient (0: none)"));
   return k;
 }
 
-// The coefficients vary under sensitivity:, so the parameters themselves must be single values.
+// The parameters vary under sensitivity:, so the parameters themselves must be single values.
 void check_sensitivity(const SceneInput& in) {
   check_trace_keys(in);
-  for (const std::string coef : {"e_p", "e_w"}) {
-    if (in.file.numbers("sensitivity." + coef, {}).empty()) continue;
-    bool found = false;
-    for (const auto& p : in.problem->parameters()) found = found || p.name == coef;
-    if (!found) in.file.fail("sensitivity." + coef, "problem " + in.problem->name() + " has no parameter " + coef);
+  const auto params = in.problem->parameters();
+  for (int k : varied_parameters(*in.problem)) {
+    const std::string key = "sensitivity." + params[k].name;
+    if (in.file.numbers(key).empty()) continue;
+    if (params[k].name == in.file.string("neutral.along") || params[k].name == in.file.string("neutral.solve_for"))
+      in.file.fail(key, "'" + key + "' lists the parameter the boundary is traced in; list another one");
   }
   if (in.cases.size() <= 1) return;
-  for (const auto& info : in.problem->parameters())
+  for (const auto& info : params)
     if (info.name == in.varying_names.at(0))
-      in.file.fail(info.yaml_path(), "a sensitivity scene takes single parameter values; list e_p or e_w under sensitivity:");
+      in.file.fail(info.yaml_path(), "a sensitivity scene takes single parameter values; list them under sensitivity:");
+}
+
+// A sensitivity scene varies a material or wall parameter besides the two of the boundary.
+std::string sensitivity_not_applicable(const PdeProblem& problem) {
+  const std::string why = needs_parameters(problem, 3, "a boundary in two parameters moved by a third");
+  if (!why.empty() || !varied_parameters(problem).empty()) return why;
+  return "it varies material or wall parameters, and the problem has none";
 }
 
 struct Extreme {
@@ -105,15 +123,20 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   nlohmann::json summary;
   summary["families"] = nlohmann::json::array();
   summary["most_stable"] = nlohmann::json::array();
-  families << "parameter,value," << a << "," << m << ",d_over_delta,K,frequency,speed,symmetry,branch,onset,error\n";
-  sens << "parameter,value," << a << "," << m << ",d_over_delta,K,symmetry,kind,error\n";
+  // The problem's derived columns (granular flow: d_over_delta) after the two parameters.
+  std::string derived_header;
+  for (const auto& d : derived_values(*in.problem, p0.data())) derived_header += d.first + ",";
+  families << "parameter,value," << a << "," << m << "," << derived_header << "K,frequency,speed,symmetry,branch,onset,error\n";
+  sens << "parameter,value," << a << "," << m << "," << derived_header << "K,symmetry,kind,error\n";
   double largest_error = 0;
-  auto d_over_delta = [&](std::vector<double> p, double along, double mu) {
+  auto derived = [&](std::vector<double> p, double along, double mu) {
     p[base_options.along] = along;
     p[base_options.mu] = mu;
-    const auto d = in.problem->derived_columns(p.data());
-    return d.empty() ? mu : d[0].second;
+    std::string cells;
+    for (const auto& d : derived_values(*in.problem, p.data())) cells += num(d.second) + ",";
+    return cells;
   };
+  const std::string no_derived(std::count(derived_header.begin(), derived_header.end(), ','), ',');
   // The largest dominant growth at mu_max over a few values of `along`: the evidence for
   // "stable throughout" when no boundary is found.
   auto growth_at_top = [&](std::vector<double> p, const TraceOptions& o) {
@@ -126,10 +149,12 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     return g;
   };
 
-  for (const std::string coef : {"e_p", "e_w"}) {
-    const std::vector<double> values = f.numbers("sensitivity." + coef, {});
+  std::vector<std::string> listed;  // the parameters with values, for the plot
+  for (const int ci : varied_parameters(*in.problem)) {
+    const std::string coef = params[ci].name;
+    const std::vector<double> values = f.numbers("sensitivity." + coef);
     if (values.empty()) continue;
-    const int ci = in.problem->param_index(coef);
+    listed.push_back(coef);
     // 1. Families.
     for (double v : values) {
       std::vector<double> p = p0;
@@ -161,7 +186,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       for (size_t r = 0; r < c.points.size(); ++r) {
         const CurvePoint& pt = c.points[r];
         families << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << ","
-                 << num(d_over_delta(p, pt.along, pt.mu)) << "," << num(pt.K) << "," << num(pt.omega) << ","
+                 << derived(p, pt.along, pt.mu) << num(pt.K) << "," << num(pt.omega) << ","
                  << num(pt.speed) << "," << symmetry_code(pt.symmetry) << "," << pt.branch << ","
                  << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[r]) << "\n";
       }
@@ -208,7 +233,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       }
       if (!e.found && j.contains("stopped")) {
         log << "most stable point at " << coef << " = " << v << ": not found, the trace stopped: " << j["stopped"].get<std::string>() << "\n";
-        sens << coef << "," << num(v) << ",,,,,,stopped,\n";
+        sens << coef << "," << num(v) << ",,," << no_derived << ",,stopped,\n";
         summary["most_stable"].push_back(j);
         continue;
       }
@@ -219,7 +244,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
                            " although the flow is unstable at " + m + " = " + num(o.mu_max));
         log << "most stable point at " << coef << " = " << v << ": none below " << m << " = " << o.mu_max
             << " (stable, largest dominant growth there " << g << ")\n";
-        sens << coef << "," << num(v) << ",,,,,,stable,\n";
+        sens << coef << "," << num(v) << ",,," << no_derived << ",,stable,\n";
         j["stable_below_mu_max"] = true;
         j["largest_growth_at_mu_max"] = g;
         summary["most_stable"].push_back(j);
@@ -227,8 +252,8 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       }
       log << "most stable point at " << coef << " = " << v << ": " << a << " = " << e.along << ", " << m << " = " << e.mu
           << " (" << e.kind << ")\n";
-      sens << coef << "," << num(v) << "," << num(e.along) << "," << num(e.mu) << "," << num(d_over_delta(p, e.along, e.mu))
-           << "," << num(e.K) << "," << symmetry_code(e.symmetry) << "," << e.kind << "," << num(e_error) << "\n";
+      sens << coef << "," << num(v) << "," << num(e.along) << "," << num(e.mu) << "," << derived(p, e.along, e.mu)
+           << num(e.K) << "," << symmetry_code(e.symmetry) << "," << e.kind << "," << num(e_error) << "\n";
       j["error"] = e_error;
       largest_error = std::max(largest_error, e_error);
       j[a] = e.along;
@@ -244,8 +269,8 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   if (in.plot) {
     std::ostringstream g;
     g << "set terminal pngcairo noenhanced size 800,560 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
-      << "set grid\nset key top right\nset xlabel '" << a << "'\nset ylabel 'd/Delta'\n"
-      << "set title 'neutral curves for each restitution coefficient: stable above, unstable below'\n"
+      << "set grid\nset key top right\nset xlabel '" << a << "'\nset ylabel '" << (derived_header.empty() ? m : derived_header.substr(0, derived_header.find(','))) << "'\n"
+      << "set title 'neutral curves for each listed value'\n"
       << "plot ";
     // One line per family with traced points, named as families.csv names it (no shell).
     int drawn = 0;
@@ -253,16 +278,18 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       if (!fam.contains("points") || fam["points"].get<size_t>() == 0) continue;
       const std::string c = fam["parameter"].get<std::string>(), v = num(fam["value"].get<double>());
       g << (drawn++ ? ", " : "") << "'families.csv' every ::1 using 3:((strcol(1) eq '" << c << "' && strcol(2) eq '" << v
-        << "') ? $5 : NaN) with lines lw 2 title '" << c << " = " << v << "'";
+        << "') ? $" << (derived_header.empty() ? 4 : 5) << " : NaN) with lines lw 2 title '" << c << " = " << v << "'";
     }
     g << "\n";
     if (drawn) out.plot("families.png", g.str());
     std::ostringstream h;
     h << "set terminal pngcairo noenhanced size 800,560 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
-      << "set grid\nset key top left\nset xlabel 'restitution coefficient'\nset ylabel 'largest stable " << m << "'\n"
-      << "set title 'most stable point of the boundary, continued in e_p and in e_w'\n"
-      << "plot 'sensitivity.csv' every ::1 using 2:((strcol(1) eq 'e_p') ? $4 : NaN) with linespoints pt 7 lw 2 title 'in e_p', "
-      << "'sensitivity.csv' every ::1 using 2:((strcol(1) eq 'e_w') ? $4 : NaN) with linespoints pt 5 lw 2 title 'in e_w'\n";
+      << "set grid\nset key top left\nset xlabel 'parameter value'\nset ylabel 'largest stable " << m << "'\n"
+      << "set title 'most stable point of the boundary, continued in each listed parameter'\nplot ";
+    for (size_t i = 0; i < listed.size(); ++i)
+      h << (i ? ", " : "") << "'sensitivity.csv' every ::1 using 2:((strcol(1) eq '" << listed[i]
+        << "') ? $4 : NaN) with linespoints pt " << 7 - 2 * static_cast<int>(i % 3) << " lw 2 title 'in " << listed[i] << "'";
+    h << "\n";
     if (!summary["most_stable"].empty()) out.plot("sensitivity.png", h.str());  // nothing to draw with steps = 0
   }
   return 0;
@@ -272,9 +299,10 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
 
 SceneKind sensitivity_scene() {
   return {"sensitivity",
-          "neutral curves for lists of e_p and e_w, and the most stable point continued in each (families.csv, "
-          "sensitivity.csv, summary.json, families.png, sensitivity.png with sensitivity.steps > 0); section 5",
-          sensitivity_keys, check_sensitivity, run_sensitivity};
+          "neutral curves for lists of material and wall parameters (e_p, e_w), and the most stable point continued "
+          "in each (families.csv, sensitivity.csv, summary.json, families.png, sensitivity.png with sensitivity.steps > 0); "
+          "section 5",
+          sensitivity_keys, check_sensitivity, run_sensitivity, nullptr, sensitivity_not_applicable};
 }
 
 }  // namespace nc

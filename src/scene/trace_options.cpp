@@ -20,8 +20,8 @@ std::string shown_default(double v) {
 // is the scene's, declared here.
 std::vector<KeySpec> neutral_trace_keys(const PdeProblem& problem) {
   const TraceOptions d;
-  const KeySpec along = parameter_key(problem, "neutral.along", "nubar", "the parameter the curve is traced along");
-  const KeySpec mu = parameter_key(problem, "neutral.solve_for", "width",
+  const KeySpec along = parameter_key(problem, "neutral.along", presentation_of(problem).along, "the parameter the curve is traced along");
+  const KeySpec mu = parameter_key(problem, "neutral.solve_for", presentation_of(problem).solve_for,
                                    "the parameter solved for at each point (stable below its critical value)");
   KeySpec from{"neutral.from", KeyType::Number};
   from.help = "start of the range of `along`";

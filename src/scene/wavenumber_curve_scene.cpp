@@ -72,9 +72,9 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const std::vector<double>& p = in.cases[0].p;
   const PdeProblem& problem = *in.problem;
   const WavenumberCurve curve = trace_wavenumber_curve(problem, grid, p, o);
-  if (!curve.complete) throw SolveError("neutral curve in " + problem.wavenumber_name() + ": " + curve.message);
+  if (!curve.complete) throw SolveError("neutral curve in " + presentation_of(problem).wavenumber + ": " + curve.message);
 
-  const std::string kn = problem.wavenumber_name(), mn = problem.parameters()[o.mu].name, cn = problem.speed_name();
+  const std::string kn = presentation_of(problem).wavenumber, mn = problem.parameters()[o.mu].name, cn = presentation_of(problem).speed;
   std::ostringstream csv;
   csv << kn << "," << mn << ",omega," << cn << ",branch" << (verify ? ",growth" : "") << "\n";
   double worst = 0;

@@ -174,7 +174,7 @@ TEST(Hostile, WorkBoundCountedBeforeAnyRun) {
   EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_NE(ok.out.find("10000 cases"), std::string::npos) << ok.out;
   // A contour map's grid counts too (10^8 points would not fit in memory).
-  expect_refused(run_tool({kSource + "/yaml/contour_map.yaml", "--set", "map.n_nubar=10000", "--set", "map.n_d=10000"}),
+  expect_refused(run_tool({kSource + "/yaml/contour_map.yaml", "--set", "map.n_x=10000", "--set", "map.n_y=10000"}),
                  kSource + "/yaml/contour_map.yaml", {"a grid of 100000000 points"});
 }
 

@@ -46,7 +46,7 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
                              : kind == "convergence"
                                  ? "--set 'convergence.chebyshev_N=[24, 40]' --set 'convergence.fd_N=[40]' --set 'convergence.fd_orders=[4]' "
                              : kind == "contour_map"
-                                 ? "--set map.n_nubar=2 --set map.n_d=2 --set map.n_K=8 --set map.nubar_max=0.4 --set map.d_min=0.04 --set discretization.N=32 "
+                                 ? (stem == "contour_map" ? "--set map.n_x=2 --set map.n_y=2 --set map.n_K=8 --set map.x_max=0.4 --set map.y_min=0.04 --set discretization.N=32 " : "")
                              : kind == "sensitivity"
                                  ? "--set neutral.from=0.08 --set neutral.to=0.1 --set neutral.mu_min=15 --set neutral.mu_max=40 "
                                    "--set discretization.N=32 --set neutral.n_K=16 --set 'sensitivity.e_p=[0.95, 1.0]' "
@@ -474,8 +474,18 @@ TEST(Scenes, KeysPerProblem) {
   EXPECT_NE(text.find("state.Re = 5772.22"), std::string::npos) << text;
   EXPECT_NE(text.find("critical.solve_for = (required)  [solve_for is a parameter of problem plane_poiseuille, one of Re]"),
             std::string::npos);
-  EXPECT_NE(text.find("neutral.along = (required)"), std::string::npos);
-  EXPECT_NE(text.find("neutral.solve_for = (required)"), std::string::npos);
+  // One parameter: a boundary in two parameters does not apply, and --keys says why.
+  EXPECT_NE(text.find("scene: neutral_curve - "), std::string::npos);
+  EXPECT_NE(text.find("  does not apply to problem plane_poiseuille: a boundary traced in one parameter while solving for "
+                      "another needs 2 parameters and the problem has 1 (Re)"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("neutral.along"), std::string::npos);
+  // The axes of a contour map and the eigenfunction's field offer the problem's own names.
+  EXPECT_NE(text.find("map.x = alpha  [x is a parameter, derived column or the wavenumber of problem plane_poiseuille, one of "
+                      "Re, alpha]"),
+            std::string::npos);
+  EXPECT_NE(text.find("eigenfunction.field = u  [field is a field of problem plane_poiseuille, one of u, v, p]"), std::string::npos);
   const std::string bad = std::string(NEUTRAL_BINARY) + " --keys --problem plane_poiseulle > /dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
 }
@@ -601,4 +611,84 @@ TEST(Scenes, NeutralCurveSwitchCarriesItsError) {
   expect_error_column(out / "switches.csv", "error", 1e-3, false, 1);
   expect_error_column(out / "switches.csv", "along_error", 1e-3, false, 1);
   expect_error_column(out / "neutral_curve.csv", "error", 1e-3);
+}
+
+// Issue 12: a contour map in (alpha, Re), the wavenumber as an axis (yaml/orr_sommerfeld_map.yaml
+// at its own size, N = 64, 13 x 11 points): its zero contour passes between Re = 5600 and 5800
+// at alpha = 1.02, around Orszag's (1971) critical point Re_c = 5772.22, alpha_c = 1.02056.
+TEST(Scenes, OrrSommerfeldContourMapInAlphaAndRe) {
+  const fs::path out = run_scene("orr_sommerfeld_map");
+  EXPECT_EQ(first_line(out / "contour_map.csv"), "alpha,Re,growth,symmetry,error,growth_error");
+  const auto rows = read_csv(out / "contour_map.csv");
+  ASSERT_EQ(rows.size(), 13u * 11u);
+  int unstable_at_5800 = 0;
+  for (const auto& r : rows) {
+    const double Re = cell(r, "Re"), alpha = cell(r, "alpha"), g = cell(r, "growth");
+    if (Re <= 5600 + 1e-9) EXPECT_LT(g, 0) << "alpha " << alpha << ", Re " << Re;
+    if (std::abs(Re - 5800) < 1e-9 && g > 0) {
+      ++unstable_at_5800;
+      EXPECT_NEAR(alpha, 1.02, 0.021);
+      EXPECT_EQ(r.at("symmetry"), "S");
+    }
+  }
+  EXPECT_GE(unstable_at_5800, 1);
+  // Re_c by linear interpolation of the growth at alpha = 1.02 between Re = 5600 and 5800.
+  double g56 = NAN, g58 = NAN;
+  for (const auto& r : rows)
+    if (std::abs(cell(r, "alpha") - 1.02) < 1e-9) {
+      if (std::abs(cell(r, "Re") - 5600) < 1e-9) g56 = cell(r, "growth");
+      if (std::abs(cell(r, "Re") - 5800) < 1e-9) g58 = cell(r, "growth");
+    }
+  const double Re_c = 5600 + 200 * g56 / (g56 - g58);
+  EXPECT_NEAR(Re_c, 5772.22, KNOWN_RE_C_TOLERANCE);
+}
+
+// Issue 12: eigenfunctions of any field by name; the column is headed by the field it holds
+// (plane Poiseuille's default is its first field, u; before, it was headed "nu"). The panel at
+// Orszag's critical point (alpha 1.02056, Re 5772.22) is neutral (growth within 1e-5 of 0:
+// Re_c = 5772.2218 at N = 64) with c = 0.264.
+TEST(Scenes, EigenfunctionOfAFieldByName) {
+  const fs::path yaml = fs::temp_directory_path() / "neutral_scene_eigenfunction_os.yaml";
+  std::ofstream(yaml) << "scene: eigenfunction\nproblem: plane_poiseuille\npanels:\n  - {alpha: 1.02056, Re: 5772.22}\n"
+                         "eigenfunction: {n_X: 11, n_Y: 11}\ndiscretization: {method: chebyshev, N: 64}\noutput: {plot: false}\n";
+  for (const std::string field : {"", "v"}) {
+    const fs::path out = fs::temp_directory_path() / ("neutral_scene_eigenfunction_os_" + field);
+    fs::remove_all(out);
+    const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml.string() + " --out " + out.string() +
+                            (field.empty() ? "" : " --set eigenfunction.field=" + field) + " > " + out.string() + ".log 2>&1";
+    ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << cmd;
+    EXPECT_EQ(first_line(out / "eigenfunction.csv"), "X,Y," + (field.empty() ? std::string("u") : field));
+    const nlohmann::json j = read_json(out / "modes.json");
+    EXPECT_LT(std::abs(j["panels"][0]["growth"].get<double>()), 1e-5);
+    EXPECT_NEAR(j["panels"][0]["speed"].get<double>(), 0.264, 0.0005);
+    // max |f| = 1 over the nodes: the interpolated table stays within it.
+    double largest = 0;
+    for (const auto& r : read_csv(out / "eigenfunction.csv")) largest = std::max(largest, std::abs(cell(r, field.empty() ? "u" : field)));
+    EXPECT_LE(largest, 1 + 1e-9);
+    EXPECT_GT(largest, 0.5);
+  }
+}
+
+// Issue 12: a scene kind that does not apply to the problem is bad input (exit 2) saying why:
+// a neutral curve of plane Poiseuille flow (one parameter) and a sensitivity scene of
+// Rayleigh-Benard convection (two parameters, none left to vary).
+TEST(Scenes, KindsThatDoNotApplyExitTwoSayingWhy) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"scene: neutral_curve\nproblem: plane_poiseuille\nneutral: {from: 1, to: 2}\n",
+       "scene kind neutral_curve does not apply to problem plane_poiseuille: a boundary traced in one parameter while "
+       "solving for another needs 2 parameters and the problem has 1 (Re); scene wavenumber_curve traces the neutral "
+       "curve in (alpha, a parameter)"},
+      {"scene: sensitivity\nproblem: rayleigh_benard\n",
+       "scene kind sensitivity does not apply to problem rayleigh_benard: a boundary in two parameters moved by a third "
+       "needs 3 parameters and the problem has 2 (Ra, Pr)"}};
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const fs::path yaml = fs::temp_directory_path() / ("neutral_scene_not_applicable_" + std::to_string(i) + ".yaml");
+    std::ofstream(yaml) << cases[i].first;
+    const std::string log = yaml.string() + ".log";
+    const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml.string() + " --check > " + log + " 2>&1";
+    EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2) << cmd;
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(cases[i].second), std::string::npos) << text;
+  }
 }

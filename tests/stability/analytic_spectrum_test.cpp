@@ -26,8 +26,6 @@ class AdvectionDiffusion : public ProblemModel<AdvectionDiffusion> {
   void base_guess(double*, double, double* b) const override { b[0] = 0.1; }
   std::vector<std::pair<std::string, double>> base_summary(const double*, const std::vector<std::vector<double>>&,
                                                            const std::vector<double>&) const override { return {}; }
-  std::vector<int> profile_fields() const override { return {0}; }
-  std::vector<std::string> sweep_columns() const override { return {}; }
   template <class S> void interior_t(const S* p, const Jet<S>* q, const S* qt, S* r) const {
     r[0] = -qt[0] + (-p[0] * dX(q[0]) + dX(dX(q[0])) + dY(dY(q[0]))).v;
   }

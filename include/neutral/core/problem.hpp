@@ -108,16 +108,6 @@ class PdeProblem {
   // fields q[f][i] and quadrature weights.
   virtual std::vector<std::pair<std::string, double>> base_summary(
       const double* p, const std::vector<std::vector<double>>& q, const std::vector<double>& weights) const = 0;
-  // Full fields written to profile files, in order.
-  virtual std::vector<int> profile_fields() const = 0;
-  // Columns of a base-state sweep table: parameter names or base_summary names.
-  virtual std::vector<std::string> sweep_columns() const = 0;
-  // Names of the wavenumber and of the phase speed -Im(Omega)/K in this problem's literature.
-  virtual std::string wavenumber_name() const { return "K"; }
-  virtual std::string speed_name() const { return "speed"; }
-  // Quantities derived from the parameters that tables of critical points carry after the
-  // parameters themselves (e.g. d/Delta = 1/width).
-  virtual std::vector<std::pair<std::string, double>> derived_columns(const double* /*p*/) const { return {}; }
   // Rules joining several parameters (beyond each one's range). Returns the name of the
   // parameter to blame and the rule broken, or an empty name when p is admissible.
   virtual std::pair<std::string, std::string> check_parameters(const double* /*p*/) const { return {}; }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "neutral/core/presentation.hpp"
 #include "neutral/core/problem.hpp"
 #include "neutral/discretization/grid.hpp"
 #include "neutral/scene/config.hpp"
@@ -51,6 +52,9 @@ struct SceneKind {
   // Optional: parameter points each case computes (a contour map's grid), for the work bound;
   // read from the validated file. Null: one.
   std::function<double(const SceneFile&)> points_per_case = nullptr;
+  // Optional: why the kind does not apply to a problem (a neutral curve of a problem with one
+  // parameter), or empty where it does. Null: it applies to every problem.
+  std::function<std::string(const PdeProblem&)> not_applicable = nullptr;
 };
 
 const std::vector<SceneKind>& scene_kinds();
