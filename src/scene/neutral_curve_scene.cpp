@@ -31,7 +31,8 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   // The boundary's gradient in every material and wall parameter (boundary_gradient.hpp), and
   // in `along` (the curve's own slope, which a switch's movement needs): appended columns.
   std::vector<int> gparams = {o.along};
-  for (int k : gradient_parameters(*in.problem)) gparams.push_back(k);
+  for (int k : gradient_parameters(*in.problem))
+    if (k != o.along && k != o.mu) gparams.push_back(k);  // a material `along` is there already
   auto dname = [&](const std::string& of, int k) { return "d" + of + "_d" + params[k].name; };
   double trace_seconds = 0, gradient_seconds = 0;
   for (const auto& c : in.cases) {

@@ -231,7 +231,8 @@ TEST(OwnProblem, WavenumberCurve) {
 // The traced boundary is the line r = pi^2 D at K = 2, one symmetric finite-K branch.
 TEST(OwnProblem, NeutralCurve) {
   const fs::path n = run_own("neutral_curve");
-  EXPECT_EQ(header(n / "neutral_curve.csv").substr(0, 50), "D,r,K,frequency,speed,symmetry,branch,onset,error,K");
+  // The gradient in U, then the curve's own slope dr_dD (D is a material parameter: once).
+  EXPECT_EQ(header(n / "neutral_curve.csv"), "D,r,K,frequency,speed,symmetry,branch,onset,error,K_error,dr_dU,dr_dD");
   const auto rows = csv(n / "neutral_curve.csv");
   ASSERT_GE(rows.size(), 2u);
   EXPECT_NEAR(at(rows.front(), "D"), 0.6, 1e-12);

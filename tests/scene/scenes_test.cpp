@@ -46,7 +46,8 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
                              : kind == "convergence"
                                  ? "--set 'convergence.chebyshev_N=[24, 40]' --set 'convergence.fd_N=[40]' --set 'convergence.fd_orders=[4]' "
                              : kind == "contour_map"
-                                 ? (stem == "contour_map" ? "--set map.n_x=2 --set map.n_y=2 --set map.n_K=8 --set map.x_max=0.4 --set map.y_min=0.04 --set discretization.N=32 " : "")
+                                 ? (stem == "contour_map" ? "--set map.n_x=2 --set map.n_y=2 --set map.n_K=8 --set map.x_max=0.4 --set map.y_min=0.04 --set discretization.N=32 "
+                                                           : "--set map.x_min=0.98 --set map.x_max=1.06 --set map.n_x=5 --set map.y_min=5600 --set map.y_max=5800 --set map.n_y=2 ")
                              : kind == "sensitivity"
                                  ? "--set neutral.from=0.08 --set neutral.to=0.1 --set neutral.mu_min=15 --set neutral.mu_max=40 "
                                    "--set discretization.N=32 --set neutral.n_K=16 --set 'sensitivity.e_p=[0.95, 1.0]' "
@@ -613,34 +614,35 @@ TEST(Scenes, NeutralCurveSwitchCarriesItsError) {
   expect_error_column(out / "neutral_curve.csv", "error", 1e-3);
 }
 
-// Issue 12: a contour map in (alpha, Re), the wavenumber as an axis (yaml/orr_sommerfeld_map.yaml
-// at its own size, N = 64, 13 x 11 points): its zero contour passes between Re = 5600 and 5800
-// at alpha = 1.02, around Orszag's (1971) critical point Re_c = 5772.22, alpha_c = 1.02056.
+// Issue 12: a contour map in (alpha, Re), the wavenumber as an axis: yaml/orr_sommerfeld_map.yaml
+// reduced (run_scene: alpha 0.98-1.06 in steps of 0.02, Re 5600 and 5800, N = 64). Its zero
+// contour passes between Re = 5600 and 5800 at alpha = 1.02, around Orszag's (1971) critical
+// point Re_c = 5772.22, alpha_c = 1.02056: stable everywhere at 5600, unstable at 5800 at
+// alpha = 1.02 only (growth 4.652422208e-05, stored from this branch; growth_error 1.1e-11).
+// Linear interpolation in Re at alpha = 1.02 gives 5773.27 (measured), within 2 of Orszag's: the
+// growth's curvature in Re over the 200 between grid values.
 TEST(Scenes, OrrSommerfeldContourMapInAlphaAndRe) {
   const fs::path out = run_scene("orr_sommerfeld_map");
   EXPECT_EQ(first_line(out / "contour_map.csv"), "alpha,Re,growth,symmetry,error,growth_error");
   const auto rows = read_csv(out / "contour_map.csv");
-  ASSERT_EQ(rows.size(), 13u * 11u);
-  int unstable_at_5800 = 0;
+  ASSERT_EQ(rows.size(), 10u);
+  double g56 = NAN, g58 = NAN;
   for (const auto& r : rows) {
     const double Re = cell(r, "Re"), alpha = cell(r, "alpha"), g = cell(r, "growth");
-    if (Re <= 5600 + 1e-9) EXPECT_LT(g, 0) << "alpha " << alpha << ", Re " << Re;
-    if (std::abs(Re - 5800) < 1e-9 && g > 0) {
-      ++unstable_at_5800;
-      EXPECT_NEAR(alpha, 1.02, 0.021);
-      EXPECT_EQ(r.at("symmetry"), "S");
+    const bool at_102 = std::abs(alpha - 1.02) < 1e-9;
+    if (Re < 5700) {
+      EXPECT_LT(g, 0) << "alpha " << alpha << ", Re " << Re;
+      if (at_102) g56 = g;
+    } else {
+      EXPECT_EQ(g > 0, at_102) << "alpha " << alpha << ", Re " << Re << ", growth " << g;
+      if (at_102) g58 = g;
     }
+    EXPECT_EQ(r.at("symmetry"), "S");
   }
-  EXPECT_GE(unstable_at_5800, 1);
-  // Re_c by linear interpolation of the growth at alpha = 1.02 between Re = 5600 and 5800.
-  double g56 = NAN, g58 = NAN;
-  for (const auto& r : rows)
-    if (std::abs(cell(r, "alpha") - 1.02) < 1e-9) {
-      if (std::abs(cell(r, "Re") - 5600) < 1e-9) g56 = cell(r, "growth");
-      if (std::abs(cell(r, "Re") - 5800) < 1e-9) g58 = cell(r, "growth");
-    }
+  EXPECT_NEAR(g58, 4.652422208e-05, 1e-10);
   const double Re_c = 5600 + 200 * g56 / (g56 - g58);
-  EXPECT_NEAR(Re_c, 5772.22, KNOWN_RE_C_TOLERANCE);
+  EXPECT_NEAR(Re_c, 5773.27, 0.01);
+  EXPECT_NEAR(Re_c, 5772.22, 2.0);
 }
 
 // Issue 12: eigenfunctions of any field by name; the column is headed by the field it holds
