@@ -24,20 +24,15 @@
 #include "kinds.hpp"
 #include "parabola.hpp"
 #include "neutral/base/base_state.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/brute_force.hpp"
 
 namespace nc {
 namespace {
 
-// The parameters a sensitivity scene may vary: the material and wall parameters, in the
-// problem's order (the order of the families in families.csv).
-std::vector<int> varied_parameters(const PdeProblem& problem) {
-  std::vector<int> out;
-  const auto params = problem.parameters();
-  for (size_t k = 0; k < params.size(); ++k)
-    if (params[k].role == ParamRole::Material || params[k].role == ParamRole::Wall) out.push_back(static_cast<int>(k));
-  return out;
-}
+// The parameters a sensitivity scene may vary are those a boundary's gradient is taken in, the
+// material and wall parameters, in the problem's order (the order of families.csv).
+std::vector<int> varied_parameters(const PdeProblem& problem) { return gradient_parameters(problem); }
 
 std::vector<KeySpec> sensitivity_keys(const PdeProblem& problem) {
   std::vector<KeySpec> k = neutral_trace_keys(problem);

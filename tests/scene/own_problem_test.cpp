@@ -26,9 +26,11 @@
 
 #include "neutral/core/registry.hpp"
 #include "neutral/scene/scene.hpp"
+#include "scene/result_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace nc;
+using namespace nc::result_files;
 
 namespace {
 
@@ -108,46 +110,6 @@ fs::path run_own(const std::string& stem, const std::vector<std::string>& sets =
   return dir;
 }
 
-std::vector<std::map<std::string, std::string>> csv(const fs::path& p) {
-  std::ifstream in(p);
-  auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    return cells;
-  };
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> row;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-std::string header(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
-
-double at(const std::map<std::string, std::string>& row, const std::string& name) {
-  const auto it = row.find(name);
-  EXPECT_NE(it, row.end()) << "no column " << name;
-  return it == row.end() ? NAN : std::stod(it->second);
-}
-
-nlohmann::json json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 }  // namespace
 
 TEST(OwnProblem, IsRegisteredBesideTheToolsOwn) {
@@ -163,26 +125,27 @@ TEST(OwnProblem, IsRegisteredBesideTheToolsOwn) {
 // u = 0: the base state of a linear homogeneous problem, to Newton's round-off.
 TEST(OwnProblem, BaseStateAndSweep) {
   const fs::path b = run_own("base_state");
-  EXPECT_EQ(header(b / "profile.csv"), "Y,u");
-  EXPECT_LT(std::abs(json(b / "summary.json")["u_center"].get<double>()), 1e-12);
+  EXPECT_EQ(first_line(b / "profile.csv"), "Y,u");
+  EXPECT_LT(std::abs(read_json(b / "summary.json")["u_center"].get<double>()), 1e-12);
   const fs::path s = run_own("base_sweep");
-  const auto rows = csv(s / "sweep.csv");
+  const auto rows = read_csv(s / "sweep.csv");
   ASSERT_GE(rows.size(), 2u);
-  for (const auto& r : rows) EXPECT_LT(std::abs(at(r, "u_center")), 1e-12);
-  EXPECT_NEAR(at(rows.back(), "r"), 5, 1e-9);
+  for (const auto& r : rows) EXPECT_LT(std::abs(cell(r, "u_center")), 1e-12);
+  EXPECT_NEAR(cell(rows.back(), "r"), 5, 1e-9);
 }
 
 // r = 12, D = 1, U = 0.5: the dominant mode at K = 2, growth 12 - pi^2, speed 0.5.
 TEST(OwnProblem, Dispersion) {
   const fs::path d = run_own("dispersion");
-  const auto j = json(d / "dominant.json");
+  const auto j = read_json(d / "dominant.json");
   EXPECT_NEAR(j["K"].get<double>(), 2, 1e-5);
   EXPECT_NEAR(j["growth"].get<double>(), growth(12, 1, 2), 1e-8);
   EXPECT_NEAR(j["speed"].get<double>(), 0.5, 1e-8);
   EXPECT_EQ(j["symmetry"], "S");
-  for (const auto& r : csv(d / "dispersion.csv")) {
-    const int n = r.at("symmetry") == "S" ? 2 * static_cast<int>(at(r, "rank")) - 1 : 2 * static_cast<int>(at(r, "rank"));
-    EXPECT_NEAR(at(r, "growth"), growth(12, 1, at(r, "K"), n), 1e-6 * std::abs(growth(12, 1, at(r, "K"), n)))
+  for (const auto& r : read_csv(d / "dispersion.csv")) {
+    // rank 0, 1, 2: n = 1, 3, 5 in S and 2, 4, 6 in A.
+    const int n = 2 * static_cast<int>(cell(r, "rank")) + (r.at("symmetry") == "S" ? 1 : 2);
+    EXPECT_NEAR(cell(r, "growth"), growth(12, 1, cell(r, "K"), n), 1e-6 * std::abs(growth(12, 1, cell(r, "K"), n)))
         << r.at("symmetry") << " rank " << r.at("rank") << " K " << r.at("K");
   }
 }
@@ -191,57 +154,57 @@ TEST(OwnProblem, Dispersion) {
 // the centreline.
 TEST(OwnProblem, Eigenfunction) {
   const fs::path e = run_own("eigenfunction");
-  EXPECT_EQ(header(e / "eigenfunction.csv"), "panel,X,Y,u");
-  const auto j = json(e / "modes.json");
+  EXPECT_EQ(first_line(e / "eigenfunction.csv"), "panel,X,Y,u");
+  const auto j = read_json(e / "modes.json");
   EXPECT_NEAR(j["panels"][0]["growth"].get<double>(), growth(12, 1, 2), 1e-8);
   EXPECT_NEAR(j["panels"][1]["growth"].get<double>(), growth(10, 1, 1.5, 2), 1e-8);
   EXPECT_EQ(j["panels"][1]["symmetry"], "A");
-  for (const auto& r : csv(e / "eigenfunction.csv")) {
-    if (at(r, "X") != 0) continue;
-    const double Y = at(r, "Y");
-    if (at(r, "panel") == 0) EXPECT_NEAR(at(r, "u"), std::cos(M_PI * Y), 1e-6) << "Y " << Y;
-    if (at(r, "panel") == 1) EXPECT_NEAR(std::abs(at(r, "u")), std::abs(std::sin(2 * M_PI * Y)), 1e-6) << "Y " << Y;
+  for (const auto& r : read_csv(e / "eigenfunction.csv")) {
+    if (cell(r, "X") != 0) continue;
+    const double Y = cell(r, "Y");
+    if (cell(r, "panel") == 0) EXPECT_NEAR(cell(r, "u"), std::cos(M_PI * Y), 1e-6) << "Y " << Y;
+    if (cell(r, "panel") == 1) EXPECT_NEAR(std::abs(cell(r, "u")), std::abs(std::sin(2 * M_PI * Y)), 1e-6) << "Y " << Y;
   }
 }
 
 // r_c = D pi^2 = 0.8 pi^2 at K_c = 2, speed U = 0.5; against N too.
 TEST(OwnProblem, CriticalPointAndConvergence) {
-  const auto j = json(run_own("critical_point") / "critical.json");
+  const auto j = read_json(run_own("critical_point") / "critical.json");
   EXPECT_NEAR(j["r"].get<double>(), 0.8 * M_PI * M_PI, 1e-9);
   EXPECT_NEAR(j["K"].get<double>(), 2, 1e-7);
   EXPECT_NEAR(j["speed"].get<double>(), 0.5, 1e-9);
-  const auto rows = csv(run_own("convergence") / "convergence.csv");
+  const auto rows = read_csv(run_own("convergence") / "convergence.csv");
   ASSERT_EQ(rows.size(), 3u);
-  for (const auto& r : rows) EXPECT_NEAR(at(r, "mu"), M_PI * M_PI, 1e-6 * M_PI * M_PI) << r.at("method") << " " << r.at("N");
+  for (const auto& r : rows) EXPECT_NEAR(cell(r, "mu"), M_PI * M_PI, 1e-6 * M_PI * M_PI) << r.at("method") << " " << r.at("N");
 }
 
 // Every point of the traced r(K) on (4 - K^2)^2 + pi^2; the minimum at the critical point.
 TEST(OwnProblem, WavenumberCurve) {
   const fs::path w = run_own("wavenumber_curve");
-  EXPECT_EQ(header(w / "neutral_curve.csv"), "K,r,omega,speed,branch,growth");
-  const auto rows = csv(w / "neutral_curve.csv");
+  EXPECT_EQ(first_line(w / "neutral_curve.csv"), "K,r,omega,speed,branch,growth");
+  const auto rows = read_csv(w / "neutral_curve.csv");
   ASSERT_GE(rows.size(), 5u);
   for (const auto& r : rows) {
-    const double K = at(r, "K");
-    EXPECT_NEAR(at(r, "r"), std::pow(4 - K * K, 2) + M_PI * M_PI, 1e-7 * at(r, "r")) << "K " << K;
+    const double K = cell(r, "K");
+    EXPECT_NEAR(cell(r, "r"), std::pow(4 - K * K, 2) + M_PI * M_PI, 1e-7 * cell(r, "r")) << "K " << K;
   }
-  EXPECT_NEAR(json(w / "critical.json")["r"].get<double>(), M_PI * M_PI, 1e-8);
+  EXPECT_NEAR(read_json(w / "critical.json")["r"].get<double>(), M_PI * M_PI, 1e-8);
 }
 
 // The traced boundary is the line r = pi^2 D at K = 2, one symmetric finite-K branch.
 TEST(OwnProblem, NeutralCurve) {
   const fs::path n = run_own("neutral_curve");
   // The gradient in U, then the curve's own slope dr_dD (D is a material parameter: once).
-  EXPECT_EQ(header(n / "neutral_curve.csv"), "D,r,K,frequency,speed,symmetry,branch,onset,error,K_error,dr_dU,dr_dD");
-  const auto rows = csv(n / "neutral_curve.csv");
+  EXPECT_EQ(first_line(n / "neutral_curve.csv"), "D,r,K,frequency,speed,symmetry,branch,onset,error,K_error,dr_dU,dr_dD");
+  const auto rows = read_csv(n / "neutral_curve.csv");
   ASSERT_GE(rows.size(), 2u);
-  EXPECT_NEAR(at(rows.front(), "D"), 0.6, 1e-12);
-  EXPECT_NEAR(at(rows.back(), "D"), 1.0, 1e-12);
+  EXPECT_NEAR(cell(rows.front(), "D"), 0.6, 1e-12);
+  EXPECT_NEAR(cell(rows.back(), "D"), 1.0, 1e-12);
   for (const auto& r : rows) {
-    EXPECT_NEAR(at(r, "r"), M_PI * M_PI * at(r, "D"), 1e-8) << r.at("D");
-    EXPECT_NEAR(at(r, "K"), 2, 1e-6);
-    EXPECT_NEAR(at(r, "dr_dD"), M_PI * M_PI, 1e-5);
-    EXPECT_NEAR(at(r, "dr_dU"), 0, 1e-6);
+    EXPECT_NEAR(cell(r, "r"), M_PI * M_PI * cell(r, "D"), 1e-8) << r.at("D");
+    EXPECT_NEAR(cell(r, "K"), 2, 1e-6);
+    EXPECT_NEAR(cell(r, "dr_dD"), M_PI * M_PI, 1e-5);
+    EXPECT_NEAR(cell(r, "dr_dU"), 0, 1e-6);
     EXPECT_EQ(r.at("symmetry") + r.at("onset"), "Sfinite-K");
   }
 }
@@ -250,28 +213,28 @@ TEST(OwnProblem, NeutralCurve) {
 // over K, at K = 2.
 TEST(OwnProblem, ContourMaps) {
   const fs::path k = run_own("contour_map");
-  EXPECT_EQ(header(k / "contour_map.csv"), "K,r,growth,symmetry,error,growth_error");
-  const auto rows = csv(k / "contour_map.csv");
+  EXPECT_EQ(first_line(k / "contour_map.csv"), "K,r,growth,symmetry,error,growth_error");
+  const auto rows = read_csv(k / "contour_map.csv");
   ASSERT_EQ(rows.size(), 9u);
-  for (const auto& r : rows) EXPECT_NEAR(at(r, "growth"), growth(at(r, "r"), 1, at(r, "K")), 1e-8);
+  for (const auto& r : rows) EXPECT_NEAR(cell(r, "growth"), growth(cell(r, "r"), 1, cell(r, "K")), 1e-8);
   const fs::path p = run_own("contour_map_parameters");
-  EXPECT_EQ(header(p / "contour_map.csv"), "D,r,growth,K,symmetry,error,growth_error");
-  const auto prow = csv(p / "contour_map.csv");
+  EXPECT_EQ(first_line(p / "contour_map.csv"), "D,r,growth,K,symmetry,error,growth_error");
+  const auto prow = read_csv(p / "contour_map.csv");
   ASSERT_EQ(prow.size(), 4u);
   for (const auto& r : prow) {
-    EXPECT_NEAR(at(r, "growth"), growth(at(r, "r"), at(r, "D"), 2), 1e-7);
-    EXPECT_NEAR(at(r, "K"), 2, 1e-4);
+    EXPECT_NEAR(cell(r, "growth"), growth(cell(r, "r"), cell(r, "D"), 2), 1e-7);
+    EXPECT_NEAR(cell(r, "K"), 2, 1e-4);
   }
 }
 
 // Families in U: the same boundary r = pi^2 D for each U, moving at speed U.
 TEST(OwnProblem, Sensitivity) {
   const fs::path s = run_own("sensitivity");
-  const auto rows = csv(s / "families.csv");
+  const auto rows = read_csv(s / "families.csv");
   ASSERT_GE(rows.size(), 4u);
   for (const auto& r : rows) {
     EXPECT_EQ(r.at("parameter"), "U");
-    EXPECT_NEAR(at(r, "r"), M_PI * M_PI * at(r, "D"), 1e-8);
-    EXPECT_NEAR(at(r, "speed"), at(r, "value"), 1e-8);
+    EXPECT_NEAR(cell(r, "r"), M_PI * M_PI * cell(r, "D"), 1e-8);
+    EXPECT_NEAR(cell(r, "speed"), cell(r, "value"), 1e-8);
   }
 }

@@ -14,20 +14,15 @@
 #include <nlohmann/json.hpp>
 
 #include "base_fixture.hpp"
+#include "scene/result_files.hpp"
 #include "neutral/scene/scene.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 namespace fs = std::filesystem;
 using namespace nc;
+using namespace nc::result_files;
 
 namespace {
-
-std::string first_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
 
 // Runs a scene through the executable; returns the output directory.
 // Reduced size: base scenes at N = 32; stability scenes keep their N (point C needs 64 for its
@@ -61,41 +56,6 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 0) << cmd;
   return out;
-}
-
-// The rows of a CSV file as maps from its header's names to the text of each cell (so that a
-// column appended later does not move what a test reads).
-std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    return cells;
-  };
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> row;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-double cell(const std::map<std::string, std::string>& row, const std::string& name) {
-  const auto it = row.find(name);
-  EXPECT_NE(it, row.end()) << "no column " << name;
-  return it == row.end() ? NAN : std::stod(it->second);
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 // Relative agreement to 1e-9: a stored answer printed with 10 significant digits (%.10g).
@@ -663,10 +623,11 @@ TEST(Scenes, EigenfunctionOfAFieldByName) {
     const nlohmann::json j = read_json(out / "modes.json");
     EXPECT_LT(std::abs(j["panels"][0]["growth"].get<double>()), 1e-5);
     EXPECT_NEAR(j["panels"][0]["speed"].get<double>(), 0.264, 0.0005);
-    // max |f| = 1 over the nodes: the interpolated table stays within it.
+    // max |f| = 1 over the nodes: the table, interpolated between them, stays near it (the
+    // polynomial may rise above the largest node by its curvature over a node spacing).
     double largest = 0;
     for (const auto& r : read_csv(out / "eigenfunction.csv")) largest = std::max(largest, std::abs(cell(r, field.empty() ? "u" : field)));
-    EXPECT_LE(largest, 1 + 1e-9);
+    EXPECT_LE(largest, 1 + 1e-3);
     EXPECT_GT(largest, 0.5);
   }
 }
