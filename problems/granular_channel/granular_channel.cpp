@@ -66,6 +66,7 @@ Presentation presentation() {
   Presentation s;
   s.profile_fields = {"u", "nu", "T"};
   s.sweep_columns = {"width", "nubar", "A", "ubar", "flux"};
+  s.sweep_plot = {"ubar", "flux"};  // figure 5
   s.derived = {{"d_over_delta", "width", "d/Delta = 1/width, C of eq. (14b): the ordinate of figure 6"}};
   s.eigenfunction_field = "nu";  // the density perturbation of figures 8, 10, 12 and 14
   s.along = "nubar";             // figure 6's plane

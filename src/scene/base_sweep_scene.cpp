@@ -164,13 +164,19 @@ double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const 
   if (tolerance > 0) summary["tolerance"] = tolerance;
   out.write_json("summary.json", summary);
 
-  if (in.plot) {
-    // One panel per summary column after the continued parameter (figure 5: ubar and flux).
-    std::vector<int> ycols;
-    for (const std::string name : {"ubar", "flux"}) {
-      const auto it = std::find(cols.begin(), cols.end(), name);
-      if (it != cols.end()) ycols.push_back(static_cast<int>(it - cols.begin()));
-    }
+  // One panel per column the problem draws (figure 5: ubar and flux); by default every summary
+  // column that is not a parameter.
+  std::vector<int> ycols;
+  std::vector<std::string> drawn = presentation_of(*in.problem).sweep_plot;
+  if (drawn.empty())
+    for (const auto& name : summary_names)
+      if (std::none_of(params.begin(), params.end(), [&](const ParamInfo& i) { return i.name == name; })) drawn.push_back(name);
+  for (const std::string& name : drawn) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    if (it != cols.end()) ycols.push_back(static_cast<int>(it - cols.begin()));
+  }
+  if (in.plot && ycols.empty()) log << "no plot: no summary value among the sweep's columns\n";
+  if (in.plot && !ycols.empty()) {
     const int xcol = static_cast<int>(std::find(cols.begin(), cols.end(), par) - cols.begin());
     std::ostringstream g;
     g << "set terminal pngcairo noenhanced size " << 480 * ycols.size() << ",420 font 'Sans,10'\nset output OUT\n"

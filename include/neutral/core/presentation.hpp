@@ -26,6 +26,7 @@ struct Presentation {
   std::string speed = "speed";              // -Im(Omega)/K; plane Poiseuille: c
   std::vector<std::string> profile_fields;  // fields of base-state profiles; empty: every field
   std::vector<std::string> sweep_columns;   // parameter or base_summary names of sweep tables
+  std::vector<std::string> sweep_plot;      // those drawn, a panel each; empty: the summary values
   std::vector<DerivedColumn> derived;       // after the parameters in tables of boundary points
   std::string eigenfunction_field;          // eigenfunction scenes' default field; empty: the first
   // Defaults of the keys that name parameters: the plane of boundary scenes (neutral.along,
