@@ -57,7 +57,7 @@ std::vector<Panel> read_panels(const SceneInput& in) {
   const YAML::Node list = *in.file.find("panels");
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node e = list[i];
-    if (!e.IsMap()) in.file.fail_at(e, "each entry of 'panels' is a map such as {" + K + ": 0.68, nubar: 0.15}");
+    if (!e.IsMap()) in.file.fail_at(e, "each entry of 'panels' is a map such as {" + K + ": 0.68}");
     Panel panel;
     panel.p = in.cases[0].p;
     bool has_k = false;
