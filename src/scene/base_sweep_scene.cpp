@@ -18,7 +18,7 @@ namespace nc {
 namespace {
 
 std::vector<KeySpec> sweep_keys(const PdeProblem& problem) {
-  const KeySpec par = parameter_key(problem, "sweep.parameter", "nubar", "the parameter to continue in");
+  const KeySpec par = parameter_key(problem, "sweep.parameter", presentation_of(problem).along, "the parameter to continue in");
   KeySpec from{"sweep.from", KeyType::Number};
   from.help = "start value of the continuation parameter";
   KeySpec to{"sweep.to", KeyType::Number};
@@ -43,13 +43,13 @@ std::pair<double, double> peak(const std::vector<std::vector<double>>& rows, int
 double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const OutputDir& out, std::ostream& log) {
   const BaseSystem system(*in.problem, grid);
   const auto params = in.problem->parameters();
-  const std::string par = in.file.string("sweep.parameter", "nubar");
+  const std::string par = in.file.string("sweep.parameter");
   const int ip = in.problem->param_index(par);
   const double from = in.file.number("sweep.from", 0), to = in.file.number("sweep.to", 0);
   const double max_step = in.file.number("sweep.max_step", std::abs(to - from) / 40);
 
   // Columns: the problem's sweep columns, then the continued and varying parameters not among them.
-  std::vector<std::string> cols = in.problem->sweep_columns();
+  std::vector<std::string> cols = presentation_of(*in.problem).sweep_columns;
   for (const auto& n : in.varying_names)
     if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);
   if (std::find(cols.begin(), cols.end(), par) == cols.end()) cols.push_back(par);
@@ -164,13 +164,19 @@ double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const 
   if (tolerance > 0) summary["tolerance"] = tolerance;
   out.write_json("summary.json", summary);
 
-  if (in.plot) {
-    // One panel per summary column after the continued parameter (figure 5: ubar and flux).
-    std::vector<int> ycols;
-    for (const std::string name : {"ubar", "flux"}) {
-      const auto it = std::find(cols.begin(), cols.end(), name);
-      if (it != cols.end()) ycols.push_back(static_cast<int>(it - cols.begin()));
-    }
+  // One panel per column the problem draws (figure 5: ubar and flux); by default every summary
+  // column that is not a parameter.
+  std::vector<int> ycols;
+  std::vector<std::string> drawn = presentation_of(*in.problem).sweep_plot;
+  if (drawn.empty())
+    for (const auto& name : summary_names)
+      if (std::none_of(params.begin(), params.end(), [&](const ParamInfo& i) { return i.name == name; })) drawn.push_back(name);
+  for (const std::string& name : drawn) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    if (it != cols.end()) ycols.push_back(static_cast<int>(it - cols.begin()));
+  }
+  if (in.plot && ycols.empty()) log << "no plot: no summary value among the sweep's columns\n";
+  if (in.plot && !ycols.empty()) {
     const int xcol = static_cast<int>(std::find(cols.begin(), cols.end(), par) - cols.begin());
     std::ostringstream g;
     g << "set terminal pngcairo noenhanced size " << 480 * ycols.size() << ",420 font 'Sans,10'\nset output OUT\n"
@@ -211,7 +217,7 @@ int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log
 
 void check_sweep(const SceneInput& in) {
   check_parameter_key(in, "sweep.parameter");
-  const std::string par = in.file.string("sweep.parameter", "nubar");
+  const std::string par = in.file.string("sweep.parameter");
   const auto params = in.problem->parameters();
   const int ip = in.problem->param_index(par);
   const auto& info = params[ip];

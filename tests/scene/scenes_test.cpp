@@ -14,20 +14,15 @@
 #include <nlohmann/json.hpp>
 
 #include "base_fixture.hpp"
+#include "scene/result_files.hpp"
 #include "neutral/scene/scene.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 namespace fs = std::filesystem;
 using namespace nc;
+using namespace nc::result_files;
 
 namespace {
-
-std::string first_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
 
 // Runs a scene through the executable; returns the output directory.
 // Reduced size: base scenes at N = 32; stability scenes keep their N (point C needs 64 for its
@@ -46,7 +41,8 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
                              : kind == "convergence"
                                  ? "--set 'convergence.chebyshev_N=[24, 40]' --set 'convergence.fd_N=[40]' --set 'convergence.fd_orders=[4]' "
                              : kind == "contour_map"
-                                 ? "--set map.n_nubar=2 --set map.n_d=2 --set map.n_K=8 --set map.nubar_max=0.4 --set map.d_min=0.04 --set discretization.N=32 "
+                                 ? (stem == "contour_map" ? "--set map.n_x=2 --set map.n_y=2 --set map.n_K=8 --set map.x_max=0.4 --set map.y_min=0.04 --set discretization.N=32 "
+                                                           : "--set map.x_min=0.98 --set map.x_max=1.06 --set map.n_x=5 --set map.y_min=5600 --set map.y_max=5800 --set map.n_y=2 ")
                              : kind == "sensitivity"
                                  ? "--set neutral.from=0.08 --set neutral.to=0.1 --set neutral.mu_min=15 --set neutral.mu_max=40 "
                                    "--set discretization.N=32 --set neutral.n_K=16 --set 'sensitivity.e_p=[0.95, 1.0]' "
@@ -60,41 +56,6 @@ fs::path run_scene(const std::string& stem, const std::string& extra = "") {
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 0) << cmd;
   return out;
-}
-
-// The rows of a CSV file as maps from its header's names to the text of each cell (so that a
-// column appended later does not move what a test reads).
-std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    return cells;
-  };
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> row;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-double cell(const std::map<std::string, std::string>& row, const std::string& name) {
-  const auto it = row.find(name);
-  EXPECT_NE(it, row.end()) << "no column " << name;
-  return it == row.end() ? NAN : std::stod(it->second);
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 // Relative agreement to 1e-9: a stored answer printed with 10 significant digits (%.10g).
@@ -474,8 +435,18 @@ TEST(Scenes, KeysPerProblem) {
   EXPECT_NE(text.find("state.Re = 5772.22"), std::string::npos) << text;
   EXPECT_NE(text.find("critical.solve_for = (required)  [solve_for is a parameter of problem plane_poiseuille, one of Re]"),
             std::string::npos);
-  EXPECT_NE(text.find("neutral.along = (required)"), std::string::npos);
-  EXPECT_NE(text.find("neutral.solve_for = (required)"), std::string::npos);
+  // One parameter: a boundary in two parameters does not apply, and --keys says why.
+  EXPECT_NE(text.find("scene: neutral_curve - "), std::string::npos);
+  EXPECT_NE(text.find("  does not apply to problem plane_poiseuille: a boundary traced in one parameter while solving for "
+                      "another needs 2 parameters and the problem has 1 (Re)"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("neutral.along"), std::string::npos);
+  // The axes of a contour map and the eigenfunction's field offer the problem's own names.
+  EXPECT_NE(text.find("map.x = alpha  [x is a parameter, derived column or the wavenumber of problem plane_poiseuille, one of "
+                      "Re, alpha]"),
+            std::string::npos);
+  EXPECT_NE(text.find("eigenfunction.field = u  [field is a field of problem plane_poiseuille, one of u, v, p]"), std::string::npos);
   const std::string bad = std::string(NEUTRAL_BINARY) + " --keys --problem plane_poiseulle > /dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
 }
@@ -601,4 +572,86 @@ TEST(Scenes, NeutralCurveSwitchCarriesItsError) {
   expect_error_column(out / "switches.csv", "error", 1e-3, false, 1);
   expect_error_column(out / "switches.csv", "along_error", 1e-3, false, 1);
   expect_error_column(out / "neutral_curve.csv", "error", 1e-3);
+}
+
+// Issue 12: a contour map in (alpha, Re), the wavenumber as an axis: yaml/orr_sommerfeld_map.yaml
+// reduced (run_scene: alpha 0.98-1.06 in steps of 0.02, Re 5600 and 5800, N = 64). Its zero
+// contour passes between Re = 5600 and 5800 at alpha = 1.02, around Orszag's (1971) critical
+// point Re_c = 5772.22, alpha_c = 1.02056: stable everywhere at 5600, unstable at 5800 at
+// alpha = 1.02 only (growth 4.652422208e-05, stored from this branch; growth_error 1.1e-11).
+// Linear interpolation in Re at alpha = 1.02 gives 5773.27 (measured), within 2 of Orszag's: the
+// growth's curvature in Re over the 200 between grid values.
+TEST(Scenes, OrrSommerfeldContourMapInAlphaAndRe) {
+  const fs::path out = run_scene("orr_sommerfeld_map");
+  EXPECT_EQ(first_line(out / "contour_map.csv"), "alpha,Re,growth,symmetry,error,growth_error");
+  const auto rows = read_csv(out / "contour_map.csv");
+  ASSERT_EQ(rows.size(), 10u);
+  double g56 = NAN, g58 = NAN;
+  for (const auto& r : rows) {
+    const double Re = cell(r, "Re"), alpha = cell(r, "alpha"), g = cell(r, "growth");
+    const bool at_102 = std::abs(alpha - 1.02) < 1e-9;
+    if (Re < 5700) {
+      EXPECT_LT(g, 0) << "alpha " << alpha << ", Re " << Re;
+      if (at_102) g56 = g;
+    } else {
+      EXPECT_EQ(g > 0, at_102) << "alpha " << alpha << ", Re " << Re << ", growth " << g;
+      if (at_102) g58 = g;
+    }
+    EXPECT_EQ(r.at("symmetry"), "S");
+  }
+  EXPECT_NEAR(g58, 4.652422208e-05, 1e-10);
+  const double Re_c = 5600 + 200 * g56 / (g56 - g58);
+  EXPECT_NEAR(Re_c, 5773.27, 0.01);
+  EXPECT_NEAR(Re_c, 5772.22, 2.0);
+}
+
+// Issue 12: eigenfunctions of any field by name; the column is headed by the field it holds
+// (plane Poiseuille's default is its first field, u; before, it was headed "nu"). The panel at
+// Orszag's critical point (alpha 1.02056, Re 5772.22) is neutral (growth within 1e-5 of 0:
+// Re_c = 5772.2218 at N = 64) with c = 0.264.
+TEST(Scenes, EigenfunctionOfAFieldByName) {
+  const fs::path yaml = fs::temp_directory_path() / "neutral_scene_eigenfunction_os.yaml";
+  std::ofstream(yaml) << "scene: eigenfunction\nproblem: plane_poiseuille\npanels:\n  - {alpha: 1.02056, Re: 5772.22}\n"
+                         "eigenfunction: {n_X: 11, n_Y: 11}\ndiscretization: {method: chebyshev, N: 64}\noutput: {plot: false}\n";
+  for (const std::string field : {"", "v"}) {
+    const fs::path out = fs::temp_directory_path() / ("neutral_scene_eigenfunction_os_" + field);
+    fs::remove_all(out);
+    const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml.string() + " --out " + out.string() +
+                            (field.empty() ? "" : " --set eigenfunction.field=" + field) + " > " + out.string() + ".log 2>&1";
+    ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << cmd;
+    EXPECT_EQ(first_line(out / "eigenfunction.csv"), "X,Y," + (field.empty() ? std::string("u") : field));
+    const nlohmann::json j = read_json(out / "modes.json");
+    EXPECT_LT(std::abs(j["panels"][0]["growth"].get<double>()), 1e-5);
+    EXPECT_NEAR(j["panels"][0]["speed"].get<double>(), 0.264, 0.0005);
+    // max |f| = 1 over the nodes: the table, interpolated between them, stays near it (the
+    // polynomial may rise above the largest node by its curvature over a node spacing).
+    double largest = 0;
+    for (const auto& r : read_csv(out / "eigenfunction.csv")) largest = std::max(largest, std::abs(cell(r, field.empty() ? "u" : field)));
+    EXPECT_LE(largest, 1 + 1e-3);
+    EXPECT_GT(largest, 0.5);
+  }
+}
+
+// Issue 12: a scene kind that does not apply to the problem is bad input (exit 2) saying why:
+// a neutral curve of plane Poiseuille flow (one parameter) and a sensitivity scene of
+// Rayleigh-Benard convection (two parameters, none left to vary).
+TEST(Scenes, KindsThatDoNotApplyExitTwoSayingWhy) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"scene: neutral_curve\nproblem: plane_poiseuille\nneutral: {from: 1, to: 2}\n",
+       "scene kind neutral_curve does not apply to problem plane_poiseuille: a boundary traced in one parameter while "
+       "solving for another needs 2 parameters and the problem has 1 (Re); scene wavenumber_curve traces the neutral "
+       "curve in (alpha, a parameter)"},
+      {"scene: sensitivity\nproblem: rayleigh_benard\n",
+       "scene kind sensitivity does not apply to problem rayleigh_benard: a boundary in two parameters moved by a third "
+       "needs 3 parameters and the problem has 2 (Ra, Pr)"}};
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const fs::path yaml = fs::temp_directory_path() / ("neutral_scene_not_applicable_" + std::to_string(i) + ".yaml");
+    std::ofstream(yaml) << cases[i].first;
+    const std::string log = yaml.string() + ".log";
+    const std::string cmd = std::string(NEUTRAL_BINARY) + " " + yaml.string() + " --check > " + log + " 2>&1";
+    EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2) << cmd;
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(cases[i].second), std::string::npos) << text;
+  }
 }
