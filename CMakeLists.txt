@@ -23,6 +23,10 @@ find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 
 set(NEUTRAL_WARNINGS -Wall -Wextra -Wpedantic)
+# Sacado marks its expression-template members only `inline`, and GCC leaves the larger ones
+# (a product's dx(i)) as calls per derivative component: forced, the AD of a residual node
+# runs about twice as fast, with the same operations in the same order (no result changes).
+add_compile_definitions("SACADO_INLINE_FUNCTION=inline __attribute__((always_inline))")
 
 # The engine: knows nothing of any particular physics.
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)

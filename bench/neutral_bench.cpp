@@ -7,6 +7,7 @@
 #include <ctime>
 
 #include "base_fixture.hpp"
+#include "neutral/core/memory.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/brute_force.hpp"
@@ -74,9 +75,9 @@ struct WorkSnapshot {
 // range(0) percent (2: the benchmark of sessions 1-3; 1: issue 9's target). Fresh: a new
 // NeutralSystem and cache each time, so the base state at the start is solved cold from the
 // problem's guess. Counters: the work per point.
-void CriticalPoint(benchmark::State& state) {
+void critical_point(benchmark::State& state, int N) {
   const double off = 1.0 + 0.01 * static_cast<double>(state.range(0));
-  const Grid g = make_chebyshev_grid(48);
+  const Grid g = make_chebyshev_grid(N);
   const StabilityPoint pt(problem, g, kPointA);
   const Mode m = least_stable(pt.dispersion(), 0.68);
   const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
@@ -92,7 +93,11 @@ void CriticalPoint(benchmark::State& state) {
   }
   before.report(state);
 }
+void CriticalPoint(benchmark::State& state) { critical_point(state, 48); }
 BENCHMARK(CriticalPoint)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond);
+// The same at N = 64, the resolution of BruteForceBoundaryPoint (the per-point ratio).
+void CriticalPointN64(benchmark::State& state) { critical_point(state, 64); }
+BENCHMARK(CriticalPointN64)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The same from a warm start, as the tracer meets it: the cache holds the base state solved at
 // the start width (a neighbouring point's), the borders are the last point's eigenvectors.
@@ -241,4 +246,12 @@ void BruteForceBoundaryPoint(benchmark::State& state) {
 BENCHMARK(BruteForceBoundaryPoint)->Iterations(1)->Unit(benchmark::kSecond);
 }  // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN with the tool's allocator settings (what neutral_curve runs with).
+int main(int argc, char** argv) {
+  nc::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

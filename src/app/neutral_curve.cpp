@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "neutral/base/base_state.hpp"
+#include "neutral/core/memory.hpp"
 #include "neutral/scene/scene.hpp"
 
 namespace {
@@ -32,6 +33,7 @@ std::string one_line(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  nc::keep_freed_memory();
   // First, before any thread exists: signals go to the watcher thread (see output.hpp).
   nc::install_signal_handlers();
   // Our own messages go through `err`; std::cerr is where LOCA and NOX print their warnings

@@ -85,8 +85,9 @@ BaseState solve_base_state_from(const BaseSystem& system, const std::vector<doub
     return false;
   };
   Eigen::VectorXd dp = Eigen::VectorXd::Zero(static_cast<int>(p.size()));
+  std::vector<int> moved;  // only their columns of F_p multiply a non-zero dp
   for (size_t k = 0; k < p.size(); ++k)
-    if (!is_unknown(k)) dp(k) = p[k] - warm.p[k];
+    if (!is_unknown(k) && p[k] != warm.p[k]) dp(k) = p[k] - warm.p[k], moved.push_back(static_cast<int>(k));
   auto params_at = [&](double t) {
     std::vector<double> q = warm.p;
     for (size_t k = 0; k < p.size(); ++k)
@@ -107,7 +108,7 @@ BaseState solve_base_state_from(const BaseSystem& system, const std::vector<doub
     const double t1 = std::min(1.0, t + dt);
     Eigen::MatrixXd J, dfdp;
     Eigen::VectorXd trial = x;
-    if (system.jacobian(x, params_at(t), J, &dfdp)) {
+    if (system.derivatives(x, params_at(t), &J, moved, &dfdp)) {
       const Eigen::VectorXd tangent = J.partialPivLu().solve(-(dfdp * dp));
       if (tangent.allFinite()) trial += (t1 - t) * tangent;
     }

@@ -66,18 +66,46 @@ bool BaseSystem::residual(const Eigen::VectorXd& x, const std::vector<double>& p
 }
 
 bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd& J) const {
-  return jacobian(x, p0, J, nullptr);
+  return derivatives(x, p0, &J, {}, nullptr);
 }
 
 bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd& J,
                           Eigen::MatrixXd* dfdp) const {
-  ++work_counters().base_jacobians;
+  return derivatives(x, p0, &J, dfdp ? given_parameters() : std::vector<int>{}, dfdp);
+}
+
+std::vector<int> BaseSystem::given_parameters() const {
+  std::vector<int> k;
+  for (int m = 0; m < problem_.n_params(); ++m) {
+    bool unknown = false;
+    for (const auto& c : constraints_) unknown = unknown || c.unknown_param == m;
+    if (!unknown) k.push_back(m);
+  }
+  return k;
+}
+
+bool BaseSystem::derivatives(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd* J,
+                             const std::vector<int>& columns, Eigen::MatrixXd* dfdp) const {
+  if (J) ++work_counters().base_jacobians;
   const int n = grid_.n_nodes();
   const int np = problem_.n_params();
-  const int nd = 3 * n_base_ + np;  // per node: (value, d/dY, d2/dY2) of each base field, then parameters
+  // Per node the AD directions are (value, d/dY, d2/dY2) of each base field and the base
+  // unknowns (for J), then the parameters of `columns` (for dF/dp): forward AD costs in
+  // proportion to the directions. Every base value and parameter is still an AD variable (with
+  // zero derivatives where not seeded): Sacado's formula for an operation depends on which
+  // operands carry derivatives (x / c with c constant is dx / c, with c a variable (dx c - x dc)
+  // / c^2), so that J and each column equal, bit for bit, those of a pass seeding everything.
+  std::vector<int> dir(np, -1);
+  int nd = 0;
+  if (J) {
+    nd = 3 * n_base_;
+    for (const auto& c : constraints_) dir[c.unknown_param] = nd++;
+  }
+  if (dfdp)
+    for (int m : columns) dir[m] = nd++;
   require_directions(nd, "the base Jacobian of " + problem_.name());
   const std::vector<double> p = with_unknowns(x, p0);
-  J.setZero(size(), size());
+  if (J) J->setZero(size(), size());
   if (dfdp) dfdp->setZero(size(), np);
   std::vector<Eigen::VectorXd> d1(n_base_), d2(n_base_);
   for (int k = 0; k < n_base_; ++k) {
@@ -85,27 +113,26 @@ bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p
     d2[k] = grid_.D2 * x.segment(k * n, n);
   }
   std::vector<Fad> pf(np);
-  for (int m = 0; m < np; ++m) pf[m] = Fad(nd, 3 * n_base_ + m, p[m]);
+  for (int m = 0; m < np; ++m) pf[m] = dir[m] >= 0 ? Fad(nd, dir[m], p[m]) : Fad(nd, p[m]);
   std::vector<Jet<Fad>> b(n_base_), q(problem_.n_fields());
   std::vector<Fad> out(n_base_);
   auto scatter = [&](int row, int i, const Fad& r) {
-    for (int k = 0; k < n_base_; ++k) {
-      const double cv = r.dx(3 * k), cy = r.dx(3 * k + 1), cyy = r.dx(3 * k + 2);
-      J.block(row, k * n, 1, n) += cy * grid_.D1.row(i) + cyy * grid_.D2.row(i);
-      J(row, k * n + i) += cv;
-    }
-    for (int j = 0; j < n_scalar_; ++j) J(row, scalar_offset() + j) += r.dx(3 * n_base_ + constraints_[j].unknown_param);
-    if (dfdp)
-      for (int m = 0; m < np; ++m) {
-        bool unknown = false;
-        for (const auto& c : constraints_) unknown = unknown || c.unknown_param == m;
-        if (!unknown) (*dfdp)(row, m) += r.dx(3 * n_base_ + m);
+    if (J) {
+      for (int k = 0; k < n_base_; ++k) {
+        const double cv = r.dx(3 * k), cy = r.dx(3 * k + 1), cyy = r.dx(3 * k + 2);
+        J->block(row, k * n, 1, n) += cy * grid_.D1.row(i) + cyy * grid_.D2.row(i);
+        (*J)(row, k * n + i) += cv;
       }
+      for (int j = 0; j < n_scalar_; ++j) (*J)(row, scalar_offset() + j) += r.dx(dir[constraints_[j].unknown_param]);
+    }
+    if (dfdp)
+      for (int m : columns) (*dfdp)(row, m) += r.dx(dir[m]);
   };
+  auto seeded = [&](int direction, double v) { return J ? Fad(nd, direction, v) : Fad(nd, v); };
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < n_base_; ++k)
-      b[k] = Jet<Fad>(Fad(nd, 3 * k, x(k * n + i)), Fad(0.0), Fad(nd, 3 * k + 1, d1[k](i)), Fad(0.0), Fad(0.0),
-                      Fad(nd, 3 * k + 2, d2[k](i)));
+      b[k] = Jet<Fad>(seeded(3 * k, x(k * n + i)), Fad(0.0), seeded(3 * k + 1, d1[k](i)), Fad(0.0), Fad(0.0),
+                      seeded(3 * k + 2, d2[k](i)));
     node_residual(i, pf.data(), b.data(), out.data());
     for (int k = 0; k < n_base_; ++k) scatter(k * n + i, i, out[k]);
     problem_.base_to_full(pf.data(), b.data(), q.data());
@@ -115,8 +142,9 @@ bool BaseSystem::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p
     }
   }
   if (dfdp)
-    for (int j = 0; j < n_scalar_; ++j) (*dfdp)(scalar_offset() + j, constraints_[j].target_param) -= 1.0;
-  return J.allFinite();
+    for (int j = 0; j < n_scalar_; ++j)
+      if (dir[constraints_[j].target_param] >= 0) (*dfdp)(scalar_offset() + j, constraints_[j].target_param) -= 1.0;
+  return J ? J->allFinite() : (!dfdp || dfdp->allFinite());
 }
 
 Eigen::VectorXd BaseSystem::guess(std::vector<double>& p) const {

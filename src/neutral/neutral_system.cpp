@@ -62,30 +62,87 @@ void g_columns(const Pencil& P, double K, const NeutralEvaluation& at, Eigen::Ma
   J(1, 1) = g_K.imag();
 }
 
-// Row 2, columns 0-1, exact: phi_s and psi_s by back-substitution with the evaluation's LU
-// (see the header), instead of an LU per difference.
-void exact_third_row(const Pencil& P, double K, const NeutralEvaluation& at, Eigen::Matrix3d& J) {
-  if (!at.lu) throw std::logic_error("NeutralSystem: the evaluation carries no LU");
-  const int m = P.size();
-  const cd i_unit(0, 1);
-  const Eigen::MatrixXcd LK = P.dL(K);
-  const Eigen::VectorXcd LK_phi = LK * at.phi, B_phi = P.B * at.phi;
-  const Eigen::VectorXcd LKH_psi = LK.adjoint() * at.psi, BH_psi = P.B.transpose() * at.psi;
-  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + 1);
-  for (int j = 0; j < 2; ++j) {
-    // M_s phi and M_s^H psi: M_omega = -i B, M_K = L_K.
-    rhs.head(m) = j == 0 ? Eigen::VectorXcd(-i_unit * B_phi) : LK_phi;
-    const Eigen::VectorXcd x_s = at.lu->solve(rhs);
-    rhs.head(m) = j == 0 ? Eigen::VectorXcd(i_unit * BH_psi) : LKH_psi;
-    const Eigen::VectorXcd y_s = at.lu->adjoint().solve(rhs);  // evaluated whole: Eigen has no block of it
-    const Eigen::VectorXcd phi_s = -x_s.head(m), psi_s = -y_s.head(m);
-    cd dN = psi_s.dot(LK_phi) + at.psi.dot(LK * phi_s);
-    if (j == 1) dN += at.psi.dot(2.0 * (P.L2 * at.phi));
-    const cd dD = psi_s.dot(B_phi) + at.psi.dot(P.B * phi_s);
-    J(2, j) = ((dN - at.omega_K * dD) / at.psi_B_phi).real();
+// The derivative of (g, Omega_K) along a change s of the pencil or of the point's Omega or K,
+// given M_s phi, M_s^H psi, (L_K)_s phi and B_s phi (either of the last two may be absent):
+// phi_s = -A^-1 [M_s phi; 0] and psi_s = -A^-H [M_s^H psi; 0] by back-substitution with the
+// evaluation's LU (see the header), so that no further LU is needed.
+struct ChangeResult {
+  cd g, omega_K;
+};
+class Substitution {
+ public:
+  Substitution(const Pencil& P, double K, const NeutralEvaluation& at)
+      : P_(P), at_(at), LK_(P.dL(K)), LK_phi_(LK_ * at.phi), B_phi_(P.B * at.phi) {
+    if (!at.lu) throw std::logic_error("NeutralSystem: the evaluation carries no LU");
   }
+  const Eigen::MatrixXcd& LK() const { return LK_; }
+  const Eigen::VectorXcd& LK_phi() const { return LK_phi_; }
+  const Eigen::VectorXcd& B_phi() const { return B_phi_; }
+  ChangeResult along(const Eigen::VectorXcd& Ms_phi, const Eigen::VectorXcd& MsH_psi, const Eigen::VectorXcd* LKs_phi,
+                     const Eigen::VectorXcd* Bs_phi) const {
+    const int m = P_.size();
+    Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + 1);
+    rhs.head(m) = Ms_phi;
+    const Eigen::VectorXcd x_s = at_.lu->solve(rhs);
+    rhs.head(m) = MsH_psi;
+    const Eigen::VectorXcd y_s = at_.lu->adjoint().solve(rhs);  // evaluated whole: Eigen has no block of it
+    const Eigen::VectorXcd phi_s = -x_s.head(m), psi_s = -y_s.head(m);
+    ChangeResult r;
+    r.g = -at_.psi.dot(Ms_phi);
+    cd dN = psi_s.dot(LK_phi_) + at_.psi.dot(LK_ * phi_s);
+    if (LKs_phi) dN += at_.psi.dot(*LKs_phi);
+    cd dD = psi_s.dot(B_phi_) + at_.psi.dot(P_.B * phi_s);
+    if (Bs_phi) dD += at_.psi.dot(*Bs_phi);
+    r.omega_K = (dN - at_.omega_K * dD) / at_.psi_B_phi;
+    return r;
+  }
+
+ private:
+  const Pencil& P_;
+  const NeutralEvaluation& at_;
+  Eigen::MatrixXcd LK_;
+  Eigen::VectorXcd LK_phi_, B_phi_;
+};
+
+// Row 2, columns 0-1, exact (M_omega = -i B, M_K = L_K, (L_K)_K = 2 L2), instead of an LU
+// per difference.
+void exact_third_row(const Pencil& P, double K, const NeutralEvaluation& at, Eigen::Matrix3d& J) {
+  const Substitution sub(P, K, at);
+  const cd i_unit(0, 1);
+  const Eigen::VectorXcd LKH_psi = sub.LK().adjoint() * at.psi, BH_psi = P.B.transpose() * at.psi;
+  J(2, 0) = sub.along(-i_unit * sub.B_phi(), i_unit * BH_psi, nullptr, nullptr).omega_K.real();
+  const Eigen::VectorXcd L2_phi = 2.0 * (P.L2 * at.phi);
+  J(2, 1) = sub.along(sub.LK_phi(), LKH_psi, &L2_phi, nullptr).omega_K.real();
 }
+
+// (L(K) - Omega B) v, (L(K) - Omega B)^H w, L_K v and B v by products with the pencil's own
+// matrices: no matrix of size m^2 is formed (each would be a fresh allocation).
+struct PencilProducts {
+  Eigen::VectorXcd M_v, MH_w, LK_v, B_v;
+  PencilProducts(const Pencil& P, double K, cd Omega, const Eigen::VectorXcd& v, const Eigen::VectorXcd& w) {
+    const Eigen::VectorXcd L1_v = P.L1 * v, L2_v = P.L2 * v;
+    B_v = P.B * v;
+    M_v = P.L0 * v + K * L1_v + (K * K) * L2_v - Omega * B_v;
+    MH_w = P.L0.adjoint() * w + K * (P.L1.adjoint() * w) + (K * K) * (P.L2.adjoint() * w) -
+           std::conj(Omega) * (P.B.transpose() * w);
+    LK_v = L1_v + (2.0 * K) * L2_v;
+  }
+};
 }  // namespace
+
+Eigen::Vector3d NeutralSystem::parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
+  // The pencil's change along the tangent, one-sided with parameter_column's h; F's derivative
+  // along it by back-substitution with `at`'s LU instead of the moved pencil's own LU.
+  const std::vector<double> p = parameters_at(z(2));
+  const double h = 1e-7 * std::max(1.0, std::abs(p[k])), K = z(1);
+  const ClassPencil moved = cache_->moved_class_pencil(p, s_, k, h);
+  const Pencil& P = pencil_at(z(2));
+  const cd Omega(0, z(0));
+  const PencilProducts a(moved.pencil, K, Omega, at.phi, at.psi), b(P, K, Omega, at.phi, at.psi);
+  const Eigen::VectorXcd LKs_phi = (a.LK_v - b.LK_v) / h, Bs_phi = (a.B_v - b.B_v) / h;
+  const ChangeResult r = Substitution(P, K, at).along((a.M_v - b.M_v) / h, (a.MH_w - b.MH_w) / h, &LKs_phi, &Bs_phi);
+  return Eigen::Vector3d(r.g.real(), r.g.imag(), r.omega_K.real());
+}
 
 Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {
   const double K = z(1);
@@ -128,12 +185,12 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
       break;
     }
     if (it == max_iterations) break;
-    // Exact omega and K columns (back-substitutions, no LU), the parameter column along the
-    // base tangent.
+    // Exact omega and K columns, and the parameter column along the base tangent, all by
+    // back-substitution: no LU besides the evaluation's.
     Eigen::Matrix3d J;
     g_columns(pencil_at(z(2)), z(1), e, J);
     exact_third_row(pencil_at(z(2)), z(1), e, J);
-    J.col(2) = parameter_column(z, e, mu_);
+    J.col(2) = parameter_column_substituted(z, e, mu_);
     const Eigen::Vector3d dz = J.partialPivLu().solve(-e.F);
     // Keep K and mu positive, and mu within a factor 1.5 a step: halve a step that would not.
     // (Unbounded, Newton from point A's guess at e_p = 1, where there is no boundary, walked to
@@ -174,15 +231,34 @@ NeutralPoint solve_on_eigenpair(const PdeProblem& problem, const Grid& grid, con
   ns.set_borders(right, left);
   return ns.solve(Eigen::Vector3d(omega.imag(), K, p[mu_index]));
 }
+
+// The right and left eigenvectors of the class pencil P at K for an eigenvalue omega known to
+// round-off: two steps of inverse iteration each, from one LU shifted off omega by 1e-10
+// relative (an exact shift could leave a zero pivot). Much cheaper than QZ's eigenvectors,
+// which accumulate both of its transformations: the borders need only be near the null vectors.
+std::pair<Eigen::VectorXcd, Eigen::VectorXcd> eigenvectors_near(const Pencil& P, double K, cd omega) {
+  const Eigen::MatrixXcd B = P.B.cast<cd>();
+  const cd sigma = omega + 1e-10 * std::max(std::abs(omega), 1.0);
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(P.L(K) - sigma * B);
+  Eigen::VectorXcd right = Eigen::VectorXcd::Ones(P.size()), left = right;
+  for (int step = 0; step < 2; ++step) {
+    right = lu.solve(B * right);
+    left = lu.adjoint().solve(B.adjoint() * left);
+    right /= right.norm();
+    left /= left.norm();
+  }
+  return {right, left};
+}
 }  // namespace
 
 NeutralPoint solve_critical_point(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int mu_index,
                                   double K, const Symmetry* only) {
   const StabilityPoint pt(problem, grid, p);
-  // One QZ per class, with eigenvectors: the least stable mode's are the borders.
-  const Mode m = least_stable(pt.dispersion(), K, only, true);
-  const Eigen::VectorXcd right = pt.dispersion().pencil(m.symmetry).restrict_rows.cast<cd>() * m.q;
-  return solve_on_eigenpair(problem, grid, pt, p, mu_index, K, m.symmetry, m.omega, right, m.left);
+  // One QZ per class without eigenvectors finds the least stable physical mode; its vectors
+  // (the borders) by inverse iteration.
+  const Mode m = least_stable(pt.dispersion(), K, only, false);
+  const auto [right, left] = eigenvectors_near(pt.dispersion().pencil(m.symmetry).pencil, K, m.omega);
+  return solve_on_eigenpair(problem, grid, pt, p, mu_index, K, m.symmetry, m.omega, right, left);
 }
 
 NeutralPoint solve_critical_point_near(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,

@@ -23,16 +23,21 @@ DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& 
                                        const BaseState& check_state, double tol, bool keep_unconfirmed)
     : base_(base), state_(state), tol_(tol), keep_unconfirmed_(keep_unconfirmed) {
   const PdeProblem& pr = base.problem();
-  const Pencil p = linearize(base, state, 0);
-  sym_ = restrict_to_class(p, pr, base.grid().N, Symmetry::Symmetric);
-  anti_ = restrict_to_class(p, pr, base.grid().N, Symmetry::Antisymmetric);
-  const Pencil pc = linearize(check, check_state, 0);
-  sym_checks_.push_back(restrict_to_class(pc, pr, check.grid().N, Symmetry::Symmetric));
-  anti_checks_.push_back(restrict_to_class(pc, pr, check.grid().N, Symmetry::Antisymmetric));
+  // The class pencils straight from the AD node coefficients of the half grid (equal entry by
+  // entry to restricting the full pencil, at a fraction of its cost: no full matrices).
+  auto classes = [&](const BaseSystem& sys, const BaseState& st, int variant, ClassPencil& sym, ClassPencil& anti) {
+    const NodeLinearization nodes = linearize_nodes(sys, st, variant, sys.grid().N / 2);
+    sym = build_class_pencil(nodes, pr, sys.grid(), Symmetry::Symmetric);
+    anti = build_class_pencil(nodes, pr, sys.grid(), Symmetry::Antisymmetric);
+  };
+  classes(base, state, 0, sym_, anti_);
+  sym_checks_.emplace_back();
+  anti_checks_.emplace_back();
+  classes(check, check_state, 0, sym_checks_.back(), anti_checks_.back());
   for (size_t v = 1; v < pr.wall_row_variants().size(); ++v) {
-    const Pencil pv = linearize(base, state, static_cast<int>(v));
-    sym_checks_.push_back(restrict_to_class(pv, pr, base.grid().N, Symmetry::Symmetric));
-    anti_checks_.push_back(restrict_to_class(pv, pr, base.grid().N, Symmetry::Antisymmetric));
+    sym_checks_.emplace_back();
+    anti_checks_.emplace_back();
+    classes(base, state, static_cast<int>(v), sym_checks_.back(), anti_checks_.back());
   }
 }
 

@@ -29,7 +29,7 @@ PencilCache::Entry& PencilCache::at(const std::vector<double>& p) {
   check_admissible(problem_, p);
   // From the last solved state only: a warm start that fails means the trial point is far,
   // and the caller cuts its step; a cold homotopy there would cost more than the whole step.
-  return store(kp, have_warm_ ? warm_solve(p) : solve_base_state(system_, p));
+  return store(kp, warm_derivatives_ ? warm_solve(p) : solve_base_state(system_, p));
 }
 
 void PencilCache::insert(const BaseState& state) {
@@ -46,19 +46,33 @@ PencilCache::Entry& PencilCache::store(const std::vector<double>& kp, BaseState 
   Entry& e = entries_[kp];
   e.nodes = linearize_nodes(system_, st, 0, system_.grid().N / 2);  // only ever built into a class
   e.state = std::move(st);
-  factor(e);
+  e.derivatives = factor(e.state);
   warm_ = e.state;
-  warm_lu_ = *e.base_lu;
-  warm_dfdp_ = e.dfdp;
-  have_warm_ = true;
+  warm_derivatives_ = e.derivatives;
   return e;
 }
 
-void PencilCache::factor(Entry& e) {
-  if (e.base_lu) return;
+std::shared_ptr<PencilCache::Derivatives> PencilCache::factor(const BaseState& state) {
+  auto d = std::make_shared<Derivatives>();
   Eigen::MatrixXd J;
-  system_.jacobian(e.state.x, e.state.p, J, &e.dfdp);
-  e.base_lu = std::make_unique<Eigen::PartialPivLU<Eigen::MatrixXd>>(J);
+  system_.jacobian(state.x, state.p, J);
+  d->lu.compute(J);
+  d->dfdp.setZero(system_.size(), problem_.n_params());
+  d->have.assign(problem_.n_params(), 0);
+  return d;
+}
+
+void PencilCache::fill_columns(const BaseState& state, Derivatives& d, const std::vector<int>& ks) const {
+  std::vector<int> missing;
+  for (int k : ks)
+    if (!d.have[k]) missing.push_back(k);
+  if (missing.empty()) return;
+  Eigen::MatrixXd cols;
+  system_.derivatives(state.x, state.p, nullptr, missing, &cols);
+  for (int k : missing) {
+    d.dfdp.col(k) = cols.col(k);
+    d.have[k] = 1;
+  }
 }
 
 // The tangent predictor x + dx/dp (p - p_warm) and chord iterations with the warm state's
@@ -68,13 +82,15 @@ void PencilCache::factor(Entry& e) {
 BaseState PencilCache::warm_solve(const std::vector<double>& p) {
   ++work_counters().base_solves;
   Eigen::VectorXd dp = Eigen::VectorXd::Zero(static_cast<int>(p.size()));
-  std::vector<bool> unknown(p.size(), false);
-  for (const auto& c : system_.constraints()) unknown[c.unknown_param] = true;
-  for (size_t k = 0; k < p.size(); ++k)
-    if (!unknown[k]) dp(k) = p[k] - warm_.p[k];
-  Eigen::VectorXd x = warm_.x + warm_lu_.solve(-(warm_dfdp_ * dp));
+  std::vector<int> moved;
+  for (int k : system_.given_parameters())
+    if (p[k] != warm_.p[k]) dp(k) = p[k] - warm_.p[k], moved.push_back(k);
+  // The columns of parameters that did not move would multiply zeros: not computed.
+  Derivatives& d = *warm_derivatives_;
+  fill_columns(warm_, d, moved);
+  Eigen::VectorXd x = warm_.x + d.lu.solve(-(d.dfdp * dp));
   Eigen::VectorXd f;
-  const Eigen::PartialPivLU<Eigen::MatrixXd>* lu = &warm_lu_;
+  const Eigen::PartialPivLU<Eigen::MatrixXd>* lu = &d.lu;
   Eigen::PartialPivLU<Eigen::MatrixXd> fresh;
   double previous = HUGE_VAL, first = HUGE_VAL;
   int refreshed = 0;
@@ -120,8 +136,8 @@ const ClassPencil& PencilCache::class_pencil(const std::vector<double>& p, Symme
 
 Eigen::VectorXd PencilCache::tangent(const std::vector<double>& p, int k) {
   Entry& e = at(p);
-  factor(e);
-  return e.base_lu->solve(-e.dfdp.col(k));
+  fill_columns(e.state, *e.derivatives, {k});
+  return e.derivatives->lu.solve(-e.derivatives->dfdp.col(k));
 }
 
 ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h) {

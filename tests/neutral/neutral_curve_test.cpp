@@ -7,6 +7,8 @@
 #include "base_fixture.hpp"
 #include "neutral/neutral/brute_force.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/stability_point.hpp"
 
 using namespace nc;
 using namespace nc::granular;
@@ -43,6 +45,31 @@ TEST(NeutralSystem, BorderedNewtonConvergesQuadratically) {
   EXPECT_LT(dominant_growth(problem, g, q, geometric_K(0.05, 6, 16)).mode.growth(), 0.0);
   q[kWidth] = np.mu * (1 + 1e-3);
   EXPECT_GT(dominant_growth(problem, g, q, geometric_K(0.05, 6, 16)).mode.growth(), 0.0);
+}
+
+// solve()'s parameter column (the pencil's change along the base tangent applied by
+// back-substitution with the evaluation's LU) against LOCA's (F at the moved pencil, its own
+// LU): both are one-sided differences with h = 1e-7 relative, so they agree to about h times
+// the curvature of F in the parameter, far below Newton's needs. Off the neutral point (width
+// 2% above it), in the width and in nubar.
+TEST(NeutralSystem, SubstitutedParameterColumnMatchesTheMovedPencilsLU) {
+  const Grid g = make_chebyshev_grid(32);
+  const auto p = granular_params(0.15, 33.3, 0.5);
+  const StabilityPoint pt(problem, g, p);
+  const Mode m = least_stable(pt.dispersion(), 0.68);
+  const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
+  const Eigenpair& start = nearest_eigenpair(raw, m.omega);
+  NeutralSystem ns(problem, g, p, kWidth, m.symmetry);
+  ns.set_borders(start.right, start.left);
+  const NeutralPoint np = ns.solve(Eigen::Vector3d(m.omega.imag(), 0.68, 33.3));
+  ASSERT_TRUE(np.converged) << np.message;
+  const Eigen::Vector3d z(np.omega, np.K, 1.02 * np.mu);
+  const NeutralEvaluation e = ns.evaluate(z);
+  for (int k : {kWidth, kNubar}) {
+    const Eigen::Vector3d lu = ns.parameter_column(z, e, k), sub = ns.parameter_column_substituted(z, e, k);
+    EXPECT_GT(lu.norm(), 1e-6) << "parameter " << k;
+    EXPECT_LT((lu - sub).norm(), 1e-5 * lu.norm()) << "parameter " << k << ": " << lu.transpose() << " vs " << sub.transpose();
+  }
 }
 
 // The traced boundary (nubar 0.08 -> 0.16, the symmetric finite-K branch) against bisection

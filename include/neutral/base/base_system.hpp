@@ -42,6 +42,13 @@ class BaseSystem : public ParametrizedSystem {
   bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override;
   // Jacobian and the derivative of F with respect to every parameter (columns in parameter order).
   bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J, Eigen::MatrixXd* dfdp) const;
+  // What a caller asks for, and no more AD directions than that: the Jacobian if J, and the
+  // columns of dF/dp listed (into *dfdp, size() x n_params, the others zero). Equal entry by
+  // entry to what jacobian() computes with every direction seeded.
+  bool derivatives(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd* J,
+                   const std::vector<int>& columns, Eigen::MatrixXd* dfdp) const;
+  // The parameters that are not base unknowns: the columns dF/dp can have.
+  std::vector<int> given_parameters() const;
 
   // Newton's starting point from the problem's guess; writes the guessed unknown parameters into p.
   Eigen::VectorXd guess(std::vector<double>& p) const;

@@ -69,6 +69,10 @@ class NeutralSystem {
   Eigen::Matrix3d jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at);
   // dF/dp_k at z (k any parameter, not a base unknown): the pencil moved along the base tangent.
   Eigen::Vector3d parameter_column(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k);
+  // The same to first order in the pencil's change, by back-substitution with at's LU (no LU
+  // of the moved pencil): what solve() uses. LOCA keeps parameter_column, whose steps the
+  // tracer's rows were taken with.
+  Eigen::Vector3d parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k);
   // The parameters at z (mu set) and the cache holding its base state and pencils.
   std::vector<double> parameters_at(double mu) const;
   PencilCache& cache() { return *cache_; }

@@ -20,13 +20,19 @@ class PencilCache {
  public:
   PencilCache(const PdeProblem& problem, const Grid& grid);
 
+  // The base Jacobian's LU and the columns of F_p (AD) asked for so far at one state: a
+  // tangent costs one solve, and a column only the AD of its own direction (a trace moves one
+  // or two of the eight parameters).
+  struct Derivatives {
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    Eigen::MatrixXd dfdp;    // size x n_params; column k holds F_{p_k} where have[k]
+    std::vector<char> have;
+  };
   struct Entry {
     BaseState state;
     NodeLinearization nodes;  // the AD coefficients at nodes N/2..N: read through class_pencil
     std::unique_ptr<ClassPencil> classes[2];
-    // The base Jacobian's LU and F_p (AD), once asked for: tangents cost one solve each.
-    std::unique_ptr<Eigen::PartialPivLU<Eigen::MatrixXd>> base_lu;
-    Eigen::MatrixXd dfdp;
+    std::shared_ptr<Derivatives> derivatives;  // shared with the warm start while it is this state
   };
   // The base state and pencil at p; throws SolveError outside the parameters' ranges (at once,
   // so that a predictor overshooting cuts its step instead of solving there) or if the warm
@@ -48,15 +54,15 @@ class PencilCache {
   const PdeProblem& problem_;
   BaseSystem system_;
   std::vector<double> key(const std::vector<double>& p) const;  // p without the base unknowns
-  void factor(Entry& e);
+  std::shared_ptr<Derivatives> factor(const BaseState& state);
+  // F_p's columns `ks` at `state` into d, each computed once (one AD pass for the missing ones).
+  void fill_columns(const BaseState& state, Derivatives& d, const std::vector<int>& ks) const;
   Entry& store(const std::vector<double>& kp, BaseState state);
   BaseState warm_solve(const std::vector<double>& p);
   std::map<std::vector<double>, Entry> entries_;
   std::vector<std::vector<double>> order_;  // keys, oldest first: the oldest is evicted
-  BaseState warm_;  // the last state solved, its Jacobian's LU and F_p: the next predictor and chord
-  Eigen::PartialPivLU<Eigen::MatrixXd> warm_lu_;
-  Eigen::MatrixXd warm_dfdp_;
-  bool have_warm_ = false;
+  BaseState warm_;  // the last state solved and its derivatives: the next predictor and chord
+  std::shared_ptr<Derivatives> warm_derivatives_;
 };
 
 }  // namespace nc

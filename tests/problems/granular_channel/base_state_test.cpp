@@ -73,6 +73,28 @@ TEST(GranularBaseState, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// Seeding fewer AD directions changes no number: the Jacobian alone (base unknowns seeded) and
+// each dF/dp column alone (one direction) equal, bit for bit, the pass that seeds every base
+// unknown and parameter at once (what jacobian(x, p, J, &dfdp) has always computed). Off the
+// solution, so that every term of the residual contributes.
+TEST(GranularBaseState, FewerSeedsGiveTheSameDerivativesBitForBit) {
+  const BaseSystem s(problem, make_chebyshev_grid(24));
+  std::vector<double> p = granular_params(0.25, 20, 0.7);
+  Eigen::VectorXd x = s.guess(p);
+  x += 0.01 * Eigen::VectorXd::LinSpaced(x.size(), -1, 1);
+  Eigen::MatrixXd J_all, dfdp_all, J, col;
+  ASSERT_TRUE(s.derivatives(x, p, &J_all, s.given_parameters(), &dfdp_all));
+  ASSERT_TRUE(s.derivatives(x, p, &J, {}, nullptr));
+  EXPECT_GT(J_all.cwiseAbs().maxCoeff(), 1.0);
+  EXPECT_EQ((J - J_all).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(s.given_parameters().size(), 7u);  // every parameter but A, the base unknown
+  for (int k : s.given_parameters()) {
+    ASSERT_TRUE(s.derivatives(x, p, nullptr, {k}, &col)) << "parameter " << k;
+    EXPECT_GT(dfdp_all.col(k).cwiseAbs().maxCoeff(), 0.0) << "parameter " << k;
+    EXPECT_EQ((col.col(k) - dfdp_all.col(k)).cwiseAbs().maxCoeff(), 0.0) << "parameter " << k;
+  }
+}
+
 // Newton converges quadratically: from a residual of order 10 down to round-off, each step
 // squares the residual up to a bounded constant (here below 10).
 TEST(GranularBaseState, NewtonConvergesQuadratically) {
