@@ -123,14 +123,16 @@ TEST(Pencil, ClassPencilFromNodeCoefficientsEqualsTheRestrictedFullPencil) {
   for (int N : {24, 26}) {
     const BaseSystem system(problem, make_chebyshev_grid(N));
     const BaseState state = solve_base_state(system, nc::testing::granular_params(0.2, 30, 0.7));
-    for (int first : {0, N / 2}) {
-      const Pencil full = linearize(system, state, 0, first);
-      const NodeLinearization nodes = linearize_nodes(system, state, 0, first);
+    // Both wall-row variants: DispersionRelation builds its check pencils this way too.
+    for (int first : {0, N / 2})
+    for (int variant : {0, 1}) {
+      const Pencil full = linearize(system, state, variant, first);
+      const NodeLinearization nodes = linearize_nodes(system, state, variant, first);
       for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
         const ClassPencil a = restrict_to_class(full, problem, N, s), b = build_class_pencil(nodes, problem, system.grid(), s);
         ASSERT_EQ(a.pencil.size(), b.pencil.size());
         EXPECT_GT(a.pencil.L0.cwiseAbs().maxCoeff(), 1.0);  // a pencil, not zeros
-        EXPECT_EQ((a.pencil.L0 - b.pencil.L0).cwiseAbs().maxCoeff(), 0.0) << "N = " << N << ", first node " << first;
+        EXPECT_EQ((a.pencil.L0 - b.pencil.L0).cwiseAbs().maxCoeff(), 0.0) << "N = " << N << ", first node " << first << ", variant " << variant;
         EXPECT_EQ((a.pencil.L1 - b.pencil.L1).cwiseAbs().maxCoeff(), 0.0);
         EXPECT_EQ((a.pencil.L2 - b.pencil.L2).cwiseAbs().maxCoeff(), 0.0);
         EXPECT_EQ((a.pencil.B - b.pencil.B).cwiseAbs().maxCoeff(), 0.0);
