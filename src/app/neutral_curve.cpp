@@ -1,6 +1,7 @@
 // neutral_curve SCENE.yaml [--out DIR] [--set KEY=VALUE ...] [--check] [--verbose]
 // Exit status: 0 success, 1 a solve or continuation failed, 2 bad input (scene or --out),
-// 128 + signal when stopped by SIGTERM, SIGINT or SIGHUP.
+// 128 + signal when stopped by SIGTERM, SIGINT or SIGHUP (a neutral curve keeps its traced
+// part in both cases).
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -123,7 +124,10 @@ int main(int argc, char** argv) {
     out.discard();
     std::cerr.rdbuf(stderr_buf);
     err << scene_path << ": failed: " << one_line(e.what())
-        << (out.committed() ? "" : " (nothing written to " + out_dir + ")") << "\n";
+        << (out.committed()   ? ""
+            : out.published() ? " (the partial results are in " + out_dir + ": summary.json says where it stopped)"
+                              : " (nothing written to " + out_dir + ")")
+        << "\n";
     return 1;
   }
 }

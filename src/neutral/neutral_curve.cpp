@@ -1,6 +1,5 @@
 #include "neutral/neutral/neutral_curve.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -303,7 +302,9 @@ class Tracer {
   void row(double along, const Eigen::Vector3d& z);
   void say(const std::string& line) {
     if (o_.progress) o_.progress(line);
-    last_line_ = std::chrono::steady_clock::now();
+  }
+  void tell(TraceEvent e) {
+    if (o_.on_update) o_.on_update(curve_, e);
   }
 
   const PdeProblem& problem_;
@@ -328,7 +329,6 @@ class Tracer {
   int crossing_ = -1;     // competitor that turned unstable in the last trace_to
   double cross_along_ = 0;
   Eigen::Vector3d cross_z_;
-  std::chrono::steady_clock::time_point last_line_ = std::chrono::steady_clock::now();
 };
 
 std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p) {
@@ -490,6 +490,7 @@ bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::str
     b.ns->set_parameter(o_.along, along);
     const NeutralPoint np = b.ns->solve(z);
     if (!np.converged) {
+      if (!np.residuals.empty()) curve_.last_residual = np.residuals.back();
       if (why) *why = np.message;
       return false;
     }
@@ -500,6 +501,7 @@ bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::str
   Eigen::VectorXd x = lw.reduced(z);
   const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-10, 1e-8, 30});
   if (!r.converged) {
+    curve_.last_residual = r.residual;
     if (why) *why = "long-wave neutral point (a2 = 0): " + r.message + (lw.last_refusal().empty() ? "" : " (" + lw.last_refusal() + ")");
     return false;
   }
@@ -541,12 +543,8 @@ Competitor Tracer::demote(const Branch& b) const {
 void Tracer::row(double along, const Eigen::Vector3d& z) {
   curve_.points.push_back({along, z(2), z(1), z(0), br_.symmetry, branch_id_, br_.long_wave(),
                            br_.long_wave() ? br_.lw.c1 : -z(0) / z(1)});
-  if (std::chrono::steady_clock::now() - last_line_ > std::chrono::seconds(2)) {
-    std::ostringstream m;
-    m << "  " << along_name() << " = " << along << ": " << mu_name() << " = " << z(2) << ", K = " << z(1) << ", "
-      << symmetry_code(br_.symmetry) << (br_.long_wave() ? " long-wave" : "");
-    say(m.str());
-  }
+  curve_.last_residual = NAN;
+  tell(TraceEvent::Row);
 }
 
 // The first point. Every hump of a dense scan at (from, mu_max) and the long-wave mass mode
@@ -852,6 +850,7 @@ bool Tracer::trace_to(double end) {
   if (stop) return false;
   if (!r.finished) {
     curve_.message = "tracing stopped: " + r.message;
+    curve_.last_residual = r.last_residual;
     if (!adapter.last_refusal().empty()) curve_.message += "; the last evaluation refused: " + adapter.last_refusal();
     return false;
   }
@@ -1172,6 +1171,7 @@ bool Tracer::audit() {
           << " unstable and unseen since " << along_name() << " = " << from_along << "; tracing again from " << along_name()
           << " = " << snap.along;
         say(m.str());
+        tell(TraceEvent::Discard);
       }
     }
     if (restored && ++restores_ > 8) {
@@ -1189,6 +1189,7 @@ bool Tracer::audit() {
   snapshots_.push_back({along_, br_.kind, br_.symmetry, br_.z, br_.ns ? br_.ns->right_border() : Eigen::VectorXcd(),
                         br_.ns ? br_.ns->left_border() : Eigen::VectorXcd(), br_.lw, comps_, curve_.points.size(),
                         curve_.switches.size(), branch_id_});
+  tell(TraceEvent::Audit);
   return true;
 }
 
@@ -1205,7 +1206,11 @@ NeutralCurve Tracer::run() {
     if (!audit()) return curve_;
     double next_audit = along_ + dir * o_.chunk;
     while (dir * (o_.to - along_) > 1e-12) {
-      const double end = dir > 0 ? std::min({o_.to, next_audit}) : std::max({o_.to, next_audit});
+      // The next value of `at` beyond along_ (after a restore too): the trace lands there.
+      double next_at = o_.to;
+      for (double v : o_.at)
+        if (dir * (v - along_) > 1e-12 && dir * (v - next_at) < 0) next_at = v;
+      const double end = dir > 0 ? std::min({o_.to, next_audit, next_at}) : std::max({o_.to, next_audit, next_at});
       if (trace_to(end)) {
         along_ = end;
         if (dir * (next_audit - along_) <= 1e-12) {

@@ -1,6 +1,7 @@
 // Scene neutral_curve: the stability boundary traced directly by bordered continuation, with
 // branch switches (figure 6 of Wang, Jackson & Sundaresan 1997).
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
+#include "trace_output.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
@@ -17,28 +19,78 @@
 namespace nc {
 namespace {
 
+// The rows at the values of neutral.at: the trace lands on each (TraceOptions::at), so each is
+// a row of its own, solved there. Listed in summary.json; a value the trace did not reach (the
+// boundary enters the window later, or the trace stopped before it) is listed with no row.
+nlohmann::json at_rows(const TraceOptions& o, const std::string& a, const std::string& m, const NeutralCurve& curve) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double v : o.at) {
+    const CurvePoint* hit = nullptr;
+    for (const auto& pt : curve.points)
+      if (std::abs(pt.along - v) <= 1e-12 * std::max(1.0, std::abs(v))) hit = &pt;
+    if (hit)
+      out.push_back({{a, hit->along}, {m, hit->mu}, {"K", hit->K}, {"symmetry", std::string(1, symmetry_code(hit->symmetry))},
+                     {"onset", hit->long_wave ? "long-wave" : "finite-K"}, {"row", hit - curve.points.data()}});
+    else
+      out.push_back({{a, v}, {m, nullptr}, {"why", "not reached by the trace"}});
+  }
+  return out;
+}
+
+// plot.sensitivity: the boundary at p_k -+ delta to first order, mu -+ delta dmu/dp_k, each row;
+// the problem's derived columns at both.
+struct Band {
+  int parameter = -1;  // index into gparams
+  double delta = 0;
+  std::string header;
+  std::ostringstream rows;
+};
+
 int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   TraceOptions o = read_trace_options(in);
   o.progress = [&log](const std::string& line) { log << line << std::endl; };
   const auto params = in.problem->parameters();
   const std::string a = params[o.along].name, m = params[o.mu].name;
 
-  std::ostringstream csv, sw;
-  nlohmann::json summary;
-  summary["cases"] = nlohmann::json::array();
-  bool header = false;
-  double largest_error = 0;
   // The boundary's gradient in every material and wall parameter (boundary_gradient.hpp), and
   // in `along` (the curve's own slope, which a switch's movement needs): appended columns.
   std::vector<int> gparams = {o.along};
   for (int k : gradient_parameters(*in.problem)) gparams.push_back(k);
-  auto dname = [&](const std::string& of, int k) { return "d" + of + "_d" + params[k].name; };
+  const CurveTables tables(in, o, gparams);
+  TraceRecorder recorder(in, o, tables, out, log);
+  Band band;
+  if (const auto bp = in.file.find("plot.sensitivity.parameter")) {
+    for (size_t j = 1; j < gparams.size(); ++j)
+      if (params[gparams[j]].name == bp->Scalar()) band.parameter = static_cast<int>(j);
+    band.delta = in.file.number("plot.sensitivity.delta");
+    std::ostringstream h;
+    for (const auto& v : in.varying_names) h << v << ",";
+    h << a << "," << m << "," << m << "_minus," << m << "_plus";
+    for (const auto& d : tables.derived(in.cases.front(), o.from, 1.0)) h << "," << d.first << "_minus," << d.first << "_plus";
+    band.header = h.str() + "\n";
+  }
+  double largest_error = 0;
   double trace_seconds = 0, gradient_seconds = 0;
   for (const auto& c : in.cases) {
     const Grid grid = in.grid.make();
     const auto t0 = std::chrono::steady_clock::now();
+    o.on_update = recorder.recorder(c);
     const NeutralCurve curve = trace_neutral_curve(*in.problem, grid, c.p, o);
-    if (!curve.complete) throw SolveError("neutral curve" + (c.varying.empty() ? "" : " at " + c.label()) + ": " + curve.message);
+    o.on_update = nullptr;
+    const std::string where = c.varying.empty() ? "" : " at " + c.label();
+    if (!curve.complete) {
+      // The traced part is kept, with its estimates where they can be had.
+      log << "neutral curve" << where << " stopped after " << curve.points.size() << " rows: " << curve.message << "\n";
+      try {
+        const auto grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
+        const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
+        recorder.publish_failure(c, curve, &err, &grads);
+      } catch (const std::exception& e) {
+        log << "  the traced part without its estimates: " << e.what() << "\n";
+        recorder.publish_failure(c, curve, nullptr, nullptr, e.what());
+      }
+      throw SolveError("neutral curve" + where + ": " + curve.message);
+    }
     const auto t1 = std::chrono::steady_clock::now();
     const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
     const auto t2 = std::chrono::steady_clock::now();
@@ -46,77 +98,29 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
     // Every row and switch re-converged on the check grid (issue 10): relative errors of mu.
     const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
-    auto derived = [&](double along, double mu) {
-      std::vector<double> p = c.p;
-      p[o.along] = along;
-      p[o.mu] = mu;
-      return in.problem->derived_columns(p.data());
-    };
-    if (!header) {
-      for (const auto& v : in.varying_names) csv << v << ",", sw << v << ",";
-      csv << a << "," << m;
-      sw << a << "," << m;
-      for (const auto& d : derived(o.from, 1.0)) csv << "," << d.first, sw << "," << d.first;
-      csv << ",K,frequency,speed,symmetry,branch,onset,error,K_error";
-      for (size_t j = 1; j < gparams.size(); ++j) csv << "," << dname(m, gparams[j]);
-      csv << "," << dname(m, o.along) << "\n";
-      sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,error,along_error";
-      for (size_t j = 1; j < gparams.size(); ++j) sw << "," << dname(a, gparams[j]) << "," << dname(m, gparams[j]);
-      sw << "\n";
-      header = true;
-    }
-    for (size_t i = 0; i < curve.points.size(); ++i) {
-      const CurvePoint& pt = curve.points[i];
-      for (const auto& v : c.varying) csv << num(v.second) << ",";
-      csv << num(pt.along) << "," << num(pt.mu);
-      for (const auto& d : derived(pt.along, pt.mu)) csv << "," << num(d.second);
-      csv << "," << num(pt.K) << "," << num(pt.omega) << "," << num(pt.speed) << "," << symmetry_code(pt.symmetry)
-          << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[i]) << ","
-          << num(err.rows_K[i]);
-      for (size_t j = 1; j < gparams.size(); ++j) csv << "," << num(grads[i].dmu_dp[j]);
-      csv << "," << num(grads[i].dmu_dp[0]) << "\n";
-    }
-    // A switch's movement from the rows of both branches at it (the tracer writes the row of
-    // each branch at a crossing of two branches). Where it does not (a long-wave onset turning
-    // into a finite-K one where a4 = 0, e.g. the source wall at nubar 0.109: the two branches
-    // meet tangentially there and the crossing formula does not apply) the cells stay empty.
-    auto row_at = [&](const BranchSwitch& s, int branch) -> const BoundaryGradient* {
-      for (size_t i = 0; i < curve.points.size(); ++i)
-        if (curve.points[i].branch == branch && std::abs(curve.points[i].along - s.along) <= 1e-12 * std::abs(s.along))
-          return &grads[i];
-      return nullptr;
-    };
-    for (size_t k = 0; k < curve.switches.size(); ++k) {
-      const BranchSwitch& s = curve.switches[k];
-      const BoundaryGradient* gf = row_at(s, s.from_branch);
-      const BoundaryGradient* gt = row_at(s, s.to_branch);
-      SwitchGradient sg;
-      if (gf && gt) sg = switch_gradient(*gf, *gt);
-      for (const auto& v : c.varying) sw << num(v.second) << ",";
-      sw << num(s.along) << "," << num(s.mu);
-      for (const auto& d : derived(s.along, s.mu)) sw << "," << num(d.second);
-      sw << "," << s.from_branch << "," << s.to_branch << "," << symmetry_code(s.from_symmetry) << ","
-         << symmetry_code(s.to_symmetry) << "," << num(s.K_from) << "," << num(s.K_to) << "," << num(err.switches[k]) << ","
-         << num(err.switches_along[k]);
-      for (size_t j = 1; j < gparams.size(); ++j)
-        if (sg.dalong_dp.empty())
-          sw << ",,";
-        else
-          sw << "," << num(sg.dalong_dp[j - 1]) << "," << num(sg.dmu_dp[j - 1]);
-      sw << "\n";
-    }
+    if (band.parameter > 0)
+      for (size_t i = 0; i < curve.points.size(); ++i) {
+        const CurvePoint& pt = curve.points[i];
+        const double shift = band.delta * grads[i].dmu_dp[band.parameter];
+        for (const auto& v : c.varying) band.rows << num(v.second) << ",";
+        band.rows << num(pt.along) << "," << num(pt.mu) << "," << num(pt.mu - shift) << "," << num(pt.mu + shift);
+        const auto lo = tables.derived(c, pt.along, pt.mu - shift), hi = tables.derived(c, pt.along, pt.mu + shift);
+        for (size_t k = 0; k < lo.size(); ++k) band.rows << "," << num(lo[k].second) << "," << num(hi[k].second);
+        band.rows << "\n";
+      }
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
     j["points"] = curve.points.size();
     j["switches"] = curve.switches.size();
     j["safety_checks"] = curve.safety_checks;
+    if (!o.at.empty()) j["at"] = at_rows(o, a, m, curve);
     if (!curve.note.empty()) j["note"] = curve.note;
     const std::string name = c.varying.empty() ? std::string("neutral curve") : c.label();
     if (curve.points.empty()) {
       // Stable in the whole window: a result, not a failure.
       j["most_stable"] = nullptr;
       j["error"] = 0.0;  // nothing reported that could carry one
-      summary["cases"].push_back(j);
+      recorder.add_complete("", "", j);
       log << name << ": no points: " << curve.note << "\n";
       continue;
     }
@@ -129,7 +133,7 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     j["N_check"] = err.check_N;
     j["error_seconds"] = err.seconds;
     largest_error = std::max(largest_error, err.largest);
-    summary["cases"].push_back(j);
+    recorder.add_complete(tables.curve_rows(c, curve, &err, &grads), tables.switch_rows(c, curve, &err, &grads), j);
     log << name << ": " << curve.points.size() << " points, " << curve.switches.size() << " branch switches, largest critical "
         << m << " = " << std::setprecision(5) << top->mu << " at " << a << " = " << top->along << " (relative error <= "
         << std::setprecision(2) << err.largest << " on " << grid.describe() << ", from its check grid N = " << err.check_N
@@ -138,12 +142,18 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   const WorkCounters& w = work_counters();
   log << "boundary gradient in " << gparams.size() - 1 << " parameters: " << std::setprecision(3) << gradient_seconds
       << " s on top of " << trace_seconds << " s of tracing (" << 100 * gradient_seconds / trace_seconds << "%)\n";
+  nlohmann::json summary = recorder.summary("complete");
   summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
                      {"linearizations", w.linearizations.load()}, {"bordered_lus", w.bordered_lus.load()},
                      {"dense_spectra", w.dense_spectra.load()}};
   summary["error"] = largest_error;
-  out.write("neutral_curve.csv", csv.str());
-  out.write("switches.csv", sw.str());
+  if (band.parameter > 0) {
+    out.write("sensitivity_band.csv", band.header + band.rows.str());
+    summary["sensitivity_band"] = {{"parameter", params[gparams[band.parameter]].name}, {"delta", band.delta},
+                                   {"file", "sensitivity_band.csv"}};
+  }
+  out.write("neutral_curve.csv", recorder.curve_csv());
+  out.write("switches.csv", recorder.switch_csv());
   out.write_json("summary.json", summary);
   bool any_points = false;
   for (const auto& [name, v] : summary["cases"].items()) any_points = any_points || v["points"].get<size_t>() > 0;
@@ -165,7 +175,16 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
              ") eq '" + cls + "' && strcol(" + std::to_string(onset) + ") eq '" + kind + "') ? $" + std::to_string(ycol) +
              " : NaN) with linespoints " + style + " title '" + title + "'";
     };
-    g << "plot " << series("S", "finite-K", "pt 7 ps 0.5 lw 2 lc rgb 'black'", "SDW (symmetric), finite K") << ", "
+    g << "plot ";
+    if (band.parameter > 0) {
+      // Behind the curve: the first-order band of plot.sensitivity, in the plotted quantity.
+      const int lo = lead + (has_derived ? 5 : 3);
+      std::ostringstream t;
+      t << params[gparams[band.parameter]].name << " +- " << band.delta << " (first order)";
+      g << "'sensitivity_band.csv' every ::1 using " << lead + 1 << ":" << lo << ":" << lo + 1
+        << " with filledcurves fs transparent solid 0.3 noborder lc rgb 'orange' title '" << t.str() << "', ";
+    }
+    g << series("S", "finite-K", "pt 7 ps 0.5 lw 2 lc rgb 'black'", "SDW (symmetric), finite K") << ", "
       << series("S", "long-wave", "pt 7 ps 0.5 lw 2 dt 2 lc rgb 'black'", "SDW, long-wave onset (K -> 0)") << ", "
       << series("A", "finite-K", "pt 5 ps 0.5 lw 3 lc rgb 'red'", "ASDW (antisymmetric)") << ", "
       << "'switches.csv' every ::1 using " << lead + 1 << ":" << ycol << " with points pt 6 ps 2 lc rgb 'blue' title 'branch switch'";
@@ -179,7 +198,24 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   return 0;
 }
 
-void check_neutral_curve(const SceneInput& in) { check_trace_keys(in); }
+std::vector<KeySpec> neutral_curve_keys(const PdeProblem& problem) {
+  std::vector<KeySpec> keys = neutral_trace_keys(problem);
+  KeySpec par{"plot.sensitivity.parameter", KeyType::String};
+  for (int k : gradient_parameters(problem)) par.choices.push_back(problem.parameters()[k].name);
+  par.choice_noun = "a material or wall parameter of problem " + problem.name();
+  par.default_text = "(none: no band)";
+  par.help = "draw the band the boundary moves to, to first order, when this parameter changes by -+ delta: "
+             "solve_for -+ delta d<solve_for>/d<parameter> from the gradient columns, each row (sensitivity_band.csv)";
+  keys.push_back(par);
+  keys.push_back(positive_key("plot.sensitivity.delta", "0.01", "the change of plot.sensitivity.parameter the band shows"));
+  return keys;
+}
+
+void check_neutral_curve(const SceneInput& in) {
+  check_trace_keys(in);
+  if (in.file.find("plot.sensitivity.delta") && !in.file.find("plot.sensitivity.parameter"))
+    in.file.fail("plot.sensitivity.delta", "'plot.sensitivity.delta' needs 'plot.sensitivity.parameter' (the parameter whose band to draw)");
+}
 
 }  // namespace
 
@@ -187,7 +223,7 @@ SceneKind neutral_curve_scene() {
   return {"neutral_curve",
           "the stability boundary traced by bordered continuation with branch switches (neutral_curve.csv, "
           "switches.csv, summary.json, neutral_curve.png); figure 6",
-          neutral_trace_keys, check_neutral_curve, run_neutral_curve};
+          neutral_curve_keys, check_neutral_curve, run_neutral_curve};
 }
 
 }  // namespace nc

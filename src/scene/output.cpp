@@ -48,6 +48,10 @@ struct Live {
   std::string staging;
   std::vector<std::string> created;
   pid_t child = 0;
+  // Partial results (OutputDir::publish): where, what is there, and what a signal leaves.
+  std::string dir;
+  std::vector<std::string> published;
+  OutputDir::SignalFiles signal_files;
 };
 Live& live() {
   static Live* l = new Live;  // never destroyed: the watcher may use it during exit
@@ -76,6 +80,54 @@ std::string one_line(std::string s, size_t max = 400) {
   while (!out.empty() && out.back() == ' ') out.pop_back();
   if (out.size() > max) out = out.substr(0, max) + " ...";
   return out;
+}
+
+std::vector<std::string> read_manifest(const std::string& dir) {
+  std::vector<std::string> names;
+  std::ifstream in(fs::path(dir) / OutputDir::kManifest);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') names.push_back(line);
+  return names;
+}
+
+std::string manifest_text(const std::vector<std::string>& names) {
+  std::string m = "# the files of the last neutral_curve run into this directory; the next run replaces them as a set\n";
+  for (const auto& name : names) m += name + "\n";
+  return m;
+}
+
+// DIR/name replaced by one rename of DIR/.name.part (the caller holds live().mutex).
+void put_file(const std::string& dir, const std::string& name, const std::string& content) {
+  const fs::path part = fs::path(dir) / ("." + name + ".part");
+  std::error_code ec;
+  {
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.flush();
+    if (!out) {
+      fs::remove(part, ec);
+      throw std::runtime_error("cannot write " + (fs::path(dir) / name).string());
+    }
+  }
+  fs::rename(part, fs::path(dir) / name, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(part, ec);
+    throw std::runtime_error("cannot write " + (fs::path(dir) / name).string() + ": " + why);
+  }
+}
+
+// Publishes name (live().mutex held): the first file of a run removes the previous run's.
+void publish_locked(Live& l, const std::string& name, const std::string& content) {
+  if (l.published.empty())
+    for (const auto& old : read_manifest(l.dir))
+      if (plain_name(old) && old != name && old.rfind(".neutral_curve", 0) != 0) ::unlink((fs::path(l.dir) / old).c_str());
+  put_file(l.dir, name, content);
+  if (std::find(l.published.begin(), l.published.end(), name) == l.published.end()) {
+    l.published.push_back(name);
+    put_file(l.dir, OutputDir::kManifest, manifest_text(l.published));
+  }
 }
 
 }  // namespace
@@ -182,6 +234,37 @@ void OutputDir::write_json(const std::string& name, const nlohmann::json& j) con
   write(name, j.dump(2) + "\n");
 }
 
+void OutputDir::publish(const std::string& name, const std::string& content) const {
+  if (staging_.empty()) throw std::logic_error("OutputDir::publish before open()");
+  if (!plain_name(name)) throw std::logic_error("OutputDir::publish: not a plain file name: " + name);
+  std::lock_guard<std::mutex> lock(live().mutex);
+  const int dfd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) throw std::runtime_error("cannot open " + dir_ + ": " + errno_text(errno));
+  while (::flock(dfd, LOCK_EX) != 0 && errno == EINTR) {
+  }
+  live().dir = dir_;
+  try {
+    publish_locked(live(), name, content);
+  } catch (...) {
+    ::flock(dfd, LOCK_UN);
+    ::close(dfd);
+    throw;
+  }
+  ::flock(dfd, LOCK_UN);
+  ::close(dfd);
+  published_ = true;
+}
+
+void OutputDir::publish_json(const std::string& name, const nlohmann::json& j) const {
+  check_finite(j, name);
+  publish(name, j.dump(2) + "\n");
+}
+
+void OutputDir::on_signal(SignalFiles files) const {
+  std::lock_guard<std::mutex> lock(live().mutex);
+  live().signal_files = std::move(files);
+}
+
 bool OutputDir::plot(const std::string& picture, const std::string& script) const {
   if (staging_.empty()) throw std::logic_error("OutputDir::plot before open()");
   const std::string tmp_pic = "." + picture + ".part";
@@ -263,13 +346,7 @@ void OutputDir::commit() {
   if (dfd < 0) throw std::runtime_error("cannot open " + dir_ + ": " + errno_text(errno));
   while (::flock(dfd, LOCK_EX) != 0 && errno == EINTR) {
   }
-  std::vector<std::string> old;
-  {
-    std::ifstream in(fs::path(dir_) / kManifest);
-    std::string line;
-    while (std::getline(in, line))
-      if (!line.empty() && line[0] != '#') old.push_back(line);
-  }
+  const std::vector<std::string> old = read_manifest(dir_);
   std::string error;
   for (const auto& name : names_) {
     std::error_code ec;
@@ -281,8 +358,7 @@ void OutputDir::commit() {
     if (plain_name(name) && !now.count(name) && name.rfind(".neutral_curve", 0) != 0) ::unlink((fs::path(dir_) / name).c_str());
   {
     std::ofstream m(fs::path(staging_) / kManifest);
-    m << "# the files of the last neutral_curve run into this directory; the next run replaces them as a set\n";
-    for (const auto& name : names_) m << name << "\n";
+    m << manifest_text(names_);
   }
   std::error_code ec;
   fs::rename(fs::path(staging_) / kManifest, fs::path(dir_) / kManifest, ec);
@@ -291,6 +367,8 @@ void OutputDir::commit() {
   ::close(dfd);
   live().staging.clear();
   live().created.clear();
+  live().published.clear();
+  live().signal_files = nullptr;
   staging_.clear();
   committed_ = true;
   if (!error.empty()) throw std::runtime_error(error);
@@ -303,6 +381,8 @@ void OutputDir::discard() noexcept {
     remove_staging(staging_, created_);
     live().staging.clear();
     live().created.clear();
+    live().published.clear();
+    live().signal_files = nullptr;
   } catch (...) {
   }
   staging_.clear();
@@ -346,9 +426,21 @@ void install_signal_handlers() {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }
     }
-    remove_staging(l.staging, l.created);
+    // A run that published partial results leaves them, with what its signal files say.
+    const bool partial = !l.staging.empty() && !l.published.empty();
+    if (partial && l.signal_files) {
+      try {
+        for (const auto& [name, content] : l.signal_files(sig)) publish_locked(l, name, content);
+      } catch (...) {
+        // the last published files stay as they were
+      }
+    }
+    remove_staging(l.staging, partial ? std::vector<std::string>() : l.created);
     const std::string msg = std::string("neutral_curve: stopped by ") + (sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "SIGHUP") +
-                            (l.staging.empty() ? "" : "; the output directory is as it was") + "\n";
+                            (l.staging.empty() ? ""
+                             : partial     ? "; the partial results are in " + l.dir + " (summary.json says where it stopped)"
+                                           : "; the output directory is as it was") +
+                            "\n";
     if (::write(STDERR_FILENO, msg.data(), msg.size()) < 0) {
     }
     ::_exit(128 + sig);

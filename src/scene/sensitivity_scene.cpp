@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
+#include "trace_output.hpp"
 #include "parabola.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/neutral/brute_force.hpp"
@@ -137,6 +138,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       log << "family " << coef << " = " << v << ":" << std::endl;
       TraceOptions o = base_options;
       o.progress = [&log](const std::string& line) { log << line << std::endl; };
+      o.on_update = trace_progress(in, o, log);
       const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
       nlohmann::json j{{"parameter", coef}, {"value", v}};
       if (c.points.empty()) {

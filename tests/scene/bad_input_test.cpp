@@ -122,3 +122,54 @@ TEST(BadInput, WavenumberCurveKeys) {
   fails("wc_K", "curve: {solve_for: Re, K: 1.02, K_max: 1.0}\n", {"wc_K.yaml:4:", "'curve.K_max' must be above curve.K"});
   fails("wc_neg", "curve: {solve_for: Re, K: -1}\n", {"wc_neg.yaml:4:", "K > 0"});
 }
+
+// neutral.at (issue 9, item 6): a value outside [from, to] is refused at the value itself, in
+// the file (line 4, column 42: the second element) or at its --set argument.
+TEST(BadInput, NeutralAtOutsideTheTracedRange) {
+  const std::string scene =
+      "scene: neutral_curve\n"
+      "wall: {e_w: 0.5}\n"
+      "discretization: {N: 32}\n"
+      "neutral: {from: 0.05, to: 0.6, at: [0.3, 0.65]}\n";
+  const std::string path = write_scene("at_range", scene);
+  try {
+    read_scene(path, {});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("at_range.yaml:4:42: error: 'neutral.at' = 0.65 is outside the traced range"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("neutral.from = 0.05 and neutral.to = 0.6"), std::string::npos) << msg;
+  }
+  try {
+    read_scene(path, {"neutral.at=0.01"});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("--set neutral.at=0.01: error: 'neutral.at' = 0.01 is outside", 0), 0u) << msg;
+  }
+  EXPECT_EQ(read_scene(path, {"neutral.at=[0.05, 0.6]"}).kind, "neutral_curve");  // the ends are inside
+}
+
+// plot.sensitivity.parameter (issue 13, item 2) names a material or wall parameter of the
+// problem: anything else is refused with the list of those, from the problem.
+TEST(BadInput, SensitivityBandParameterIsAMaterialOrWallParameter) {
+  const std::string path = write_scene("band_parameter",
+                                       "scene: neutral_curve\nwall: {e_w: 0.5}\nneutral: {from: 0.05, to: 0.6}\n"
+                                       "plot:\n  sensitivity: {parameter: nubar, delta: 0.01}\n");
+  try {
+    read_scene(path, {});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("band_parameter.yaml:5:28: error: 'plot.sensitivity.parameter' = nubar is not a material or wall "
+                       "parameter of problem granular_channel (one of e_p, phi, alpha, nu_m, e_w)"),
+              std::string::npos)
+        << msg;
+  }
+  try {
+    read_scene(path, {"plot.sensitivity={delta: 0.02}"});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'plot.sensitivity.delta' needs 'plot.sensitivity.parameter'"), std::string::npos) << e.what();
+  }
+}

@@ -250,7 +250,7 @@ TEST(Hostile, GnuplotFailureIsReportedAndNothingCommitted) {
 }
 
 // 8. SIGTERM and SIGINT during a long computation: exit 128 + signal within a second, the
-// staging directory removed, the earlier files untouched.
+// staging directory removed, the earlier files untouched (unless rows were traced).
 TEST(Hostile, SignalsStopARunCleanly) {
   for (const int sig : {SIGTERM, SIGINT}) {
     const fs::path out = fresh_dir("signal" + std::to_string(sig)) / "out";
@@ -269,8 +269,15 @@ TEST(Hostile, SignalsStopARunCleanly) {
     EXPECT_EQ(r.code, 128 + sig) << r.err;
     EXPECT_LT(took, 1.0);
     EXPECT_TRUE(leftovers(out).empty());
-    EXPECT_EQ(names_in(out), (std::set<std::string>{"neutral_curve.csv"}));
-    EXPECT_EQ(first_line(out / "neutral_curve.csv"), "earlier");
+    // Before its first row a trace leaves the directory as it was; after it, the rows traced
+    // (Scenes.NeutralCurveSignalKeepsTheTracedPart), which a fast machine reaches in 300 ms.
+    if (fs::exists(out / "summary.json")) {
+      EXPECT_EQ(names_in(out), (std::set<std::string>{".neutral_curve.manifest", "neutral_curve.csv", "switches.csv", "summary.json"}));
+      EXPECT_EQ(first_line(out / "neutral_curve.csv").rfind("nubar,width,", 0), 0u);
+    } else {
+      EXPECT_EQ(names_in(out), (std::set<std::string>{"neutral_curve.csv"}));
+      EXPECT_EQ(first_line(out / "neutral_curve.csv"), "earlier");
+    }
   }
 }
 

@@ -2,7 +2,10 @@
 // with the promised CSV headers; numbers in them agree with a direct library solve.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -10,12 +13,15 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "base_fixture.hpp"
 #include "neutral/scene/scene.hpp"
 #include "neutral/stability/stability_point.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+#include "scene/run_tool.hpp"
 
 namespace fs = std::filesystem;
 using namespace nc;
@@ -518,24 +524,6 @@ TEST(Scenes, SensitivityFamilies) {
   EXPECT_TRUE(read_csv(out / "sensitivity.csv").empty());
 }
 
-// A curve that leaves the allowed range (nubar must stay below nu_m = 0.65): the trace stops
-// with exit status 1, a message naming the rule broken, and no output file at all.
-TEST(Scenes, NeutralCurveLeavingTheParameterRangeStopsCleanly) {
-  const fs::path out = fs::temp_directory_path() / "neutral_scene_leaves_range";
-  fs::remove_all(out);
-  const std::string log = out.string() + ".log";
-  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/figure6.yaml --out " + out.string() +
-                          " --set neutral.from=0.64 --set neutral.to=0.66 --set discretization.N=32 --set neutral.n_K=12"
-                          " --set neutral.mu_min=5 --set neutral.mu_max=30 > " + log + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  EXPECT_EQ(WEXITSTATUS(status), 1) << cmd;
-  std::ifstream in(log);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("nubar < nu_m"), std::string::npos) << text;
-  EXPECT_FALSE(fs::exists(out / "neutral_curve.csv"));
-  EXPECT_FALSE(fs::exists(out / "switches.csv"));
-}
-
 // discretization.tolerance in base_sweep, dispersion and critical_point (issue 10, item 2): N
 // raised by 1.5 from the scene's value until the largest estimate meets it, the N used
 // written; exit 1 naming the N reached where N = 300 cannot. Numbers measured on this machine:
@@ -601,4 +589,149 @@ TEST(Scenes, NeutralCurveSwitchCarriesItsError) {
   expect_error_column(out / "switches.csv", "error", 1e-3, false, 1);
   expect_error_column(out / "switches.csv", "along_error", 1e-3, false, 1);
   expect_error_column(out / "neutral_curve.csv", "error", 1e-3);
+}
+
+namespace {
+
+// A stopped trace's files agree with each other (issue 9, item 8): summary.json's status and
+// reason, as many rows as it says, its last_row the CSV's last row, the full header, no NaN,
+// no temporary file, no picture. Returns the rows.
+std::vector<std::map<std::string, std::string>> expect_consistent_partial(const fs::path& out, const std::string& status,
+                                                                          const std::string& reason) {
+  const auto s = read_json(out / "summary.json");
+  EXPECT_EQ(s["status"], status);
+  EXPECT_NE(s.value("reason", "").find(reason), std::string::npos) << s.dump();
+  const auto rows = read_csv(out / "neutral_curve.csv");
+  EXPECT_FALSE(rows.empty());
+  if (rows.empty()) return rows;
+  EXPECT_EQ(s["cases"].back()["status"], status);
+  EXPECT_EQ(s["cases"].back()["points"].get<size_t>(), rows.size());
+  expect_digits(cell(rows.back(), "nubar"), s["last_row"]["nubar"].get<double>(), "last row's nubar");
+  expect_digits(cell(rows.back(), "width"), s["last_row"]["width"].get<double>(), "last row's width");
+  EXPECT_EQ(first_line(out / "neutral_curve.csv"),
+            "nubar,width,d_over_delta,K,frequency,speed,symmetry,branch,onset,error,K_error,"
+            "dwidth_de_p,dwidth_dphi,dwidth_dalpha,dwidth_dnu_m,dwidth_de_w,dwidth_dnubar");
+  for (size_t i = 1; i < rows.size(); ++i) EXPECT_GT(cell(rows[i], "nubar"), cell(rows[i - 1], "nubar")) << "row " << i;
+  for (const std::string f : {"neutral_curve.csv", "switches.csv", "summary.json"}) {
+    std::ifstream in(out / f);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text.find("nan"), std::string::npos) << f;
+  }
+  EXPECT_TRUE(nc::testing::leftovers(out).empty());
+  EXPECT_FALSE(fs::exists(out / "neutral_curve.png"));
+  return rows;
+}
+
+// A row of a partial file is a neutral point: solve_critical_point alone, from its width 1%
+// off and its K, finds its width to 1e-8 (N = 32, the run's grid).
+void expect_neutral_row(const std::map<std::string, std::string>& row, const std::vector<std::string>& sets) {
+  const SceneInput in = read_scene(std::string(NEUTRAL_SOURCE_DIR) + "/yaml/figure6.yaml", sets);
+  std::vector<double> p = in.cases[0].p;
+  const int nubar = in.problem->param_index("nubar"), width = in.problem->param_index("width");
+  p[nubar] = cell(row, "nubar");
+  p[width] = 1.01 * cell(row, "width");
+  const Symmetry s = row.at("symmetry") == "A" ? Symmetry::Antisymmetric : Symmetry::Symmetric;
+  const NeutralPoint np = solve_critical_point(*in.problem, in.grid.make(), p, width, cell(row, "K"), &s);
+  ASSERT_TRUE(np.converged) << np.message;
+  EXPECT_NEAR(np.mu, cell(row, "width"), 1e-8 * np.mu);
+}
+
+}  // namespace
+
+// A trace that fails midway keeps what it traced (issue 9, item 8): figure 6 from nubar 0.6
+// towards 0.66, past nu_m = 0.65 where the granular closures end (N = 32). Exit 1 naming the
+// rule broken; the 17 rows up to nubar 0.6499999 (long-wave) in neutral_curve.csv, summary.json
+// saying failed, where and why; the last row a true neutral point. Their estimates are tried
+// and fail (the long-wave expansion degenerates at nu_m: "L0 is zero" at nubar 0.6485), so the
+// error and gradient cells stay empty and summary.json says why.
+TEST(Scenes, NeutralCurveFailureKeepsTheTracedPart) {
+  const fs::path out = fs::temp_directory_path() / "neutral_scene_failure_keeps";
+  fs::remove_all(out);
+  const std::vector<std::string> sets = {"neutral.from=0.6", "neutral.to=0.66", "discretization.N=32", "neutral.n_K=12",
+                                         "neutral.mu_min=5", "neutral.mu_max=30"};
+  std::vector<std::string> args = {std::string(NEUTRAL_SOURCE_DIR) + "/yaml/figure6.yaml", "--out", out.string()};
+  for (const auto& s : sets) args.push_back("--set"), args.push_back(s);
+  const nc::testing::ToolRun r = nc::testing::run_tool(args);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("nubar < nu_m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the partial results are in " + out.string()), std::string::npos) << r.err;
+  const auto rows = expect_consistent_partial(out, "failed", "nubar < nu_m");
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_GE(cell(rows.front(), "nubar"), 0.6);
+  EXPECT_LT(cell(rows.back(), "nubar"), 0.65);
+  const auto s = read_json(out / "summary.json");
+  EXPECT_FALSE(s["cases"][0]["estimated"].get<bool>());
+  EXPECT_NE(s["cases"][0].value("estimates_failed", "").find("L0 is zero"), std::string::npos) << s.dump();
+  for (const auto& row : rows) EXPECT_EQ(row.count("error") ? row.at("error") : "", "");
+  expect_neutral_row(rows.back(), sets);
+}
+
+// SIGTERM during a trace (issue 9, item 8): the tool exits 128 + 15 and leaves the rows it had
+// accepted, summary.json saying stopped by SIGTERM and where. Figure 6 at N = 32 over the whole
+// range; the signal once a published summary.json shows three rows.
+TEST(Scenes, NeutralCurveSignalKeepsTheTracedPart) {
+  const fs::path out = fs::temp_directory_path() / "neutral_scene_signal_keeps";
+  fs::remove_all(out);
+  const std::vector<std::string> sets = {"discretization.N=32", "neutral.n_K=20"};
+  std::vector<std::string> args = {std::string(NEUTRAL_SOURCE_DIR) + "/yaml/figure6.yaml", "--out", out.string()};
+  for (const auto& s : sets) args.push_back("--set"), args.push_back(s);
+  nc::testing::ToolRun r = nc::testing::start_tool(args);
+  size_t seen = 0;
+  for (int i = 0; i < 6000 && seen < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::ifstream in(out / "summary.json");
+    if (!in) continue;
+    const auto s = nlohmann::json::parse(in, nullptr, false);  // published by rename: whole or absent
+    ASSERT_FALSE(s.is_discarded());
+    EXPECT_EQ(s["status"], "running");
+    seen = s["cases"].back()["points"].get<size_t>();
+  }
+  ASSERT_GE(seen, 3u);
+  ::kill(r.pid, SIGTERM);
+  nc::testing::finish_tool(r, 60);
+  EXPECT_EQ(r.code, 128 + SIGTERM) << r.err;
+  EXPECT_NE(r.err.find("stopped by SIGTERM; the partial results are in " + out.string()), std::string::npos) << r.err;
+  const auto rows = expect_consistent_partial(out, "stopped", "stopped by SIGTERM");
+  ASSERT_GE(rows.size(), seen);
+  EXPECT_FALSE(read_json(out / "summary.json")["cases"][0]["estimated"].get<bool>());
+  EXPECT_EQ(rows.back().count("error"), 1u);
+  EXPECT_EQ(rows.back().at("error"), "");  // no estimate yet: empty, never NaN
+  expect_neutral_row(rows.back(), sets);
+}
+
+// neutral.at (issue 9, item 6) and plot.sensitivity (issue 13, item 2) on figure 6 reduced
+// (run_scene: nubar 0.05-0.09, N = 32). Each value of neutral.at is a row of its own, and an
+// independent solve_critical_point there from 1% off agrees to 1e-8; summary.json lists them.
+// sensitivity_band.csv holds width -+ 0.01 dwidth/de_p of every row of neutral_curve.csv (to
+// the 10 digits both are printed with) and d/Delta at both, and the picture draws it.
+TEST(Scenes, NeutralCurveAtRowsAndSensitivityBand) {
+  const fs::path out = run_scene("figure6", "--set 'neutral.at=[0.0625, 0.0811]' --set plot.sensitivity.parameter=e_p "
+                                            "--set plot.sensitivity.delta=0.01");
+  const auto rows = read_csv(out / "neutral_curve.csv");
+  const auto s = read_json(out / "summary.json");
+  ASSERT_EQ(s["cases"][0]["at"].size(), 2u);
+  const std::vector<std::string> sets = {"neutral.to=0.09", "discretization.N=32", "neutral.n_K=20"};
+  for (size_t k = 0; k < 2; ++k) {
+    const auto& a = s["cases"][0]["at"][k];
+    const double v = k == 0 ? 0.0625 : 0.0811;
+    EXPECT_EQ(a["nubar"].get<double>(), v);
+    const auto& row = rows.at(a["row"].get<size_t>());
+    EXPECT_EQ(cell(row, "nubar"), v);
+    EXPECT_NEAR(a["width"].get<double>(), cell(row, "width"), 1e-9 * cell(row, "width"));
+    expect_neutral_row(row, sets);
+  }
+  const auto band = read_csv(out / "sensitivity_band.csv");
+  EXPECT_EQ(first_line(out / "sensitivity_band.csv"),
+            "nubar,width,width_minus,width_plus,d_over_delta_minus,d_over_delta_plus");
+  ASSERT_EQ(band.size(), rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const double w = cell(rows[i], "width"), shift = 0.01 * cell(rows[i], "dwidth_de_p");
+    EXPECT_EQ(cell(band[i], "nubar"), cell(rows[i], "nubar"));
+    EXPECT_NEAR(cell(band[i], "width_minus"), w - shift, 2e-9 * w) << "row " << i;
+    EXPECT_NEAR(cell(band[i], "width_plus"), w + shift, 2e-9 * w) << "row " << i;
+    EXPECT_NEAR(cell(band[i], "d_over_delta_minus"), 1 / (w - shift), 2e-9 / w) << "row " << i;
+    EXPECT_NEAR(cell(band[i], "d_over_delta_plus"), 1 / (w + shift), 2e-9 / w) << "row " << i;
+  }
+  EXPECT_EQ(s["sensitivity_band"]["parameter"], "e_p");
+  EXPECT_NE(nc::testing::read_text((out / "neutral_curve.gp").string()).find("'sensitivity_band.csv'"), std::string::npos);
 }

@@ -22,6 +22,7 @@
 // long_wave.hpp), is a competitor whose value is a2 itself; a long-wave branch solves a2 = 0
 // exactly (unknown mu), and its rows carry K = 0, speed c1 and onset long-wave. A finite-K
 // branch whose optimal K falls below long_wave_K joins the long-wave branch there.
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -46,6 +47,14 @@ struct BranchSwitch {
   bool long_wave_from = false, long_wave_to = false;
 };
 
+struct NeutralCurve;
+
+// What the tracer tells on_update about the curve it has so far. Row: a row was appended
+// (accepted; a later audit may still discard it). Audit: an audit passed, so the rows so far
+// were checked against full spectra. Discard: an audit found a mode that was missed and cut
+// the rows and switches back to an earlier audit, from which it traces again.
+enum class TraceEvent { Row, Audit, Discard };
+
 struct TraceOptions {
   int along = 0, mu = 0;            // parameter indices
   double from = 0, to = 0;          // range of `along`
@@ -57,7 +66,10 @@ struct TraceOptions {
   double long_wave_K = 0.02;        // optimal K below this: long-wave onset
   double stable_side = 1e-3;        // audits look at mu (1 - stable_side)
   int audit_N = 0;                  // resolution of scan and audits (0: 3/4 of the grid's N, at least 24)
-  std::function<void(const std::string&)> progress;  // accepted rows (every few seconds) and switches
+  std::vector<double> at;           // values of `along` at which the trace lands exactly (a row each)
+  std::function<void(const std::string&)> progress;  // switches, audits that trace again, notes
+  // The curve as it stands, after each event (rows and switches written as the trace goes).
+  std::function<void(const NeutralCurve&, TraceEvent)> on_update;
 };
 
 struct NeutralCurve {
@@ -66,6 +78,7 @@ struct NeutralCurve {
   bool complete = false;
   std::string message;
   std::string note;                 // where the boundary is outside the window (stable below mu_max)
+  double last_residual = NAN;       // of the last solve that failed since the last row (NaN: none)
   int safety_checks = 0;            // full-spectrum scans and audits
   int competitor_solves = 0;        // LU factorisations spent following competitors
 };
