@@ -979,7 +979,8 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
   std::ostringstream m;
   m << "  branch switch at " << along_name() << " = " << sw.along << ": " << symmetry_code(sw.from_symmetry)
     << (sw.long_wave_from ? " long-wave" : "") << " K = " << sw.K_from << " -> " << symmetry_code(sw.to_symmetry)
-    << (sw.long_wave_to ? " long-wave" : "") << " K = " << sw.K_to << ", " << mu_name() << " = " << sw.mu;
+    << (sw.long_wave_to ? " long-wave" : "") << " K = " << sw.K_to << ", " << mu_name() << " = " << sw.mu
+    << " (not yet audited)";
   say(m.str());
   along_ = cross_along_;
   row(along_, br_.z);
@@ -1084,7 +1085,7 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
   curve_.switches.push_back(sw);
   std::ostringstream m;
   m << "  branch switch at " << along_name() << " = " << sw.along << ": S long-wave -> S finite K (a4 = 0, the hump leaves K = 0), "
-    << mu_name() << " = " << sw.mu;
+    << mu_name() << " = " << sw.mu << " (not yet audited)";
   say(m.str());
   along_ = a1;
   row(along_, br_.z);
@@ -1099,7 +1100,7 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
 // to that audit (rows, switches, branch, competitors) with the new competitor added, and
 // traced again from there. Returns false (message set) if no audit had it stable.
 bool Tracer::audit() {
-  const double mu = br_.z(2);
+  const double mu = br_.z(2), audited = along_;
   const auto found = humps(at(along_, mu * (1.0 - o_.stable_side)));
   const auto p = at(along_, mu);
   for (const auto& f : found) {
@@ -1167,7 +1168,7 @@ bool Tracer::audit() {
         snapshots_.resize(s + 1);
         restored = true;
         std::ostringstream m;
-        m << "  audit at " << along_name() << " = " << along_ << ": a " << symmetry_code(f.symmetry) << " mode at K = " << f.K
+        m << "  audit at " << along_name() << " = " << audited << ": a " << symmetry_code(f.symmetry) << " mode at K = " << f.K
           << " unstable and unseen since " << along_name() << " = " << from_along << "; tracing again from " << along_name()
           << " = " << snap.along;
         say(m.str());

@@ -91,6 +91,8 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       }
       throw SolveError("neutral curve" + where + ": " + curve.message);
     }
+    log << "  traced: " << curve.points.size() << " rows, " << curve.switches.size()
+        << " switches; their gradients and error estimates next" << std::endl;
     const auto t1 = std::chrono::steady_clock::now();
     const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
     const auto t2 = std::chrono::steady_clock::now();

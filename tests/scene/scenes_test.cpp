@@ -20,6 +20,7 @@
 #include "base_fixture.hpp"
 #include "neutral/scene/scene.hpp"
 #include "neutral/stability/stability_point.hpp"
+#include "neutral/neutral/neutral_errors.hpp"
 #include "neutral/neutral/neutral_system.hpp"
 #include "scene/run_tool.hpp"
 
@@ -622,14 +623,23 @@ std::vector<std::map<std::string, std::string>> expect_consistent_partial(const 
   return rows;
 }
 
-// A row of a partial file is a neutral point: solve_critical_point alone, from its width 1%
-// off and its K, finds its width to 1e-8 (N = 32, the run's grid).
+// A row of a partial file is a neutral point on the run's grid: a finite-K row by
+// solve_critical_point alone, from its width 1% off and its K; a long-wave row by the error
+// estimator's own Newton on a2 = 0 (NeutralPointChecker on the grid itself) from 1% off. Both
+// find its width to 1e-8.
 void expect_neutral_row(const std::map<std::string, std::string>& row, const std::vector<std::string>& sets) {
   const SceneInput in = read_scene(std::string(NEUTRAL_SOURCE_DIR) + "/yaml/figure6.yaml", sets);
   std::vector<double> p = in.cases[0].p;
   const int nubar = in.problem->param_index("nubar"), width = in.problem->param_index("width");
   p[nubar] = cell(row, "nubar");
   p[width] = 1.01 * cell(row, "width");
+  if (row.at("onset") == "long-wave") {
+    NeutralPointChecker on_grid(*in.problem, in.grid.make(), p, width, true);
+    const CheckedPoint c = on_grid.long_wave(0, p, cell(row, "speed"));
+    ASSERT_TRUE(c.converged) << c.message;
+    EXPECT_NEAR(c.mu, cell(row, "width"), 1e-8 * c.mu);
+    return;
+  }
   const Symmetry s = row.at("symmetry") == "A" ? Symmetry::Antisymmetric : Symmetry::Symmetric;
   const NeutralPoint np = solve_critical_point(*in.problem, in.grid.make(), p, width, cell(row, "K"), &s);
   ASSERT_TRUE(np.converged) << np.message;
@@ -641,9 +651,10 @@ void expect_neutral_row(const std::map<std::string, std::string>& row, const std
 // A trace that fails midway keeps what it traced (issue 9, item 8): figure 6 from nubar 0.6
 // towards 0.66, past nu_m = 0.65 where the granular closures end (N = 32). Exit 1 naming the
 // rule broken; the 17 rows up to nubar 0.6499999 (long-wave) in neutral_curve.csv, summary.json
-// saying failed, where and why; the last row a true neutral point. Their estimates are tried
-// and fail (the long-wave expansion degenerates at nu_m: "L0 is zero" at nubar 0.6485), so the
-// error and gradient cells stay empty and summary.json says why.
+// saying failed, where and why; its rows true neutral points (checked: the first, 0.6, and the
+// fifth, 0.634). Their estimates are tried and fail (the long-wave expansion degenerates at
+// nu_m: "L0 is zero" at nubar 0.6485), so the error and gradient cells stay empty and
+// summary.json says why.
 TEST(Scenes, NeutralCurveFailureKeepsTheTracedPart) {
   const fs::path out = fs::temp_directory_path() / "neutral_scene_failure_keeps";
   fs::remove_all(out);
@@ -663,7 +674,8 @@ TEST(Scenes, NeutralCurveFailureKeepsTheTracedPart) {
   EXPECT_FALSE(s["cases"][0]["estimated"].get<bool>());
   EXPECT_NE(s["cases"][0].value("estimates_failed", "").find("L0 is zero"), std::string::npos) << s.dump();
   for (const auto& row : rows) EXPECT_EQ(row.count("error") ? row.at("error") : "", "");
-  expect_neutral_row(rows.back(), sets);
+  expect_neutral_row(rows.front(), sets);
+  expect_neutral_row(rows.at(4), sets);
 }
 
 // SIGTERM during a trace (issue 9, item 8): the tool exits 128 + 15 and leaves the rows it had
