@@ -81,13 +81,17 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     if (!curve.complete) {
       // The traced part is kept, with its estimates where they can be had.
       log << "neutral curve" << where << " stopped after " << curve.points.size() << " rows: " << curve.message << "\n";
-      try {
-        const auto grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
-        const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
-        recorder.publish_failure(c, curve, &err, &grads);
-      } catch (const std::exception& e) {
-        log << "  the traced part without its estimates: " << e.what() << "\n";
-        recorder.publish_failure(c, curve, nullptr, nullptr, e.what());
+      if (curve.points.empty()) {
+        recorder.publish_failure(c, curve, nullptr, nullptr);
+      } else {
+        try {
+          const auto grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
+          const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
+          recorder.publish_failure(c, curve, &err, &grads);
+        } catch (const std::exception& e) {
+          log << "  the traced part without its estimates: " << e.what() << "\n";
+          recorder.publish_failure(c, curve, nullptr, nullptr, e.what());
+        }
       }
       throw SolveError("neutral curve" + where + ": " + curve.message);
     }

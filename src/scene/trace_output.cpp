@@ -218,6 +218,8 @@ std::function<void(const NeutralCurve&, TraceEvent)> TraceRecorder::recorder(con
 
 void TraceRecorder::publish_failure(const Case& c, const NeutralCurve& curve, const CurveErrors* err,
                                     const std::vector<BoundaryGradient>* grads, const std::string& estimates_failed) {
+  // Nothing traced and nothing published: the directory stays as it was, as for any failure.
+  if (curve.points.empty() && cases_.empty() && !out_.published()) return;
   std::string csv, sw;
   nlohmann::json s;
   render(c, curve, err, grads, "failed", curve.message, csv, sw, s);

@@ -80,7 +80,8 @@ class TraceRecorder {
   // A finished case: its rows and its summary entry (status complete added).
   void add_complete(const std::string& curve_rows, const std::string& switch_rows, nlohmann::json case_json);
   // Case c stopped (curve.message says why): its traced part, estimated if err and grads are
-  // given, published with summary.json saying where and why.
+  // given, published with summary.json saying where and why (nothing, if nothing was traced
+  // or published before).
   void publish_failure(const Case& c, const NeutralCurve& curve, const CurveErrors* err,
                        const std::vector<BoundaryGradient>* grads, const std::string& estimates_failed = "");
   std::string curve_csv() const { return tables_.curve_header() + done_curve_; }

@@ -1,7 +1,8 @@
 // Hostile but fair input and faults (issue 11): each defect found against d948eb5 as a test.
 // Every bad input must end with exit status 2 and one line naming the file:line:col or the
 // --set argument or --out; a failed run (exit 1) or a signal leaves the output directory as
-// it was; a run's files replace the previous run's as a set; no shell ever runs.
+// it was (a neutral curve with rows keeps them: scenes_test); a run's files replace the
+// previous run's as a set; no shell ever runs.
 #include <gtest/gtest.h>
 
 #include <signal.h>
