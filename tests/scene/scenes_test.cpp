@@ -680,7 +680,8 @@ TEST(Scenes, NeutralCurveFailureKeepsTheTracedPart) {
 
 // SIGTERM during a trace (issue 9, item 8): the tool exits 128 + 15 and leaves the rows it had
 // accepted, summary.json saying stopped by SIGTERM and where. Figure 6 at N = 32 over the whole
-// range; the signal once a published summary.json shows three rows.
+// range; the signal once a published summary.json shows three rows (an audit may cut some of
+// them before the signal: then fewer, and the run says so).
 TEST(Scenes, NeutralCurveSignalKeepsTheTracedPart) {
   const fs::path out = fs::temp_directory_path() / "neutral_scene_signal_keeps";
   fs::remove_all(out);
@@ -704,7 +705,9 @@ TEST(Scenes, NeutralCurveSignalKeepsTheTracedPart) {
   EXPECT_EQ(r.code, 128 + SIGTERM) << r.err;
   EXPECT_NE(r.err.find("stopped by SIGTERM; the partial results are in " + out.string()), std::string::npos) << r.err;
   const auto rows = expect_consistent_partial(out, "stopped", "stopped by SIGTERM");
-  ASSERT_GE(rows.size(), seen);
+  ASSERT_FALSE(rows.empty());
+  // Fewer rows than were published only if an audit cut them since (it says so).
+  if (rows.size() < seen) EXPECT_NE(r.out.find("tracing again from"), std::string::npos) << r.out;
   EXPECT_FALSE(read_json(out / "summary.json")["cases"][0]["estimated"].get<bool>());
   EXPECT_EQ(rows.back().count("error"), 1u);
   EXPECT_EQ(rows.back().at("error"), "");  // no estimate yet: empty, never NaN
