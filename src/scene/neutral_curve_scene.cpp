@@ -46,18 +46,34 @@ struct Band {
   std::ostringstream rows;
 };
 
-int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
-  TraceOptions o = read_trace_options(in);
-  o.progress = [&log](const std::string& line) { log << line << std::endl; };
-  const auto params = in.problem->parameters();
-  const std::string a = params[o.along].name, m = params[o.mu].name;
+int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& log, const std::vector<int>& gparams,
+                    const CurveTables& tables, TraceRecorder& recorder);
 
+// A failure after the trace published rows (its estimates, the plot) leaves them saying so.
+int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
+  const TraceOptions o = read_trace_options(in);
   // The boundary's gradient in every material and wall parameter (boundary_gradient.hpp), and
   // in `along` (the curve's own slope, which a switch's movement needs): appended columns.
   std::vector<int> gparams = {o.along};
   for (int k : gradient_parameters(*in.problem)) gparams.push_back(k);
   const CurveTables tables(in, o, gparams);
   TraceRecorder recorder(in, o, tables, out, log);
+  try {
+    return trace_and_write(in, out, log, gparams, tables, recorder);
+  } catch (const std::exception& e) {
+    recorder.fail_published(e.what());
+    throw;
+  }
+}
+
+// The cases traced one after another, their files published as they go (TraceRecorder).
+int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& log, const std::vector<int>& gparams,
+                    const CurveTables& tables, TraceRecorder& recorder) {
+  TraceOptions o = read_trace_options(in);
+  o.progress = [&log](const std::string& line) { log << line << std::endl; };
+  const auto params = in.problem->parameters();
+  const std::string a = params[o.along].name, m = params[o.mu].name;
+
   Band band;
   if (const auto bp = in.file.find("plot.sensitivity.parameter")) {
     for (size_t j = 1; j < gparams.size(); ++j)

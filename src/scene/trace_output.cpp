@@ -200,19 +200,22 @@ std::function<void(const NeutralCurve&, TraceEvent)> TraceRecorder::recorder(con
     std::string csv, sw;
     nlohmann::json s;
     render(c, curve, nullptr, nullptr, "running", "", csv, sw, s);
+    // What a signal leaves: the rows accepted so far, the summary saying it stopped. Set
+    // before publishing, so that a signal never leaves older rows than were published.
+    nlohmann::json stopped = s;
+    stopped["status"] = "stopped";
+    stopped["cases"].back()["status"] = "stopped";
+    out_.on_signal([csv, sw, stopped](int sig) mutable {
+      stopped["reason"] = "stopped by " + signal_name(sig);
+      return std::vector<std::pair<std::string, std::string>>{
+          {"neutral_curve.csv", csv}, {"switches.csv", sw}, {"summary.json", stopped.dump(2) + "\n"}};
+    });
+    last_ = {csv, sw, s};
     const auto now = std::chrono::steady_clock::now();
     if (e != TraceEvent::Row || !out_.published() || now - last_publish_ > std::chrono::seconds(3)) {
       publish(csv, sw, s);
       last_publish_ = now;
     }
-    // What a signal leaves: the rows accepted so far, the summary saying it stopped.
-    s["status"] = "stopped";
-    s["cases"].back()["status"] = "stopped";
-    out_.on_signal([csv, sw, s](int sig) mutable {
-      s["reason"] = "stopped by " + signal_name(sig);
-      return std::vector<std::pair<std::string, std::string>>{
-          {"neutral_curve.csv", csv}, {"switches.csv", sw}, {"summary.json", s.dump(2) + "\n"}};
-    });
   };
 }
 
@@ -224,7 +227,19 @@ void TraceRecorder::publish_failure(const Case& c, const NeutralCurve& curve, co
   nlohmann::json s;
   render(c, curve, err, grads, "failed", curve.message, csv, sw, s);
   if (!estimates_failed.empty()) s["cases"].back()["estimates_failed"] = estimates_failed;
+  last_ = {csv, sw, s};
+  failed_ = true;
   publish(csv, sw, s);
+}
+
+void TraceRecorder::fail_published(const std::string& reason) {
+  if (failed_ || !out_.published()) return;
+  Image f = last_;
+  f.summary["status"] = "failed";
+  f.summary["cases"].back()["status"] = "failed";
+  f.summary["reason"] = reason;
+  publish(f.csv, f.sw, f.summary);
+  failed_ = true;
 }
 
 }  // namespace nc

@@ -84,6 +84,9 @@ class TraceRecorder {
   // or published before).
   void publish_failure(const Case& c, const NeutralCurve& curve, const CurveErrors* err,
                        const std::vector<BoundaryGradient>* grads, const std::string& estimates_failed = "");
+  // The run failed after something was published (an estimate, the plot): the last files
+  // published again saying failed and why, unless publish_failure already did.
+  void fail_published(const std::string& reason);
   std::string curve_csv() const { return tables_.curve_header() + done_curve_; }
   std::string switch_csv() const { return tables_.switch_header() + done_switches_; }
   // summary.json's cases so far, and its status fields for a finished run.
@@ -103,6 +106,12 @@ class TraceRecorder {
   std::string done_curve_, done_switches_;
   nlohmann::json cases_ = nlohmann::json::array();
   std::chrono::steady_clock::time_point last_publish_ = std::chrono::steady_clock::now();
+  struct Image {
+    std::string csv, sw;
+    nlohmann::json summary;
+  };
+  Image last_;  // the files as last rendered
+  bool failed_ = false;
 };
 
 }  // namespace nc
