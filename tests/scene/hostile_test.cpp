@@ -1,7 +1,8 @@
 // Hostile but fair input and faults (issue 11): each defect found against d948eb5 as a test.
 // Every bad input must end with exit status 2 and one line naming the file:line:col or the
 // --set argument or --out; a failed run (exit 1) or a signal leaves the output directory as
-// it was; a run's files replace the previous run's as a set; no shell ever runs.
+// it was (a neutral curve with rows keeps them: scenes_test); a run's files replace the
+// previous run's as a set; no shell ever runs.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -250,7 +251,7 @@ TEST(Hostile, GnuplotFailureIsReportedAndNothingCommitted) {
 }
 
 // 8. SIGTERM and SIGINT during a long computation: exit 128 + signal within a second, the
-// staging directory removed, the earlier files untouched.
+// staging directory removed, the earlier files untouched (unless rows were traced).
 TEST(Hostile, SignalsStopARunCleanly) {
   for (const int sig : {SIGTERM, SIGINT}) {
     const fs::path out = fresh_dir("signal" + std::to_string(sig)) / "out";
@@ -269,8 +270,15 @@ TEST(Hostile, SignalsStopARunCleanly) {
     EXPECT_EQ(r.code, 128 + sig) << r.err;
     EXPECT_LT(took, 1.0);
     EXPECT_TRUE(leftovers(out).empty());
-    EXPECT_EQ(names_in(out), (std::set<std::string>{"neutral_curve.csv"}));
-    EXPECT_EQ(first_line(out / "neutral_curve.csv"), "earlier");
+    // Before its first row a trace leaves the directory as it was; after it, the rows traced
+    // (Scenes.NeutralCurveSignalKeepsTheTracedPart), which a fast machine reaches in 300 ms.
+    if (fs::exists(out / "summary.json")) {
+      EXPECT_EQ(names_in(out), (std::set<std::string>{".neutral_curve.manifest", "neutral_curve.csv", "switches.csv", "summary.json"}));
+      EXPECT_EQ(first_line(out / "neutral_curve.csv").rfind("nubar,width,", 0), 0u);
+    } else {
+      EXPECT_EQ(names_in(out), (std::set<std::string>{"neutral_curve.csv"}));
+      EXPECT_EQ(first_line(out / "neutral_curve.csv"), "earlier");
+    }
   }
 }
 
