@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "neutral/neutral/wavenumber_curve.hpp"
 #include "neutral/stability/long_wave.hpp"
 
 namespace nc {
@@ -79,6 +80,33 @@ CheckedPoint NeutralPointChecker::finite_k(int branch, Symmetry s, const std::ve
     out.mu = np.mu, out.K = np.K, out.omega = np.omega;
   } catch (const std::exception& e) {
     out.converged = false;
+    out.message = e.what();
+  }
+  return out;
+}
+
+CheckedPoint NeutralPointChecker::holding(int branch, Symmetry s, const std::vector<double>& p, double omega, double K,
+                                          int free) {
+  CheckedPoint out;
+  try {
+    auto& ns = systems_[branch];
+    const bool fresh = !ns || ns->symmetry() != s;
+    if (fresh) ns = std::make_unique<NeutralSystem>(cache_, p, mu_, s);
+    for (size_t k = 0; k < p.size(); ++k)
+      if (static_cast<int>(k) != mu_) ns->set_parameter(static_cast<int>(k), p[k]);
+    Eigen::Vector3d z(omega, K, p[mu_]);
+    if (fresh) inverse_iteration_borders(*ns, p, omega, K);
+    bool ok = solve_holding(*ns, z, free);
+    if (!ok && !fresh) {
+      // The previous row's borders no longer fit (a long step along the curve): fresh ones.
+      inverse_iteration_borders(*ns, p, omega, K);
+      z = Eigen::Vector3d(omega, K, p[mu_]);
+      ok = solve_holding(*ns, z, free);
+    }
+    out.converged = ok;
+    out.omega = z(0), out.K = z(1), out.mu = z(2);
+    if (!ok) out.message = "Newton at fixed " + std::string(free == 2 ? "wavenumber" : problem_.parameters()[mu_].name) + " did not converge";
+  } catch (const std::exception& e) {
     out.message = e.what();
   }
   return out;
@@ -210,6 +238,36 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
     out.largest = std::max({out.largest, out.switches.back(), out.switches_along.back()});
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::vector<FixedKError> estimate_wavenumber_curve_errors(const PdeProblem& problem, const Grid& grid,
+                                                          const std::vector<double>& p, int mu_index,
+                                                          const WavenumberCurve& curve) {
+  // One branch id for the whole curve: its rows are in order along it, so each row's borders
+  // come warm from the previous one.
+  NeutralPointChecker ch(problem, grid, p, mu_index);
+  std::vector<FixedKError> out;
+  for (const auto& pt : curve.points) {
+    std::vector<double> q = p;
+    q[mu_index] = pt.mu;
+    const CheckedPoint at_K = ch.holding(0, curve.symmetry, q, pt.omega, pt.K, 2);
+    if (at_K.converged) {
+      out.push_back({check_error(grid, pt.mu, at_K.mu), false});
+      continue;
+    }
+    const CheckedPoint at_mu = ch.holding(0, curve.symmetry, q, pt.omega, pt.K, 1);
+    if (at_mu.converged) {
+      out.push_back({check_error(grid, pt.K, at_mu.K), true});
+      continue;
+    }
+    std::ostringstream m;
+    const auto params = problem.parameters();
+    m << "error estimate of the row at " << problem.wavenumber_name() << " = " << pt.K << ", " << params[mu_index].name
+      << " = " << pt.mu << " on the check grid " << ch.check_grid().describe() << ": " << at_K.message << "; "
+      << at_mu.message;
+    throw SolveError(m.str());
+  }
   return out;
 }
 

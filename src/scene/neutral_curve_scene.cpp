@@ -7,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "boundary_movement.hpp"
 #include "kinds.hpp"
+#include "traced_boundary.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
@@ -35,17 +37,19 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
   auto dname = [&](const std::string& of, int k) { return "d" + of + "_d" + params[k].name; };
   double trace_seconds = 0, gradient_seconds = 0;
   for (const auto& c : in.cases) {
-    const Grid grid = in.grid.make();
     const auto t0 = std::chrono::steady_clock::now();
-    const NeutralCurve curve = trace_neutral_curve(*in.problem, grid, c.p, o);
+    // Every row and switch re-converged on the check grid (issue 10): relative errors of mu;
+    // N raised until they meet discretization.tolerance, if one is set.
+    const TracedBoundary traced = trace_to_tolerance(in, c.p, o, c.varying.empty() ? "" : c.label(), log);
+    const Grid& grid = traced.grid;
+    const NeutralCurve& curve = traced.curve;
+    const CurveErrors& err = traced.errors;
     if (!curve.complete) throw SolveError("neutral curve" + (c.varying.empty() ? "" : " at " + c.label()) + ": " + curve.message);
     const auto t1 = std::chrono::steady_clock::now();
     const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
     const auto t2 = std::chrono::steady_clock::now();
-    trace_seconds += std::chrono::duration<double>(t1 - t0).count();
+    trace_seconds += std::chrono::duration<double>(t1 - t0).count() - err.seconds;
     gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
-    // Every row and switch re-converged on the check grid (issue 10): relative errors of mu.
-    const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
     auto derived = [&](double along, double mu) {
       std::vector<double> p = c.p;
       p[o.along] = along;
@@ -76,22 +80,13 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
       for (size_t j = 1; j < gparams.size(); ++j) csv << "," << num(grads[i].dmu_dp[j]);
       csv << "," << num(grads[i].dmu_dp[0]) << "\n";
     }
-    // A switch's movement from the rows of both branches at it (the tracer writes the row of
-    // each branch at a crossing of two branches). Where it does not (a long-wave onset turning
-    // into a finite-K one where a4 = 0, e.g. the source wall at nubar 0.109: the two branches
-    // meet tangentially there and the crossing formula does not apply) the cells stay empty.
-    auto row_at = [&](const BranchSwitch& s, int branch) -> const BoundaryGradient* {
-      for (size_t i = 0; i < curve.points.size(); ++i)
-        if (curve.points[i].branch == branch && std::abs(curve.points[i].along - s.along) <= 1e-12 * std::abs(s.along))
-          return &grads[i];
-      return nullptr;
-    };
+    // A switch's movement from the rows of both branches at it; where the tracer wrote no row
+    // of one (e.g. the source wall at nubar 0.109, switch_row) the cells stay empty.
     for (size_t k = 0; k < curve.switches.size(); ++k) {
       const BranchSwitch& s = curve.switches[k];
-      const BoundaryGradient* gf = row_at(s, s.from_branch);
-      const BoundaryGradient* gt = row_at(s, s.to_branch);
+      const int rf = switch_row(curve, s, s.from_branch), rt = switch_row(curve, s, s.to_branch);
       SwitchGradient sg;
-      if (gf && gt) sg = switch_gradient(*gf, *gt);
+      if (rf >= 0 && rt >= 0) sg = switch_gradient(grads[rf], grads[rt]);
       for (const auto& v : c.varying) sw << num(v.second) << ",";
       sw << num(s.along) << "," << num(s.mu);
       for (const auto& d : derived(s.along, s.mu)) sw << "," << num(d.second);
@@ -109,6 +104,8 @@ int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& 
     for (const auto& v : c.varying) j[v.first] = v.second;
     j["points"] = curve.points.size();
     j["switches"] = curve.switches.size();
+    j["N"] = grid.N;
+    if (read_tolerance(in) > 0) j["tolerance"] = read_tolerance(in);
     j["safety_checks"] = curve.safety_checks;
     if (!curve.note.empty()) j["note"] = curve.note;
     const std::string name = c.varying.empty() ? std::string("neutral curve") : c.label();

@@ -62,7 +62,8 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
                              "whole range, Chebyshev and fd (Newton stops on the backward error relative to each row's scale, "
                              "since the round-off of D2 grows like N^4); what limits N is cost: dense Jacobians (30 s for a base "
                              "state at N = 2000) and dense QZ spectra, O(N^3) (4 s per K and class at N = 300, with the check "
-                             "grid 1.5 N)"));
+                             "grid 1.5 N), for fd as for Chebyshev: the sparse shift-invert path (UMFPACK) needs shifts "
+                             "from a coarse dense solve and is not used by the scenes"));
   keys.push_back(integer_key("discretization.fd_order", "4", 2, 8, "order of the finite differences (even), method fd only"));
   KeySpec limit = integer_key("limits.max_cases", "1000", 1, 1000000000,
                               "the most cases a scene may ask for (the product of the lengths of its parameter lists, "
@@ -224,7 +225,8 @@ KeySpec tolerance_key() {
   k.max = 1;
   k.default_text = "0";
   k.help = "relative accuracy asked of every reported number: N is raised from discretization.N by factors of 1.5 "
-           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion and critical_point "
+           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion and critical_point, "
+           "192 for the traced curves of neutral_curve and sensitivity (each traced again at the raised N) "
            "(cost; exit 1 naming the N and error reached if that cannot); "
            "0: the scene's N, its error estimates reported";
   return k;

@@ -2,6 +2,10 @@
 // (section 5 of Wang, Jackson & Sundaresan 1997: the stable domain grows with e_p; at e_p = 1
 // the flow was stable at every width tried).
 //
+// 0. The answer from one curve (sensitivity.gradient, the default): the boundary traced at
+//    the scene's values with its gradient in every material and wall parameter, and from it how
+//    far the most stable point and each switch move per sensitivity.delta of each
+//    (sensitivity_movement.hpp). Families are for changes too large for first order.
 // 1. Families: a whole neutral curve (the neutral_curve scene's tracer, `neutral:` keys) for
 //    each value listed under sensitivity.e_p and sensitivity.e_w, the other coefficient at the
 //    scene's value.
@@ -15,14 +19,16 @@
 // largest dominant growth found at mu_max (full spectra), never as a failure or a number.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <ostream>
 #include <sstream>
-#include <tuple>
 
 #include <nlohmann/json.hpp>
 
+#include "boundary_movement.hpp"
 #include "kinds.hpp"
-#include "parabola.hpp"
+#include "sensitivity_movement.hpp"
+#include "traced_boundary.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/neutral/brute_force.hpp"
 
@@ -43,6 +49,13 @@ std::vector<KeySpec> sensitivity_keys(const PdeProblem& problem) {
   k.push_back(positive_key("sensitivity.near", "0.3", "nubar near which the most stable point is sought"));
   k.push_back(positive_key("sensitivity.window", "0.04", "half-width in nubar of the local trace at each continuation step"));
   k.push_back(integer_key("sensitivity.steps", "5", 0, 200, "continuation values of the most stable point per coefficient (0: none)"));
+  KeySpec g{"sensitivity.gradient", KeyType::Bool};
+  g.default_text = "true";
+  g.help = "trace the boundary once at the scene's values and write how far its most stable point and switches move per "
+           "sensitivity.delta of each material and wall parameter, from the boundary's gradient (movement.csv), and each "
+           "listed value's first-order prediction (prediction.csv, drawn beside the families)";
+  k.push_back(g);
+  k.push_back(positive_key("sensitivity.delta", "0.01", "the change of each parameter that movement.csv's shifts are for"));
   return k;
 }
 
@@ -59,36 +72,6 @@ void check_sensitivity(const SceneInput& in) {
   for (const auto& info : in.problem->parameters())
     if (info.name == in.varying_names.at(0))
       in.file.fail(info.yaml_path(), "a sensitivity scene takes single parameter values; list e_p or e_w under sensitivity:");
-}
-
-struct Extreme {
-  bool found = false;
-  double along = 0, mu = 0, K = 0;
-  Symmetry symmetry = Symmetry::Symmetric;
-  std::string kind;  // switch, smooth, edge
-};
-
-// The largest critical mu of a traced curve: at a switch (exact), smooth (parabola), or at an
-// end of the traced range (the window must move on).
-Extreme most_stable(const NeutralCurve& c) {
-  Extreme e;
-  if (c.points.empty()) return e;
-  size_t k = 0;
-  for (size_t i = 1; i < c.points.size(); ++i)
-    if (c.points[i].mu > c.points[k].mu) k = i;
-  const CurvePoint& top = c.points[k];
-  e = {true, top.along, top.mu, top.K, top.symmetry, "smooth"};
-  for (const auto& s : c.switches)
-    if (std::abs(s.along - top.along) < 1e-9) e.kind = "switch";  // s.mu is the new branch's width there
-  if (e.kind == "switch") return e;
-  if (k == 0 || k + 1 == c.points.size()) {
-    e.kind = "edge";
-    return e;
-  }
-  const CurvePoint &a = c.points[k - 1], &b = c.points[k + 1];
-  if (a.branch != top.branch || b.branch != top.branch) return e;  // a kink the switch list missed: keep the point
-  std::tie(e.along, e.mu) = parabola_vertex(a.along, top.along, b.along, a.mu, top.mu, b.mu);
-  return e;
 }
 
 int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& log) {
@@ -126,6 +109,17 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     return g;
   };
 
+  // 0. The answer from one curve: the reference boundary's gradient.
+  const bool gradient = f.boolean("sensitivity.gradient", true);
+  if (gradient) {
+    std::map<std::string, std::vector<double>> lists;
+    for (const std::string coef : {"e_p", "e_w"}) lists[coef] = f.numbers("sensitivity." + coef, {});
+    const nlohmann::json mv = sensitivity_movement(in, p0, base_options, f.number("sensitivity.delta", 0.01), lists, out, log);
+    summary["reference"] = mv["reference"];
+    summary["movement"] = mv["movement"];
+    largest_error = std::max(largest_error, mv["error"].get<double>());
+  }
+
   for (const std::string coef : {"e_p", "e_w"}) {
     const std::vector<double> values = f.numbers("sensitivity." + coef, {});
     if (values.empty()) continue;
@@ -137,8 +131,10 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       log << "family " << coef << " = " << v << ":" << std::endl;
       TraceOptions o = base_options;
       o.progress = [&log](const std::string& line) { log << line << std::endl; };
-      const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
-      nlohmann::json j{{"parameter", coef}, {"value", v}};
+      // At the N that meets discretization.tolerance, if one is set (traced_boundary.hpp).
+      const TracedBoundary traced = trace_to_tolerance(in, p, o, coef + " = " + num(v), log, true);
+      const NeutralCurve& c = traced.curve;
+      nlohmann::json j{{"parameter", coef}, {"value", v}, {"N", traced.grid.N}};
       if (c.points.empty()) {
         const double g = growth_at_top(p, o);
         if (g < 0) {
@@ -157,7 +153,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
         log << "  stopped: " << c.message << "\n";
       }
       // Every row re-converged on the check grid (issue 10): relative error of mu.
-      const CurveErrors err = estimate_curve_errors(*in.problem, grid, p, o, c);
+      const CurveErrors& err = traced.errors;
       for (size_t r = 0; r < c.points.size(); ++r) {
         const CurvePoint& pt = c.points[r];
         families << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << ","
@@ -247,13 +243,21 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       << "set grid\nset key top right\nset xlabel '" << a << "'\nset ylabel 'd/Delta'\n"
       << "set title 'neutral curves for each restitution coefficient: stable above, unstable below'\n"
       << "plot ";
-    // One line per family with traced points, named as families.csv names it (no shell).
+    // One line per family with traced points, named as families.csv names it (no shell), and
+    // beside it, dashed in its colour, its first-order prediction from the reference curve.
     int drawn = 0;
+    if (gradient && summary["reference"]["points"].get<size_t>() > 0)
+      g << "'reference.csv' every ::1 using 1:3 with lines lw 3 lc rgb 'black' title 'reference (scene values)'", ++drawn;
     for (const auto& fam : summary["families"]) {
       if (!fam.contains("points") || fam["points"].get<size_t>() == 0) continue;
       const std::string c = fam["parameter"].get<std::string>(), v = num(fam["value"].get<double>());
-      g << (drawn++ ? ", " : "") << "'families.csv' every ::1 using 3:((strcol(1) eq '" << c << "' && strcol(2) eq '" << v
-        << "') ? $5 : NaN) with lines lw 2 title '" << c << " = " << v << "'";
+      const std::string select = "((strcol(1) eq '" + c + "' && strcol(2) eq '" + v + "') ? $5 : NaN)";
+      const int colour = drawn + 1;
+      g << (drawn++ ? ", " : "") << "'families.csv' every ::1 using 3:" << select << " with lines lw 2 lc " << colour
+        << " title '" << c << " = " << v << "'";
+      if (gradient && summary["reference"]["points"].get<size_t>() > 0)
+        g << ", 'prediction.csv' every ::1 using 3:" << select << " with lines lw 1 dt 2 lc " << colour << " title '" << c
+          << " = " << v << ", first order from the reference'";
     }
     g << "\n";
     if (drawn) out.plot("families.png", g.str());
@@ -272,8 +276,10 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
 
 SceneKind sensitivity_scene() {
   return {"sensitivity",
-          "neutral curves for lists of e_p and e_w, and the most stable point continued in each (families.csv, "
-          "sensitivity.csv, summary.json, families.png, sensitivity.png with sensitivity.steps > 0); section 5",
+          "how the boundary moves with e_p and e_w: its most stable point and switches moved per sensitivity.delta by "
+          "the gradient of one reference curve (movement.csv, reference.csv, prediction.csv), neutral curves for lists "
+          "of e_p and e_w, and the most stable point continued in each (families.csv, sensitivity.csv, summary.json, "
+          "families.png, sensitivity.png with sensitivity.steps > 0); section 5",
           sensitivity_keys, check_sensitivity, run_sensitivity};
 }
 

@@ -35,7 +35,8 @@ std::vector<KeySpec> neutral_trace_keys(const PdeProblem& problem) {
           positive_key("neutral.max_step", shown_default(d.max_step), "largest arclength step"),
           positive_key("neutral.K_min", "0.01", "smallest K of the scan and the audits"),
           positive_key("neutral.K_max", "8", "largest K of the scan and the audits"), nk,
-          positive_key("neutral.long_wave_K", shown_default(d.long_wave_K), "an optimal K below this is a long-wave onset")};
+          positive_key("neutral.long_wave_K", shown_default(d.long_wave_K), "an optimal K below this is a long-wave onset"),
+          tolerance_key()};
 }
 
 void check_trace_keys(const SceneInput& in) {

@@ -75,10 +75,14 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   if (!curve.complete) throw SolveError("neutral curve in " + problem.wavenumber_name() + ": " + curve.message);
 
   const std::string kn = problem.wavenumber_name(), mn = problem.parameters()[o.mu].name, cn = problem.speed_name();
+  // Every row re-converged on the check grid (issue 10; neutral_errors.hpp).
+  const std::vector<FixedKError> row_errors = estimate_wavenumber_curve_errors(problem, grid, p, o.mu, curve);
+  double largest_row = 0;
   std::ostringstream csv;
-  csv << kn << "," << mn << ",omega," << cn << ",branch" << (verify ? ",growth" : "") << "\n";
+  csv << kn << "," << mn << ",omega," << cn << ",branch" << (verify ? ",growth" : "") << ",error,error_of\n";
   double worst = 0;
-  for (const auto& pt : curve.points) {
+  for (size_t i = 0; i < curve.points.size(); ++i) {
+    const WavenumberCurvePoint& pt = curve.points[i];
     csv << num(pt.K) << "," << num(pt.mu) << "," << num(pt.omega) << "," << num(pt.speed()) << ","
         << (pt.lower ? "lower" : "upper");
     if (verify) {
@@ -92,7 +96,8 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
       worst = std::max(worst, std::abs(growth));
       csv << "," << num(growth);
     }
-    csv << "\n";
+    largest_row = std::max(largest_row, row_errors[i].error);
+    csv << "," << num(row_errors[i].error) << "," << (row_errors[i].of_K ? kn : mn) << "\n";
   }
   out.write("neutral_curve.csv", csv.str());
 
@@ -114,7 +119,9 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
                {{kn, curve.points.back().K}, {mn, curve.points.back().mu}}};
   s["critical"] = {{mn, curve.critical.mu}, {kn, curve.critical.K}, {cn, curve.critical.speed()}};
   if (verify) s["max_abs_dense_growth"] = worst;
-  s["error"] = err.largest();
+  s["error"] = std::max(err.largest(), largest_row);
+  s["rows_error"] = largest_row;
+  s["N_check"] = err.check_N;
   out.write_json("summary.json", s);
 
   log << std::setprecision(9) << "neutral curve (" << problem.name() << ", " << grid.describe() << ", class "

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "neutral/neutral/neutral_errors.hpp"
 #include "neutral/neutral/wavenumber_curve.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
 #include "rayleigh_benard/rayleigh_benard.hpp"
@@ -80,4 +82,57 @@ TEST(WavenumberCurve, RayleighBenardSingleValued) {
   const Symmetry s = c.symmetry;
   const cd Omega = nearest_eigenpair(sp.dispersion().raw(2.0, s), cd(0, 0)).omega;
   EXPECT_LT(std::abs(Omega), 1e-6);
+}
+
+namespace {
+
+// Each row's estimate (estimate_wavenumber_curve_errors, on the check grid 1.5 N) against its
+// true error: the same row re-converged on Chebyshev N = 96 (at its K, or at its mu where the
+// estimate is of K). Issue 10, item 5: estimate >= true, and within a factor 100 of it.
+void expect_row_estimates_bound_true_errors(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                            const WavenumberCurveOptions& o) {
+  const WavenumberCurve c = trace_wavenumber_curve(problem, grid, p, o);
+  ASSERT_TRUE(c.complete) << c.message;
+  const std::vector<FixedKError> est = estimate_wavenumber_curve_errors(problem, grid, p, o.mu, c);
+  ASSERT_EQ(est.size(), c.points.size());
+  NeutralPointChecker fine(problem, make_chebyshev_grid(96), p, o.mu, true);
+  double lo = HUGE_VAL, hi = 0;
+  for (size_t i = 0; i < c.points.size(); ++i) {
+    const auto& r = c.points[i];
+    std::vector<double> q = p;
+    q[o.mu] = r.mu;
+    const CheckedPoint f = fine.holding(0, c.symmetry, q, r.omega, r.K, est[i].of_K ? 1 : 2);
+    ASSERT_TRUE(f.converged) << f.message;
+    const double true_error = est[i].of_K ? std::abs(r.K - f.K) / f.K : std::abs(r.mu - f.mu) / f.mu;
+    EXPECT_GE(est[i].error, true_error) << "row " << i << " at K = " << r.K;
+    EXPECT_LE(est[i].error, 100 * true_error) << "row " << i << " at K = " << r.K;
+    lo = std::min(lo, est[i].error / true_error), hi = std::max(hi, est[i].error / true_error);
+  }
+  std::printf("%zu rows on %s: estimate / true from %.2f to %.2f\n", c.points.size(), grid.describe().c_str(), lo, hi);
+}
+
+}  // namespace
+
+// Plane Poiseuille flow at Chebyshev N = 40 (Re_c 5772.234, 2e-6 off Orszag's), alpha 0.8 to
+// 1.15 through the nose of the tongue, Re up to 2e4.
+TEST(WavenumberCurve, PlanePoiseuilleRowEstimatesBoundTheirTrueErrors) {
+  const Symmetry s = Symmetry::Symmetric;
+  WavenumberCurveOptions o;
+  o.mu = poiseuille::kRe;
+  o.K = 1.02;
+  o.only = &s;
+  o.K_min = 0.8;
+  o.K_max = 1.15;
+  o.mu_max = 2e4;
+  expect_row_estimates_bound_true_errors(poiseuille::PlanePoiseuille(), make_chebyshev_grid(40), {5800.0}, o);
+}
+
+// Rayleigh-Benard, rigid plates, Pr = 1, at Chebyshev N = 12, k from 2 to 4.5.
+TEST(WavenumberCurve, RayleighBenardRowEstimatesBoundTheirTrueErrors) {
+  WavenumberCurveOptions o;
+  o.mu = rayleigh_benard::kRa;
+  o.K = 3.1;
+  o.K_min = 2;
+  o.K_max = 4.5;
+  expect_row_estimates_bound_true_errors(rayleigh_benard::RayleighBenard(), make_chebyshev_grid(12), {1700.0, 1.0}, o);
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "base_fixture.hpp"
+#include "neutral/neutral/boundary_gradient.hpp"
+#include "neutral/neutral/neutral_system.hpp"
 #include "neutral/scene/scene.hpp"
 #include "neutral/stability/stability_point.hpp"
 
@@ -111,7 +114,8 @@ const std::map<std::string, std::vector<std::string>> kFiles = {
     {"contour_map", {"contour_map.csv", "summary.json", "contour_map.png"}},
     {"critical_point", {"critical.json"}},
     {"convergence", {"convergence.csv", "summary.json", "convergence.png"}},
-    {"sensitivity", {"families.csv", "sensitivity.csv", "summary.json", "families.png"}},  // steps = 0: no sensitivity.png
+    {"sensitivity", {"families.csv", "sensitivity.csv", "movement.csv", "reference.csv", "prediction.csv", "summary.json",
+                     "families.png"}},  // steps = 0: no sensitivity.png
     {"wavenumber_curve", {"neutral_curve.csv", "critical.json", "summary.json", "neutral_curve.png"}},
 };
 
@@ -197,7 +201,13 @@ void expect_error_estimates(const std::string& kind, const fs::path& out) {
   } else if (kind == "sensitivity") {
     expect_error_column(out / "families.csv", "error");
     expect_error_field(out / "summary.json", "error", "families");
+    expect_error_field(out / "summary.json", "error", "movement");
+    for (const std::string c : {"error", "K_error"}) expect_error_column(out / "reference.csv", c);
+    for (const std::string c : {"error", "along_error", "gradient_error"}) expect_error_column(out / "movement.csv", c);
+    // sensitivity.csv: the header (steps = 0 writes no rows; yaml/sensitivity.yaml's own run has them).
+    expect_error_column(out / "sensitivity.csv", "error", 1.0, true, 0);
   } else if (kind == "wavenumber_curve") {
+    expect_error_column(out / "neutral_curve.csv", "error");
     expect_error_field(out / "critical.json", "error");
     expect_error_field(out / "summary.json", "error");
   } else {
@@ -414,7 +424,7 @@ TEST(Scenes, RayleighBenardCriticalJsonHasTheGradientInPr) {
 // 1.02056, c = 0.264; Reid & Harris 1958: Ra_c = 1707.762, k_c = 3.1163).
 TEST(Scenes, WavenumberCurves) {
   const fs::path os = run_scene("orr_sommerfeld_curve");
-  EXPECT_EQ(first_line(os / "neutral_curve.csv"), "alpha,Re,omega,c,branch,growth");
+  EXPECT_EQ(first_line(os / "neutral_curve.csv"), "alpha,Re,omega,c,branch,growth,error,error_of");
   std::ifstream fo(os / "critical.json");
   const auto jo = nlohmann::json::parse(fo);
   EXPECT_NEAR(jo["Re"].get<double>(), 5772.22, 0.005);
@@ -425,7 +435,7 @@ TEST(Scenes, WavenumberCurves) {
   EXPECT_EQ(s["folds"].size(), 1u);
   EXPECT_LT(s["max_abs_dense_growth"].get<double>(), 1e-9);
   const fs::path rb = run_scene("rayleigh_benard_curve");
-  EXPECT_EQ(first_line(rb / "neutral_curve.csv"), "k,Ra,omega,c,branch,growth");
+  EXPECT_EQ(first_line(rb / "neutral_curve.csv"), "k,Ra,omega,c,branch,growth,error,error_of");
   std::ifstream fr(rb / "critical.json");
   const auto jr = nlohmann::json::parse(fr);
   EXPECT_NEAR(jr["Ra"].get<double>(), 1707.762, 0.001);
@@ -516,6 +526,49 @@ TEST(Scenes, SensitivityFamilies) {
   EXPECT_TRUE(j["families"][1]["stable_below_mu_max"].get<bool>());
   expect_digits(j["families"][1]["largest_growth_at_mu_max"].get<double>(), -0.0005863039770986878, "e_p = 1 growth");
   EXPECT_TRUE(read_csv(out / "sensitivity.csv").empty());
+
+  // The reference curve (e_p 0.95, e_w 0.5) is the e_p = 0.95 family, and its most stable
+  // point in nubar 0.08-0.1 the end at 0.08 (the S branch narrows to 0.1023): it stays there
+  // (dnubar_dp = 0) and its width moves by dwidth/de_p, which must be the central difference of
+  // two independent critical points at e_p = 0.95 -+ 1e-3 (N = 32; O(h^2) 1e-6 relative).
+  const auto ref = read_csv(out / "reference.csv");
+  ASSERT_EQ(ref.size(), half);
+  expect_digits(cell(ref.back(), "width"), 26.24178298, "reference width at nubar 0.1");
+  const auto mv = read_csv(out / "movement.csv");
+  ASSERT_EQ(mv.size(), 5u);  // most_stable, per e_p, phi, alpha, nu_m, e_w
+  const auto& ep = mv[0];
+  EXPECT_EQ(ep.at("point") + " " + ep.at("kind") + " " + ep.at("parameter"), "most_stable edge e_p");
+  EXPECT_EQ(cell(ep, "dnubar_dp"), 0.0);
+  expect_digits(cell(ep, "width"), cell(ref.front(), "width"), "most stable width");
+  granular::GranularChannel problem;
+  const Symmetry s = Symmetry::Symmetric;
+  auto width_at = [&](double e_p) {
+    std::vector<double> p = nc::testing::granular_params(0.08, cell(ref.front(), "width"), 0.5);
+    p[granular::kEp] = e_p;
+    const NeutralPoint np = solve_critical_point(problem, make_chebyshev_grid(32), p, granular::kWidth, cell(ref.front(), "K"), &s);
+    EXPECT_TRUE(np.converged) << np.message;
+    return np.mu;
+  };
+  const double central = (width_at(0.951) - width_at(0.949)) / 2e-3;
+  EXPECT_NEAR(cell(ep, "dwidth_dp"), central, 1e-5 * std::abs(central));
+  // Its gradient_error against the true error: the same gradient at Chebyshev N = 96 (issue 10,
+  // item 5: bounds it, within a factor 100).
+  std::vector<double> p = nc::testing::granular_params(0.08, cell(ref.front(), "width"), 0.5);
+  const NeutralPoint np96 = solve_critical_point(problem, make_chebyshev_grid(96), p, granular::kWidth, cell(ref.front(), "K"), &s);
+  ASSERT_TRUE(np96.converged) << np96.message;
+  const BoundaryGradient g96 = critical_point_gradient(problem, make_chebyshev_grid(96), np96, granular::kWidth, {granular::kEp});
+  ASSERT_TRUE(g96.converged) << g96.message;
+  const double true_error = std::abs(cell(ep, "dwidth_dp") - g96.dmu_dp[0]) / std::abs(g96.dmu_dp[0]);
+  std::printf("dwidth/de_p at nubar 0.08, N = 32: %.10g, N = 96: %.10g; gradient_error %.2e, true %.2e\n",
+              cell(ep, "dwidth_dp"), g96.dmu_dp[0], cell(ep, "gradient_error"), true_error);
+  EXPECT_GE(cell(ep, "gradient_error"), true_error);
+  EXPECT_LE(cell(ep, "gradient_error"), 100 * true_error);
+  EXPECT_NEAR(cell(ep, "width_shift"), 0.01 * cell(ep, "dwidth_dp"), 1e-12 * std::abs(central));
+  // prediction.csv: the reference moved to e_p = 1 and e_w = 0.5 (no move: the scene's e_w).
+  const auto pr = read_csv(out / "prediction.csv");
+  ASSERT_EQ(pr.size(), 3 * half);  // e_p 0.95, 1.0; e_w 0.5
+  expect_digits(cell(pr[half], "width"), cell(ref.front(), "width") + 0.05 * cell(ref.front(), "dwidth_de_p"), "e_p = 1 prediction");
+  expect_digits(cell(pr[2 * half], "width"), cell(ref.front(), "width"), "e_w = 0.5 prediction");
 }
 
 // A curve that leaves the allowed range (nubar must stay below nu_m = 0.65): the trace stops
@@ -601,4 +654,45 @@ TEST(Scenes, NeutralCurveSwitchCarriesItsError) {
   expect_error_column(out / "switches.csv", "error", 1e-3, false, 1);
   expect_error_column(out / "switches.csv", "along_error", 1e-3, false, 1);
   expect_error_column(out / "neutral_curve.csv", "error", 1e-3);
+}
+
+// discretization.tolerance in the neutral_curve scene (issue 10, item 2): the whole curve
+// traced again at N raised by 1.5 until its rows' and switches' largest estimate meets it.
+// figure 6 reduced (run_scene: nubar 0.05-0.09, N = 32): N = 32's rows carry up to 6.7e-7
+// (measured: nubar 0.05, where N = 48 moves the width by 3.3e-7), so 1e-7 takes N = 48 (its
+// largest 9.6e-10). The width at nubar 0.09 is then the critical point of an
+// independent solve at Chebyshev N = 96 to within the tolerance.
+TEST(Scenes, NeutralCurveToleranceChoosesN) {
+  const fs::path out = run_scene("figure6", "--set discretization.tolerance=1e-7 --set output.plot=false");
+  const nlohmann::json j = read_json(out / "summary.json");
+  EXPECT_EQ(j["cases"][0]["N"].get<int>(), 48);
+  EXPECT_EQ(j["cases"][0]["tolerance"].get<double>(), 1e-7);
+  EXPECT_LE(j["error"].get<double>(), 1e-7);
+  const auto rows = read_csv(out / "neutral_curve.csv");
+  ASSERT_FALSE(rows.empty());
+  const auto& last = rows.back();
+  granular::GranularChannel problem;
+  const Symmetry s = Symmetry::Symmetric;
+  const NeutralPoint fine = solve_critical_point(problem, make_chebyshev_grid(96),
+                                                 nc::testing::granular_params(0.09, cell(last, "width"), 0.5),
+                                                 granular::kWidth, cell(last, "K"), &s);
+  ASSERT_TRUE(fine.converged) << fine.message;
+  EXPECT_NEAR(cell(last, "width"), fine.mu, 1e-7 * fine.mu);
+}
+
+// A tolerance below the round-off floor of every N up to the cap (192: 1e-14 N^2 = 3.7e-10)
+// cannot be met: exit 1 naming the tolerance and the N reached, and no file written.
+TEST(Scenes, NeutralCurveToleranceNotMetIsRefused) {
+  const fs::path out = fs::temp_directory_path() / "neutral_scene_curve_tolerance_not_met";
+  fs::remove_all(out);
+  const std::string log = out.string() + ".log";
+  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/figure6.yaml --out " + out.string() +
+                          " --set neutral.to=0.06 --set discretization.N=192 --set neutral.n_K=12"
+                          " --set discretization.tolerance=1e-12 > " + log + " 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 1) << cmd;
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("discretization.tolerance = 1e-12 not met"), std::string::npos) << text;
+  EXPECT_NE(text.find("discretization.N = 192"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out / "neutral_curve.csv"));
 }

@@ -26,6 +26,7 @@
 
 #include "neutral/neutral/neutral_curve.hpp"
 #include "neutral/neutral/neutral_system.hpp"
+#include "neutral/neutral/wavenumber_curve.hpp"
 
 namespace nc {
 
@@ -45,6 +46,10 @@ class NeutralPointChecker {
   // A finite-K point of branch `branch` (any id: points of one id share borders) at the
   // parameters p (mu included).
   CheckedPoint finite_k(int branch, Symmetry s, const std::vector<double>& p, double omega, double K);
+  // A point of a neutral curve at fixed wavenumber (wavenumber_curve.hpp) of branch `branch`:
+  // (omega, mu) re-converged at the row's K (free = 2), or (omega, K) at its mu (free = 1, where
+  // the curve is steep in K: a fold).
+  CheckedPoint holding(int branch, Symmetry s, const std::vector<double>& p, double omega, double K, int free);
   // A long-wave point (a2 = 0) of branch `branch` at p; c1 picks the mass mode's branch of the
   // expansion where L0 has more than one null vector.
   CheckedPoint long_wave(int branch, const std::vector<double>& p, double c1);
@@ -78,6 +83,18 @@ struct CurveErrors {
 // check grid and the last residual where a re-convergence fails.
 CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                   const TraceOptions& options, const NeutralCurve& curve);
+
+// The rows of a neutral curve at fixed wavenumber (wavenumber_curve.hpp): each row's mu
+// re-converged at its K on the check grid, relative error of mu; where the check grid's curve
+// has no point at that K near it (a fold, where mu(K) turns back), its K at its mu instead
+// (of_K). Throws SolveError naming the row where neither converges.
+struct FixedKError {
+  double error = 0;
+  bool of_K = false;
+};
+std::vector<FixedKError> estimate_wavenumber_curve_errors(const PdeProblem& problem, const Grid& grid,
+                                                          const std::vector<double>& p, int mu_index,
+                                                          const WavenumberCurve& curve);
 
 struct PointErrors {
   double mu = 0, K = 0, omega = 0, speed = 0;  // relative

@@ -1,0 +1,25 @@
+#pragma once
+// The sensitivity scene's answer from one curve (issue 13): the boundary traced at the scene's
+// values, its gradient in every material and wall parameter at every row, and from it how far
+// the most stable point and each switch move per `delta` of each parameter
+// (boundary_movement.hpp). Writes movement.csv and, for the values listed under
+// sensitivity.<p>, prediction.csv: the reference curve moved to each value to first order (the
+// families plot draws it beside the traced family).
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "kinds.hpp"
+
+namespace nc {
+
+// values: the listed values of each parameter (the families); returns summary.json's
+// "reference" and "movement" entries and the largest error estimate written ("error").
+nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<double>& p, const TraceOptions& o,
+                                    double delta, const std::map<std::string, std::vector<double>>& values,
+                                    const OutputDir& out, std::ostream& log);
+
+}  // namespace nc
