@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "neutral/neutral/wavenumber_curve.hpp"
 #include "neutral/stability/long_wave.hpp"
 
 namespace nc {
@@ -94,14 +93,36 @@ CheckedPoint NeutralPointChecker::holding(int branch, Symmetry s, const std::vec
     if (fresh) ns = std::make_unique<NeutralSystem>(cache_, p, mu_, s);
     for (size_t k = 0; k < p.size(); ++k)
       if (static_cast<int>(k) != mu_) ns->set_parameter(static_cast<int>(k), p[k]);
+    // Newton on (omega, z[free]) until its step is below 1e-10 relative: at least one step,
+    // since |g| at the N grid's point can already be below an absolute tolerance while mu is
+    // still 1e-6 off (g is small in units of mu where dg/dmu is: Rayleigh-Benard's Ra ~ 1700).
+    auto newton = [&](Eigen::Vector3d& z) {
+      for (int it = 0; it < 15; ++it) {
+        const NeutralEvaluation e = ns->evaluate(z);
+        if (!e.F.allFinite()) return false;
+        const Eigen::Matrix3d J3 = ns->jacobian(z, e);
+        Eigen::Matrix2d J;
+        J << J3(0, 0), J3(0, free), J3(1, 0), J3(1, free);
+        const Eigen::Vector2d d = J.partialPivLu().solve(-e.F.head<2>());
+        if (!d.allFinite()) return false;
+        z(0) += d(0);
+        z(free) += d(1);
+        if (!(z(free) > 0)) return false;
+        if (std::abs(d(1)) <= 1e-10 * std::abs(z(free)) && std::abs(d(0)) <= 1e-10 * std::max(1.0, std::abs(z(0)))) {
+          ns->set_borders(e.phi, e.psi);
+          return true;
+        }
+      }
+      return false;
+    };
     Eigen::Vector3d z(omega, K, p[mu_]);
     if (fresh) inverse_iteration_borders(*ns, p, omega, K);
-    bool ok = solve_holding(*ns, z, free);
+    bool ok = newton(z);
     if (!ok && !fresh) {
       // The previous row's borders no longer fit (a long step along the curve): fresh ones.
       inverse_iteration_borders(*ns, p, omega, K);
       z = Eigen::Vector3d(omega, K, p[mu_]);
-      ok = solve_holding(*ns, z, free);
+      ok = newton(z);
     }
     out.converged = ok;
     out.omega = z(0), out.K = z(1), out.mu = z(2);

@@ -61,6 +61,27 @@ std::string describe_end(const std::vector<ContinuationPoint>& run) {
   return m.str();
 }
 
+// Newton on (omega, z[free]) with the third of (omega, K, mu) held: free = 1 (K, at fixed mu)
+// or 2 (mu, at fixed K). Borders as they are; on success z is the neutral point.
+bool solve_holding(NeutralSystem& ns, Eigen::Vector3d& z, int free) {
+  for (int it = 0; it < 15; ++it) {
+    const NeutralEvaluation e = ns.evaluate(z);
+    if (!e.F.allFinite()) return false;
+    if (e.F.head<2>().lpNorm<Eigen::Infinity>() < 1e-10) {
+      ns.set_borders(e.phi, e.psi);
+      return true;
+    }
+    const Eigen::Matrix3d J3 = ns.jacobian(z, e);
+    Eigen::Matrix2d J;
+    J << J3(0, 0), J3(0, free), J3(1, 0), J3(1, free);
+    const Eigen::Vector2d d = J.partialPivLu().solve(-e.F.head<2>());
+    z(0) += d(0);
+    z(free) += d(1);
+    if (!(z(free) > 0)) return false;
+  }
+  return false;
+}
+
 // LOCA's steps are close to uniform in K away from folds, so where mu runs away (the upper
 // branch just past the nose of a tongue) consecutive points lie far apart. Such a gap is
 // filled by natural continuation in whichever of K and ln mu changes more across it (the
@@ -102,25 +123,6 @@ std::vector<WavenumberCurvePoint> fill_gaps(NeutralSystem& ns, const std::vector
 }
 
 }  // namespace
-
-bool solve_holding(NeutralSystem& ns, Eigen::Vector3d& z, int free) {
-  for (int it = 0; it < 15; ++it) {
-    const NeutralEvaluation e = ns.evaluate(z);
-    if (!e.F.allFinite()) return false;
-    if (e.F.head<2>().lpNorm<Eigen::Infinity>() < 1e-10) {
-      ns.set_borders(e.phi, e.psi);
-      return true;
-    }
-    const Eigen::Matrix3d J3 = ns.jacobian(z, e);
-    Eigen::Matrix2d J;
-    J << J3(0, 0), J3(0, free), J3(1, 0), J3(1, free);
-    const Eigen::Vector2d d = J.partialPivLu().solve(-e.F.head<2>());
-    z(0) += d(0);
-    z(free) += d(1);
-    if (!(z(free) > 0)) return false;
-  }
-  return false;
-}
 
 WavenumberCurve trace_wavenumber_curve(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                        const WavenumberCurveOptions& o) {

@@ -32,6 +32,7 @@ std::string profile_header(const SceneInput& in) {
   h += "Y";
   const auto fields = in.problem->fields();
   for (int f : in.problem->profile_fields()) h += "," + fields[f].name;
+  for (int f : in.problem->profile_fields()) h += "," + fields[f].name + "_error";
   return h + "\n";
 }
 
@@ -72,6 +73,8 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
     std::unique_ptr<BaseSystem> system;
     BaseState st;
     std::vector<double> errors;
+    std::unique_ptr<BaseSystem> check;
+    BaseState check_state;
     double worst = 0;
     std::string worst_name;
     GridSpec spec = in.grid;
@@ -79,8 +82,8 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
       spec.N = N;
       system = std::make_unique<BaseSystem>(*in.problem, spec.make());
       st = solve_base_state(*system, c.p);
-      const BaseSystem check(*in.problem, check_grid(system->grid()));
-      errors = summary_errors(*system, st, check);
+      check = std::make_unique<BaseSystem>(*in.problem, check_grid(system->grid()));
+      errors = summary_errors(*system, st, *check, &check_state);
       const auto names = summarize(*system, st);
       worst = 0;
       for (size_t k = 0; k < errors.size(); ++k)
@@ -90,10 +93,25 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
         throw SolveError(tolerance_not_met(in, c.varying.empty() ? std::string() : c.label(), worst, N, worst_name));
     }
     const auto q = nodal_fields(*system, st);
-    for (int i = 0; i < system->grid().n_nodes(); ++i) {
+    // Each profile value's error estimate: the check grid's field at the node, the difference
+    // times error_factor, relative to the field's largest magnitude (a profile passes through
+    // zero, where a pointwise relative error means nothing), at least the round-off floor.
+    const auto qc = nodal_fields(*check, check_state);
+    const Grid& g = system->grid();
+    std::vector<Eigen::VectorXd> fc;
+    std::vector<double> scale;
+    for (int f : in.problem->profile_fields()) {
+      fc.push_back(Eigen::Map<const Eigen::VectorXd>(qc[f].data(), qc[f].size()));
+      scale.push_back(std::max(fc.back().cwiseAbs().maxCoeff(), 1e-300));
+    }
+    for (int i = 0; i < g.n_nodes(); ++i) {
       for (const auto& v : c.varying) csv << num(v.second) << ",";
-      csv << num(system->grid().y(i));
+      csv << num(g.y(i));
       for (int f : in.problem->profile_fields()) csv << "," << num(q[f][i]);
+      for (size_t k = 0; k < fc.size(); ++k) {
+        const double d = q[in.problem->profile_fields()[k]][i] - interpolate(check->grid(), fc[k], g.y(i));
+        csv << "," << num(std::max(error_factor(g) * std::abs(d) / scale[k], base_state_floor(g)));
+      }
       csv << "\n";
     }
     const auto summary = summarize(*system, st);

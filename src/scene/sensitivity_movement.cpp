@@ -22,14 +22,15 @@ NeutralCurve rows_of(const NeutralCurve& c, const std::vector<int>& rows) {
 
 }  // namespace
 
-nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<double>& p, const TraceOptions& o,
-                                    double delta, const std::map<std::string, std::vector<double>>& values,
+nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<double>& p, TraceOptions o, double delta,
+                                    const std::map<std::string, std::vector<double>>& values,
                                     const OutputDir& out, std::ostream& log) {
   const PdeProblem& problem = *in.problem;
   const auto params = problem.parameters();
   const std::string a = params[o.along].name, m = params[o.mu].name;
   const auto t0 = std::chrono::steady_clock::now();
   log << "reference curve at the scene's values:" << std::endl;
+  o.progress = [&log](const std::string& line) { log << line << std::endl; };
   const TracedBoundary traced = trace_to_tolerance(in, p, o, "the reference curve", log);
   const NeutralCurve& c = traced.curve;
   if (!c.complete) throw SolveError("sensitivity, the reference curve: " + c.message);

@@ -18,8 +18,8 @@ namespace nc {
 
 // values: the listed values of each parameter (the families); returns summary.json's
 // "reference" and "movement" entries and the largest error estimate written ("error").
-nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<double>& p, const TraceOptions& o,
-                                    double delta, const std::map<std::string, std::vector<double>>& values,
+nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<double>& p, TraceOptions o, double delta,
+                                    const std::map<std::string, std::vector<double>>& values,
                                     const OutputDir& out, std::ostream& log);
 
 }  // namespace nc

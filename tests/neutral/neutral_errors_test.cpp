@@ -22,13 +22,16 @@ struct Case {
   double nubar, width, K, e_w;
   Symmetry s;
   Grid grid;
+  int param = -1;  // a corner of the extreme-case suite: this parameter at `value`
+  double value = 0;
 };
 
 // The critical width of one branch at fixed nubar (bordered Newton, K optimal): estimate on the
 // case's grid against the value on Chebyshev N = 96 from the same guess.
 void expect_bounds(const Case& c) {
   SCOPED_TRACE(c.name);
-  const std::vector<double> p = nc::testing::granular_params(c.nubar, c.width, c.e_w);
+  std::vector<double> p = nc::testing::granular_params(c.nubar, c.width, c.e_w);
+  if (c.param >= 0) p[c.param] = c.value;
   const NeutralPoint np = solve_critical_point(problem, c.grid, p, kWidth, c.K, &c.s);
   ASSERT_TRUE(np.converged) << np.message;
   const PointErrors e = estimate_point_errors(problem, c.grid, np, kWidth);
@@ -56,6 +59,17 @@ TEST(NeutralErrors, CriticalWidthChebyshev32PointAWall097) {
 // Point C's antisymmetric branch at nubar 0.15 (39.22112586, K = 4.2347; N = 48 3.0e-8 off).
 TEST(NeutralErrors, CriticalWidthChebyshev48PointCAntisymmetric) {
   expect_bounds({"C A e_w 0.5 cheb 48", 0.15, 39, 4.0, 0.5, Symmetry::Antisymmetric, make_chebyshev_grid(48)});
+}
+// Corners of the extreme-case suite (docs/accuracy.md, critical widths at nubar 0.15 unless
+// named): dilute (nubar 0.01: 140.233, K 0.935), e_p = 0.5 (6.694, K 1.07), e_w = 0 (28.497,
+// K 0.632), e_w = 1 (30.072, K 0.357), phi' = 1 (28.750, K 0.629), each at Chebyshev N = 32.
+TEST(NeutralErrors, CriticalWidthAtTheCornersChebyshev32) {
+  const Grid g = make_chebyshev_grid(32);
+  expect_bounds({"nubar 0.01", 0.01, 140.2, 0.935, 0.5, Symmetry::Symmetric, g});
+  expect_bounds({"e_p 0.5", 0.15, 6.69, 1.07, 0.5, Symmetry::Symmetric, g, kEp, 0.5});
+  expect_bounds({"e_w 0", 0.15, 28.5, 0.632, 0.0, Symmetry::Symmetric, g});
+  expect_bounds({"e_w 1", 0.15, 30.07, 0.357, 1.0, Symmetry::Symmetric, g});
+  expect_bounds({"phi' 1", 0.15, 28.75, 0.629, 0.5, Symmetry::Symmetric, g, kPhi, 1.0});
 }
 // 4th-order finite differences, N = 80: 28.6695, 1.5e-4 off (docs/accuracy.md).
 TEST(NeutralErrors, CriticalWidthFd4N80PointAWall05) {

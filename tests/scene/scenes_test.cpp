@@ -173,6 +173,7 @@ void expect_error_field(const fs::path& file, const std::string& key, const std:
 void expect_error_estimates(const std::string& kind, const fs::path& out) {
   SCOPED_TRACE(kind + " in " + out.string());
   if (kind == "base_state") {
+    for (const std::string c : {"u_error", "nu_error", "T_error"}) expect_error_column(out / "profile.csv", c);
     expect_error_field(out / "summary.json", "error", "cases");
   } else if (kind == "base_sweep") {
     expect_error_column(out / "sweep.csv", "error");
@@ -236,7 +237,7 @@ TEST(Scenes, EveryYamlRunsAndWritesItsFiles) {
 // summary's A equals a direct solve at the same N.
 TEST(Scenes, BaseStateOutputsMatchTheLibrary) {
   const fs::path out = run_scene("figure2");
-  EXPECT_EQ(first_line(out / "profile.csv"), "e_w,Y,u,nu,T");
+  EXPECT_EQ(first_line(out / "profile.csv"), "e_w,Y,u,nu,T,u_error,nu_error,T_error");
   nlohmann::json j;
   std::ifstream(out / "summary.json") >> j;
   ASSERT_EQ(j["cases"].size(), 2u);
@@ -248,7 +249,7 @@ TEST(Scenes, BaseStateOutputsMatchTheLibrary) {
     EXPECT_TRUE(j["cases"][0].contains(key)) << key;
 
   const fs::path one = run_scene("figure2", "--set wall.e_w=0.97");
-  EXPECT_EQ(first_line(one / "profile.csv"), "Y,u,nu,T");
+  EXPECT_EQ(first_line(one / "profile.csv"), "Y,u,nu,T,u_error,nu_error,T_error");
   std::ifstream(one / "summary.json") >> j;
   EXPECT_EQ(j["cases"].size(), 1u);
   EXPECT_DOUBLE_EQ(j["e_w"].get<double>(), 0.97);
@@ -285,6 +286,27 @@ TEST(Scenes, BaseStateToleranceChoosesN) {
   EXPECT_LE(j["A_error"].get<double>(), 100 * true_error);
   for (const char* key : {"A_error", "ubar_error", "flux_error", "u_center_error", "nu_wall_error", "T_wall_error", "error", "N_check"})
     EXPECT_TRUE(j.contains(key)) << key;
+  // profile.csv's <field>_error at each node, relative to the field's largest value: per field,
+  // the largest estimate over the nodes against the largest true error (N = 160 interpolated).
+  {
+    const BaseState st160 = solve_base_state(ref, nc::testing::granular_params(0.15, 66, 0.97));
+    const auto q160 = nodal_fields(ref, st160);
+    const auto rows = read_csv(fixed / "profile.csv");
+    const auto fields = problem.fields();
+    for (int f : problem.profile_fields()) {
+      const std::string name = fields[f].name;
+      const Eigen::VectorXd fine = Eigen::Map<const Eigen::VectorXd>(q160[f].data(), q160[f].size());
+      const double scale = fine.cwiseAbs().maxCoeff();
+      double est = 0, truth = 0;
+      for (const auto& r : rows) {
+        est = std::max(est, cell(r, name + "_error"));
+        truth = std::max(truth, std::abs(cell(r, name) - interpolate(ref.grid(), fine, cell(r, "Y"))) / scale);
+      }
+      std::printf("profile %s at N = 48 (C, e_w 0.97): largest estimate %.2e, true %.2e\n", name.c_str(), est, truth);
+      EXPECT_GE(est, truth) << name;
+      EXPECT_LE(est, 100 * truth) << name;
+    }
+  }
   const fs::path tol = run_scene("figure4", "--set wall.e_w=0.97 --set discretization.N=48 --set discretization.tolerance=1e-6 --set output.plot=false");
   std::ifstream(tol / "summary.json") >> j;
   EXPECT_GT(j["N"].get<int>(), 48);

@@ -47,11 +47,6 @@ struct WavenumberCurve {
   std::string message;
 };
 
-// Newton on (omega, z[free]) with the third of (omega, K, mu) held: free = 1 (K, at fixed mu)
-// or 2 (mu, at fixed K), to |(Re g, Im g)| < 1e-10. Borders as they are; on success z is the
-// neutral point and the borders its null vectors.
-bool solve_holding(NeutralSystem& ns, Eigen::Vector3d& z, int free);
-
 WavenumberCurve trace_wavenumber_curve(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                        const WavenumberCurveOptions& options);
 

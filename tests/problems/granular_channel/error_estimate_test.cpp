@@ -53,7 +53,8 @@ TEST(ErrorEstimates, BaseStateBoundsTheTrueErrorWithinFactor100) {
 // (taken no smaller than the floor eigenvalue_floor(N)).
 TEST(ErrorEstimates, EigenvalueBoundsTheTrueErrorWithinFactor100) {
   struct Case { const char* name; double nubar, width, K; Symmetry s; };
-  for (const Case& c : {Case{"A", 0.15, 33.3, 0.68, Symmetry::Symmetric}, Case{"C", 0.15, 66, 3.97, Symmetry::Antisymmetric}})
+  for (const Case& c : {Case{"A", 0.15, 33.3, 0.68, Symmetry::Symmetric}, Case{"B", 0.40, 33.3, 0.68, Symmetry::Symmetric},
+                        Case{"C", 0.15, 66, 3.97, Symmetry::Antisymmetric}})
     for (double e_w : {0.5, 0.97}) {
       const auto p = granular_params(c.nubar, c.width, e_w);
       const StabilityPoint ref(problem, make_chebyshev_grid(96), p);
