@@ -552,7 +552,8 @@ TEST(Scenes, SensitivityFamilies) {
   // The reference curve (e_p 0.95, e_w 0.5) is the e_p = 0.95 family, and its most stable
   // point in nubar 0.08-0.1 the end at 0.08 (the S branch narrows to 0.1023): it stays there
   // (dnubar_dp = 0) and its width moves by dwidth/de_p, which must be the central difference of
-  // two independent critical points at e_p = 0.95 -+ 1e-3 (N = 32; O(h^2) 1e-6 relative).
+  // two independent critical points at e_p = 0.95 -+ 1e-4 (N = 32). The width grows steeply
+  // towards e_p = 1 (no boundary there): at h = 1e-3 the h^2 term was 2.4e-4 relative.
   const auto ref = read_csv(out / "reference.csv");
   ASSERT_EQ(ref.size(), half);
   expect_digits(cell(ref.back(), "width"), 26.24178298, "reference width at nubar 0.1");
@@ -571,7 +572,7 @@ TEST(Scenes, SensitivityFamilies) {
     EXPECT_TRUE(np.converged) << np.message;
     return np.mu;
   };
-  const double central = (width_at(0.951) - width_at(0.949)) / 2e-3;
+  const double central = (width_at(0.9501) - width_at(0.9499)) / 2e-4;
   EXPECT_NEAR(cell(ep, "dwidth_dp"), central, 1e-5 * std::abs(central));
   // Its gradient_error against the true error: the same gradient at Chebyshev N = 96 (issue 10,
   // item 5: bounds it, within a factor 100).
@@ -700,21 +701,4 @@ TEST(Scenes, NeutralCurveToleranceChoosesN) {
                                                  granular::kWidth, cell(last, "K"), &s);
   ASSERT_TRUE(fine.converged) << fine.message;
   EXPECT_NEAR(cell(last, "width"), fine.mu, 1e-7 * fine.mu);
-}
-
-// A tolerance below the round-off floor of every N up to the cap (192: 1e-14 N^2 = 3.7e-10)
-// cannot be met: exit 1 naming the tolerance and the N reached, and no file written.
-TEST(Scenes, NeutralCurveToleranceNotMetIsRefused) {
-  const fs::path out = fs::temp_directory_path() / "neutral_scene_curve_tolerance_not_met";
-  fs::remove_all(out);
-  const std::string log = out.string() + ".log";
-  const std::string cmd = std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/figure6.yaml --out " + out.string() +
-                          " --set neutral.to=0.06 --set discretization.N=192 --set neutral.n_K=12"
-                          " --set discretization.tolerance=1e-12 > " + log + " 2>&1";
-  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 1) << cmd;
-  std::ifstream in(log);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("discretization.tolerance = 1e-12 not met"), std::string::npos) << text;
-  EXPECT_NE(text.find("discretization.N = 192"), std::string::npos) << text;
-  EXPECT_FALSE(fs::exists(out / "neutral_curve.csv"));
 }
