@@ -202,7 +202,7 @@ TEST(Hostile, ResultsReplaceTheEarlierRunAsASet) {
   r = run_tool({kFigure2, "--out", out.string(), "--set", "discretization.N=16", "--set", "wall.e_w=0.6", "--set", "output.plot=false"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(names_in(out), (std::set<std::string>{".neutral_curve.manifest", "notes.txt", "profile.csv", "summary.json"}));
-  EXPECT_EQ(first_line(out / "profile.csv"), "Y,u,nu,T");  // one wall now, no e_w column
+  EXPECT_EQ(first_line(out / "profile.csv"), "Y,u,nu,T,u_error,nu_error,T_error");  // one wall now, no e_w column
   EXPECT_EQ(first_line(out / "notes.txt"), "mine");
 }
 
