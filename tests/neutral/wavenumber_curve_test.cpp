@@ -12,6 +12,20 @@
 
 using namespace nc;
 
+namespace {
+// The symmetric branch of plane Poiseuille flow from alpha = 1.02 (Re guess 5800), Re up to 2e4.
+WavenumberCurveOptions poiseuille_options(const Symmetry* s, double K_min, double K_max) {
+  WavenumberCurveOptions o;
+  o.mu = poiseuille::kRe;
+  o.K = 1.02;
+  o.only = s;
+  o.K_min = K_min;
+  o.K_max = K_max;
+  o.mu_max = 2e4;
+  return o;
+}
+}  // namespace
+
 // Plane Poiseuille flow, N = 64, Re up to 2e4 on both branches: the curve passes the nose of
 // the tongue (one fold in alpha, at the largest alpha), its minimum refined is Orszag's (1971)
 // critical point Re_c = 5772.22, alpha_c = 1.02056, c = 0.264, the traced minimum lies within
@@ -20,13 +34,7 @@ TEST(WavenumberCurve, PlanePoiseuilleTongue) {
   const poiseuille::PlanePoiseuille problem;
   const Grid grid = make_chebyshev_grid(64);
   const Symmetry s = Symmetry::Symmetric;
-  WavenumberCurveOptions o;
-  o.mu = poiseuille::kRe;
-  o.K = 1.02;
-  o.only = &s;
-  o.K_min = 0.6;
-  o.K_max = 2;
-  o.mu_max = 2e4;
+  const WavenumberCurveOptions o = poiseuille_options(&s, 0.6, 2);
   const WavenumberCurve c = trace_wavenumber_curve(problem, grid, {5800.0}, o);
   ASSERT_TRUE(c.complete) << c.message;
   EXPECT_NEAR(c.critical.mu, 5772.22, 0.005);
@@ -117,13 +125,7 @@ void expect_row_estimates_bound_true_errors(const PdeProblem& problem, const Gri
 // 1.15 through the nose of the tongue, Re up to 2e4.
 TEST(WavenumberCurve, PlanePoiseuilleRowEstimatesBoundTheirTrueErrors) {
   const Symmetry s = Symmetry::Symmetric;
-  WavenumberCurveOptions o;
-  o.mu = poiseuille::kRe;
-  o.K = 1.02;
-  o.only = &s;
-  o.K_min = 0.8;
-  o.K_max = 1.15;
-  o.mu_max = 2e4;
+  const WavenumberCurveOptions o = poiseuille_options(&s, 0.8, 1.15);
   expect_row_estimates_bound_true_errors(poiseuille::PlanePoiseuille(), make_chebyshev_grid(40), {5800.0}, o);
 }
 
