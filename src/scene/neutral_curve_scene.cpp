@@ -8,8 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "boundary_movement.hpp"
 #include "kinds.hpp"
 #include "trace_output.hpp"
+#include "traced_boundary.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
@@ -89,12 +91,22 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
   double largest_error = 0;
   double trace_seconds = 0, gradient_seconds = 0;
   for (const auto& c : in.cases) {
-    const Grid grid = in.grid.make();
     const auto t0 = std::chrono::steady_clock::now();
-    o.on_update = recorder.recorder(c);
-    const NeutralCurve curve = trace_neutral_curve(*in.problem, grid, c.p, o);
-    o.on_update = nullptr;
     const std::string where = c.varying.empty() ? "" : " at " + c.label();
+    // discretization.tolerance: the whole curve traced again at a higher N until its estimates
+    // meet it (traced_boundary.hpp), published when it does; without one, published as it goes.
+    const bool to_tolerance = read_tolerance(in) > 0;
+    TracedBoundary traced;
+    if (to_tolerance) {
+      traced = trace_to_tolerance(in, c.p, o, c.varying.empty() ? "" : c.label(), log, true);
+    } else {
+      traced.grid = in.grid.make();
+      o.on_update = recorder.recorder(c);
+      traced.curve = trace_neutral_curve(*in.problem, traced.grid, c.p, o);
+      o.on_update = nullptr;
+    }
+    const Grid& grid = traced.grid;
+    const NeutralCurve& curve = traced.curve;
     if (!curve.complete) {
       // The traced part is kept, with its estimates where they can be had.
       log << "neutral curve" << where << " stopped after " << curve.points.size() << " rows: " << curve.message << "\n";
@@ -117,10 +129,10 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     const auto t1 = std::chrono::steady_clock::now();
     const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
     const auto t2 = std::chrono::steady_clock::now();
-    trace_seconds += std::chrono::duration<double>(t1 - t0).count();
+    trace_seconds += std::chrono::duration<double>(t1 - t0).count() - (to_tolerance ? traced.errors.seconds : 0.0);
     gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
     // Every row and switch re-converged on the check grid (issue 10): relative errors of mu.
-    const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
+    const CurveErrors err = to_tolerance ? traced.errors : estimate_curve_errors(*in.problem, grid, c.p, o, curve);
     if (band.parameter > 0)
       for (size_t i = 0; i < curve.points.size(); ++i) {
         const CurvePoint& pt = curve.points[i];
@@ -135,6 +147,8 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     for (const auto& v : c.varying) j[v.first] = v.second;
     j["points"] = curve.points.size();
     j["switches"] = curve.switches.size();
+    j["N"] = grid.N;
+    if (read_tolerance(in) > 0) j["tolerance"] = read_tolerance(in);
     j["safety_checks"] = curve.safety_checks;
     if (!o.at.empty()) j["at"] = at_rows(o, a, m, curve);
     if (!curve.note.empty()) j["note"] = curve.note;
