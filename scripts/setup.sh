@@ -8,6 +8,7 @@ PACKAGES=(
   g++ cmake make                      # compiler and build
   trilinos-all-dev                    # LOCA/NOX continuation, Sacado AD, Teuchos (Trilinos 13.2)
   libscotch-dev libptscotch-dev       # libraries NOX's CMake targets link against
+  libopenmpi-dev openmpi-bin          # MPI (Trilinos is built with it); mpirun spreads a scene's cases
   libeigen3-dev                       # dense and sparse linear algebra
   libsuitesparse-dev                  # sparse LU (UMFPACK)
   libyaml-cpp-dev                     # scene files

@@ -8,4 +8,8 @@ target_include_directories(neutral_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${C
 target_compile_definitions(neutral_tests PRIVATE
   NEUTRAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" NEUTRAL_BINARY="$<TARGET_FILE:neutral_curve>")
 add_dependencies(neutral_tests neutral_curve)
+# The MPI test (tests/scene/mpi_test.cpp) exists only where mpirun does.
+if(MPIEXEC_EXECUTABLE)
+  target_compile_definitions(neutral_tests PRIVATE NEUTRAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(neutral_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

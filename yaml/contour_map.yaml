@@ -7,5 +7,5 @@
 scene: contour_map
 problem: granular_channel
 wall: {e_w: 0.5}
-map: {nubar_min: 0.05, nubar_max: 0.6, n_nubar: 12, d_min: 0.02, d_max: 0.09, n_d: 8, n_K: 30, threads: 2}
+map: {nubar_min: 0.05, nubar_max: 0.6, n_nubar: 12, d_min: 0.02, d_max: 0.09, n_d: 8, n_K: 30}
 discretization: {method: chebyshev, N: 64}

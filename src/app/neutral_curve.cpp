@@ -1,15 +1,19 @@
-// neutral_curve SCENE.yaml [--out DIR] [--set KEY=VALUE ...] [--check] [--verbose]
+// neutral_curve SCENE.yaml [--out DIR] [--set KEY=VALUE ...] [--threads N] [--check] [--verbose]
+// Under mpirun every rank runs this; rank 0 alone prints and writes (parallel_cases.hpp).
 // Exit status: 0 success, 1 a solve or continuation failed, 2 bad input (scene or --out),
 // 128 + signal when stopped by SIGTERM, SIGINT or SIGHUP.
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <streambuf>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "neutral/base/base_state.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/scene/scene.hpp"
 
 namespace {
@@ -29,17 +33,37 @@ std::string one_line(const std::string& s) {
   return out;
 }
 
+// Swallows what is written to it, keeping nothing: safe to share between the threads of
+// parallel cases (an ostringstream is not).
+struct NullBuf : std::streambuf {
+  int overflow(int c) override { return traits_type::not_eof(c); }
+  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+
+// MPI ends with main, whichever return it takes.
+struct CaseRanks {
+  CaseRanks(int* argc, char*** argv) { nc::init_case_ranks(argc, argv); }
+  ~CaseRanks() { nc::finalize_case_ranks(); }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // First, before any thread exists: signals go to the watcher thread (see output.hpp).
+  // First, before any thread exists: signals go to the watcher thread (see output.hpp), and
+  // MPI's own threads, started next, inherit the blocked set.
   nc::install_signal_handlers();
+  const CaseRanks ranks(&argc, &argv);
+  const bool root = nc::case_rank() == 0;
+  static NullBuf null_buf;
+  // Progress, messages and files from rank 0 only: the other ranks compute cases.
+  if (!root) std::cout.rdbuf(&null_buf);
   // Our own messages go through `err`; std::cerr is where LOCA and NOX print their warnings
   // ("Step size reached minimum step size bound"), silenced during a run unless --verbose.
-  std::ostream err(std::cerr.rdbuf());
+  std::ostream err(root ? std::cerr.rdbuf() : &null_buf);
   std::string scene_path, out_dir;
   std::vector<std::string> sets;
   bool show_schema = false, check_only = false, verbose = false;
+  int threads = 0;
   std::string keys_problem = "granular_channel";
   std::string kinds;
   for (const auto& k : nc::scene_kinds()) kinds += "  " + k.name + ": " + k.summary + "\n";
@@ -52,6 +76,10 @@ int main(int argc, char** argv) {
   app.add_option("--set", sets, "replace the value at a dotted key path, e.g. --set wall.e_w=0.97")->take_all();
   app.add_flag("--keys", show_schema, "print every scene key with its default, range and help, and exit");
   app.add_option("--problem", keys_problem, "with --keys: the registered problem whose keys to print (default granular_channel)");
+  app.add_option("--threads", threads,
+                 "threads computing independent cases (a family's curves, a map's points), default: the machine's "
+                 "cores, 1 per rank under mpirun; results do not depend on it")
+      ->check(CLI::Range(1, 4096));
   app.add_flag("--check", check_only, "check the scene, the overrides and --out, print the number of cases, compute nothing");
   app.add_flag("--verbose", verbose, "let LOCA's and NOX's own warnings through to stderr");
   try {
@@ -76,6 +104,8 @@ int main(int argc, char** argv) {
     err << "error: no scene file given (neutral_curve --help)\n";
     return 2;
   }
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  nc::set_case_threads(threads > 0 ? threads : nc::case_ranks() > 1 ? 1 : std::max(1, cores));
   nc::SceneInput input;
   try {
     input = nc::read_scene(scene_path, sets);
@@ -99,17 +129,31 @@ int main(int argc, char** argv) {
   }
   // The output directory is checked (and the run's staging directory made in it) before any
   // computation.
+  // Only rank 0 has one; every rank learns whether it could be opened.
   nc::OutputDir out(out_dir, out_label);
-  try {
-    out.open();
-  } catch (const std::exception& e) {
-    err << one_line(e.what()) << "\n";
-    return 2;
-  }
-  std::ostringstream chatter;
-  std::streambuf* const stderr_buf = std::cerr.rdbuf();
-  if (!verbose) std::cerr.rdbuf(chatter.rdbuf());
+  int opened = 0;
+  if (root) try {
+      out.open();
+    } catch (const std::exception& e) {
+      err << one_line(e.what()) << "\n";
+      opened = 2;
+    }
+  if (nc::share_from_root(opened) != 0) return 2;
   const nc::SceneKind* kind = nc::find_scene_kind(input.kind);
+  if (!root && !kind->spreads_cases) return 0;  // nothing here for a second rank
+  std::streambuf* const stderr_buf = std::cerr.rdbuf();
+  if (!verbose || !root) std::cerr.rdbuf(&null_buf);
+  if (!root) {
+    // A rank other than 0 runs the scene up to its cases, serves them, and is done.
+    try {
+      kind->run(input, out, std::cout);
+    } catch (const nc::CasesServed&) {
+      return 0;
+    } catch (const std::exception&) {
+      return 1;  // rank 0 computes the same and reports it
+    }
+    return 0;
+  }
   try {
     const int status = kind->run(input, out, std::cout);
     out.commit();

@@ -184,7 +184,7 @@ ArclengthResult continue_arclength(const ParametrizedSystem& system, const Eigen
   ss.set("Aggressiveness", 0.5);
   loca.sublist("Utilities").set("Output Information", 0);
   // The Stepper prints its status test's result at the end whatever the level: to nowhere.
-  static std::ostream null_stream(nullptr);
+  thread_local std::ostream null_stream(nullptr);  // one per thread: cases trace concurrently
   loca.sublist("Utilities").set("Output Stream", Teuchos::rcp(&null_stream, false));
   loca.sublist("Utilities").set("Error Stream", Teuchos::rcp(&null_stream, false));
   auto& nl = pl->sublist("NOX");

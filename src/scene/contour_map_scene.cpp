@@ -5,16 +5,16 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
 #include <iomanip>
 #include <iostream>
-#include <mutex>
 #include <ostream>
 #include <sstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/neutral/brute_force.hpp"
 
 namespace nc {
@@ -26,7 +26,7 @@ std::vector<KeySpec> map_keys(const PdeProblem&) {
           positive_key("map.d_max", "0.09", "largest d/Delta"), integer_key("map.n_d", "9", 2, 10000, "d/Delta values"),
           positive_key("map.K_min", "0.01", "smallest K"), positive_key("map.K_max", "8", "largest K"),
           integer_key("map.n_K", "20", 5, 10000, "wavenumbers per point (geometric)"),
-          integer_key("map.threads", "2", 1, 10000, "worker threads")};
+          integer_key("map.threads", "(--threads)", 1, 10000, "worker threads of this process, in place of --threads (under mpirun: rank 0's)")};
 }
 
 void check_contour_map(const SceneInput& in) {
@@ -43,7 +43,7 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   const double a0 = f.number("map.nubar_min", 0.05), a1 = f.number("map.nubar_max", 0.6);
   const double d0 = f.number("map.d_min", 0.01), d1 = f.number("map.d_max", 0.09);
   const int na = f.integer("map.n_nubar", 12), nd = f.integer("map.n_d", 9), nk = f.integer("map.n_K", 20);
-  const int threads = f.integer("map.threads", 2);
+  const int threads = f.find("map.threads") ? f.integer("map.threads", 1) : 0;
   const double k0 = f.number("map.K_min", 0.01), k1 = f.number("map.K_max", 8);
   std::vector<double> Ks;
   for (int k = 0; k < nk; ++k) Ks.push_back(k0 * std::pow(k1 / k0, static_cast<double>(k) / (nk - 1)));
@@ -53,7 +53,7 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
 
   // error: the dominant eigenvalue's relative error estimate (check grid and other wall rows,
   // dispersion.hpp); growth_error = error |Omega|, absolute (the growth crosses zero).
-  struct Cell { double nubar, width, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; std::string error; };
+  struct Cell { double nubar, width, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; };
   std::vector<Cell> cells;
   for (int j = 0; j < nd; ++j)
     for (int i = 0; i < na; ++i) {
@@ -62,38 +62,41 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
       c.width = 1.0 / (d0 + (d1 - d0) * j / (nd - 1));
       cells.push_back(c);
     }
-  std::atomic<size_t> next{0}, done{0};
-  std::mutex io;
+  // Every point a case (parallel_cases.hpp), its result as CBOR (doubles bit for bit).
+  std::atomic<size_t> done{0};
   const bool tty = isatty(STDERR_FILENO);
-  auto worker = [&] {
-    for (size_t k = next++; k < cells.size(); k = next++) {
-      std::vector<double> p = in.cases[0].p;
-      p[inub] = cells[k].nubar;
-      p[iw] = cells[k].width;
-      try {
-        const DominantGrowth d = dominant_growth(*in.problem, grid, p, Ks);
-        cells[k].growth = d.mode.growth();
-        cells[k].K = d.mode.K;
-        cells[k].symmetry = symmetry_code(d.mode.symmetry);
-        cells[k].error_estimate = d.mode.error;
-        cells[k].growth_error = d.mode.error * std::abs(d.mode.omega);
-      } catch (const std::exception& e) {
-        cells[k].error = e.what();
-      }
-      const size_t n = ++done;
-      if (tty) {
-        std::lock_guard<std::mutex> lock(io);
-        std::clog << "\r  contour map: " << n << "/" << cells.size() << " points" << std::flush;
-      }
-    }
+  CaseOptions co;
+  co.threads = threads;  // 0: --threads
+  co.done = [&](size_t, const std::string&) {
+    if (tty) std::clog << "\r  contour map: " << ++done << "/" << cells.size() << " points" << std::flush;
   };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  const std::vector<std::string> results = run_cases(
+      cells.size(),
+      [&](size_t k) {
+        std::vector<double> p = in.cases[0].p;
+        p[inub] = cells[k].nubar;
+        p[iw] = cells[k].width;
+        DominantGrowth d;
+        try {
+          d = dominant_growth(*in.problem, grid, p, Ks);
+        } catch (const std::exception& e) {
+          throw SolveError("contour map at nubar = " + num(cells[k].nubar) + ", width = " + num(cells[k].width) + ": " + e.what());
+        }
+        const nlohmann::json j{d.mode.growth(), d.mode.K, std::string(1, symmetry_code(d.mode.symmetry)), d.mode.error,
+                               d.mode.error * std::abs(d.mode.omega)};
+        const std::vector<std::uint8_t> b = nlohmann::json::to_cbor(j);
+        return std::string(b.begin(), b.end());
+      },
+      co);
   if (tty) std::clog << "\n";
-  for (const auto& c : cells)
-    if (!c.error.empty())
-      throw SolveError("contour map at nubar = " + num(c.nubar) + ", width = " + num(c.width) + ": " + c.error);
+  for (size_t k = 0; k < cells.size(); ++k) {
+    const nlohmann::json j = nlohmann::json::from_cbor(results[k]);
+    cells[k].growth = j[0].get<double>();
+    cells[k].K = j[1].get<double>();
+    cells[k].symmetry = j[2].get<std::string>()[0];
+    cells[k].error_estimate = j[3].get<double>();
+    cells[k].growth_error = j[4].get<double>();
+  }
 
   std::ostringstream csv, dat;
   csv << "nubar,width,d_over_delta,growth,K,symmetry,error,growth_error\n";
@@ -140,7 +143,7 @@ SceneKind contour_map_scene() {
           "dominant growth rate on a (nubar, d/Delta) grid by brute force (contour_map.csv, summary.json, "
           "contour_map.png); figure 6 the paper's way",
           map_keys, check_contour_map, run_contour_map,
-          [](const SceneFile& f) { return static_cast<double>(f.integer("map.n_nubar", 12)) * f.integer("map.n_d", 9); }};
+          [](const SceneFile& f) { return static_cast<double>(f.integer("map.n_nubar", 12)) * f.integer("map.n_d", 9); }, true};
 }
 
 }  // namespace nc

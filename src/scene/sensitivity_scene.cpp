@@ -17,6 +17,7 @@
 #include <cmath>
 #include <ostream>
 #include <sstream>
+#include <cstdint>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,7 @@
 #include "kinds.hpp"
 #include "parabola.hpp"
 #include "neutral/base/base_state.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/neutral/brute_force.hpp"
 
 namespace nc {
@@ -126,55 +128,83 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     return g;
   };
 
+  // The cases, in the order a serial run writes them: each listed value's family, then the
+  // coefficient's continuation of the most stable point (one case: each step starts from the
+  // previous step's point). Estimated cost: the nubar length traced, plus 0.05 per trace for
+  // its start (a rough guess; it only orders the queue).
+  struct Task {
+    std::string coef;
+    double value = 0;
+    bool chain = false;
+  };
+  std::vector<Task> tasks;
+  std::vector<double> cost;
   for (const std::string coef : {"e_p", "e_w"}) {
     const std::vector<double> values = f.numbers("sensitivity." + coef, {});
     if (values.empty()) continue;
+    for (double v : values) tasks.push_back({coef, v, false}), cost.push_back(base_options.to - base_options.from + 0.05);
+    if (steps > 0) tasks.push_back({coef, 0, true}), cost.push_back(steps * (2 * window + 0.05));
+  }
+  // 1. A family: its rows of families.csv, its entry of summary.json's families.
+  auto family = [&](const std::string& coef, double v) {
     const int ci = in.problem->param_index(coef);
-    // 1. Families.
-    for (double v : values) {
-      std::vector<double> p = p0;
-      p[ci] = v;
-      log << "family " << coef << " = " << v << ":" << std::endl;
-      TraceOptions o = base_options;
-      o.progress = [&log](const std::string& line) { log << line << std::endl; };
-      const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
-      nlohmann::json j{{"parameter", coef}, {"value", v}};
-      if (c.points.empty()) {
-        const double g = growth_at_top(p, o);
-        if (g < 0) {
-          j["stable_below_mu_max"] = true;
-          j["largest_growth_at_mu_max"] = g;
-          log << "  no boundary below " << m << " = " << o.mu_max << ": stable (largest dominant growth there " << g << ")\n";
-          summary["families"].push_back(j);
-          continue;
-        }
-        throw SolveError("sensitivity, " + coef + " = " + num(v) + ": " + c.message);
+    std::ostringstream log, rows;
+    nlohmann::json r{{"entries", nlohmann::json::array()}, {"error", 0.0}};
+    auto done = [&] {
+      r["log"] = log.str();
+      r["csv"] = rows.str();
+      return r;
+    };
+    std::vector<double> p = p0;
+    p[ci] = v;
+    log << "family " << coef << " = " << v << ":" << std::endl;
+    TraceOptions o = base_options;
+    o.progress = [&log](const std::string& line) { log << line << std::endl; };
+    const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
+    nlohmann::json j{{"parameter", coef}, {"value", v}};
+    if (c.points.empty()) {
+      const double g = growth_at_top(p, o);
+      if (g < 0) {
+        j["stable_below_mu_max"] = true;
+        j["largest_growth_at_mu_max"] = g;
+        log << "  no boundary below " << m << " = " << o.mu_max << ": stable (largest dominant growth there " << g << ")\n";
+        r["entries"].push_back(j);
+        return done();
       }
-      // A curve that stops part-way (a branch the tracer cannot follow) is kept as far as it
-      // was traced, and the reason is reported with it.
-      if (!c.complete) {
-        j["stopped"] = c.message;
-        log << "  stopped: " << c.message << "\n";
-      }
-      // Every row re-converged on the check grid (issue 10): relative error of mu.
-      const CurveErrors err = estimate_curve_errors(*in.problem, grid, p, o, c);
-      for (size_t r = 0; r < c.points.size(); ++r) {
-        const CurvePoint& pt = c.points[r];
-        families << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << ","
-                 << num(d_over_delta(p, pt.along, pt.mu)) << "," << num(pt.K) << "," << num(pt.omega) << ","
-                 << num(pt.speed) << "," << symmetry_code(pt.symmetry) << "," << pt.branch << ","
-                 << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[r]) << "\n";
-      }
-      j["error"] = err.largest;
-      largest_error = std::max(largest_error, err.largest);
-      const Extreme e = most_stable(c);
-      j["points"] = c.points.size();
-      j["switches"] = c.switches.size();
-      j["most_stable"] = {{a, e.along}, {m, e.mu}, {"kind", e.kind}};
-      summary["families"].push_back(j);
+      throw SolveError("sensitivity, " + coef + " = " + num(v) + ": " + c.message);
     }
-    // 2. The most stable point continued in the coefficient.
-    if (steps == 0) continue;
+    // A curve that stops part-way (a branch the tracer cannot follow) is kept as far as it
+    // was traced, and the reason is reported with it.
+    if (!c.complete) {
+      j["stopped"] = c.message;
+      log << "  stopped: " << c.message << "\n";
+    }
+    // Every row re-converged on the check grid (issue 10): relative error of mu.
+    const CurveErrors err = estimate_curve_errors(*in.problem, grid, p, o, c);
+    for (size_t k = 0; k < c.points.size(); ++k) {
+      const CurvePoint& pt = c.points[k];
+      rows << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << ","
+           << num(d_over_delta(p, pt.along, pt.mu)) << "," << num(pt.K) << "," << num(pt.omega) << ","
+           << num(pt.speed) << "," << symmetry_code(pt.symmetry) << "," << pt.branch << ","
+           << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[k]) << "\n";
+    }
+    j["error"] = err.largest;
+    r["error"] = err.largest;
+    const Extreme e = most_stable(c);
+    j["points"] = c.points.size();
+    j["switches"] = c.switches.size();
+    j["most_stable"] = {{a, e.along}, {m, e.mu}, {"kind", e.kind}};
+    r["entries"].push_back(j);
+    return done();
+  };
+  // 2. The most stable point continued in the coefficient: its rows of sensitivity.csv, its
+  // entries of summary.json's most_stable.
+  auto chain = [&](const std::string& coef) {
+    const int ci = in.problem->param_index(coef);
+    const std::vector<double> values = f.numbers("sensitivity." + coef, {});
+    std::ostringstream log, sens;
+    nlohmann::json r{{"entries", nlohmann::json::array()}, {"error", 0.0}};
+    double largest_error = 0;
     const double lo = *std::min_element(values.begin(), values.end()), hi = *std::max_element(values.begin(), values.end());
     double centre = near;
     const int n_values = hi > lo ? steps : 1;  // one listed value: one point
@@ -209,7 +239,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       if (!e.found && j.contains("stopped")) {
         log << "most stable point at " << coef << " = " << v << ": not found, the trace stopped: " << j["stopped"].get<std::string>() << "\n";
         sens << coef << "," << num(v) << ",,,,,,stopped,\n";
-        summary["most_stable"].push_back(j);
+        r["entries"].push_back(j);
         continue;
       }
       if (!e.found) {
@@ -222,7 +252,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
         sens << coef << "," << num(v) << ",,,,,,stable,\n";
         j["stable_below_mu_max"] = true;
         j["largest_growth_at_mu_max"] = g;
-        summary["most_stable"].push_back(j);
+        r["entries"].push_back(j);
         continue;
       }
       log << "most stable point at " << coef << " = " << v << ": " << a << " = " << e.along << ", " << m << " = " << e.mu
@@ -234,8 +264,31 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       j[a] = e.along;
       j[m] = e.mu;
       j["kind"] = e.kind;
-      summary["most_stable"].push_back(j);
+      r["entries"].push_back(j);
     }
+    r["error"] = largest_error;
+    r["log"] = log.str();
+    r["csv"] = sens.str();
+    return r;
+  };
+  // Each case's result travels as CBOR (doubles bit for bit); its log is printed in case order.
+  CaseOptions co;
+  co.cost = cost;
+  co.in_order = true;
+  co.done = [&log](size_t, const std::string& bytes) { log << nlohmann::json::from_cbor(bytes)["log"].get<std::string>() << std::flush; };
+  const std::vector<std::string> results = run_cases(
+      tasks.size(),
+      [&](size_t i) {
+        const nlohmann::json r = tasks[i].chain ? chain(tasks[i].coef) : family(tasks[i].coef, tasks[i].value);
+        const std::vector<std::uint8_t> b = nlohmann::json::to_cbor(r);
+        return std::string(b.begin(), b.end());
+      },
+      co);
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    const nlohmann::json r = nlohmann::json::from_cbor(results[i]);
+    (tasks[i].chain ? sens : families) << r["csv"].get<std::string>();
+    for (const auto& j : r["entries"]) summary[tasks[i].chain ? "most_stable" : "families"].push_back(j);
+    largest_error = std::max(largest_error, r["error"].get<double>());
   }
   summary["error"] = largest_error;
   out.write("families.csv", families.str());
@@ -274,7 +327,7 @@ SceneKind sensitivity_scene() {
   return {"sensitivity",
           "neutral curves for lists of e_p and e_w, and the most stable point continued in each (families.csv, "
           "sensitivity.csv, summary.json, families.png, sensitivity.png with sensitivity.steps > 0); section 5",
-          sensitivity_keys, check_sensitivity, run_sensitivity};
+          sensitivity_keys, check_sensitivity, run_sensitivity, nullptr, true};
 }
 
 }  // namespace nc

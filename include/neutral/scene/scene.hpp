@@ -51,6 +51,9 @@ struct SceneKind {
   // Optional: parameter points each case computes (a contour map's grid), for the work bound;
   // read from the validated file. Null: one.
   std::function<double(const SceneFile&)> points_per_case = nullptr;
+  // True if run() computes its cases through run_cases (parallel_cases.hpp): under mpirun the
+  // other ranks then run it too, to serve them; otherwise they leave at once.
+  bool spreads_cases = false;
 };
 
 const std::vector<SceneKind>& scene_kinds();

@@ -1,0 +1,81 @@
+// Families over MPI ranks and threads (issue 13, items 3 and 4): a reduced family run serially,
+// on two threads and with mpirun -np 2 writes the same files, byte for byte. Compiled only
+// when CMake found mpiexec (NEUTRAL_MPIEXEC).
+#ifdef NEUTRAL_MPIEXEC
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::set<std::string> files_in(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file()) names.insert(e.path().filename().string());
+  return names;
+}
+
+// Runs `prefix neutral_curve SCENE --out DIR args`; returns DIR.
+fs::path run(const std::string& prefix, const std::string& stem, const std::string& tag, const std::string& args) {
+  const fs::path out = fs::temp_directory_path() / ("neutral_mpi_" + stem + "_" + tag);
+  fs::remove_all(out);
+  const std::string cmd = prefix + std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/" + stem + ".yaml --out " +
+                          out.string() + " " + args + " > " + out.string() + ".log 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << bytes_of(out.string() + ".log");
+  return out;
+}
+
+// Root and a 2-core machine need these to start two ranks; the vader shared-memory transport's
+// single-copy mechanism is refused in containers without ptrace rights.
+const std::string kMpirun = std::string(NEUTRAL_MPIEXEC) +
+                            " --allow-run-as-root --oversubscribe --mca btl self,vader "
+                            "--mca btl_vader_single_copy_mechanism none -np 2 ";
+
+void expect_same_files(const fs::path& serial, const fs::path& other) {
+  const auto names = files_in(serial);
+  EXPECT_EQ(names, files_in(other)) << other;
+  for (const auto& n : names) EXPECT_TRUE(bytes_of(serial / n) == bytes_of(other / n)) << n << " differs in " << other;
+}
+
+// Four cases: the families e_p = 0.95 and 1 (no boundary there: stable, a short case) and
+// e_w = 0.5, and the most stable point continued in e_p over 2 values (one long case). The
+// rows themselves are pinned by Scenes.SensitivityFamilies.
+TEST(Mpi, SensitivityFamilySameFilesOnTwoRanksAndTwoThreads) {
+  const std::string reduce =
+      "--set neutral.from=0.08 --set neutral.to=0.1 --set neutral.mu_min=15 --set neutral.mu_max=40 "
+      "--set discretization.N=32 --set neutral.n_K=16 --set 'sensitivity.e_p=[0.95, 1.0]' "
+      "--set 'sensitivity.e_w=[0.5]' --set sensitivity.steps=2 --set sensitivity.near=0.09 --set sensitivity.window=0.01";
+  const fs::path serial = run("", "sensitivity", "serial", reduce + " --threads 1");
+  ASSERT_TRUE(fs::exists(serial / "families.csv"));
+  expect_same_files(serial, run("", "sensitivity", "threads", reduce + " --threads 2"));
+  expect_same_files(serial, run(kMpirun, "sensitivity", "ranks", reduce));
+}
+
+// A 2 x 2 contour map: four points, over two ranks.
+TEST(Mpi, ContourMapSameFilesOnTwoRanks) {
+  const std::string reduce =
+      "--set map.n_nubar=2 --set map.n_d=2 --set map.n_K=8 --set map.nubar_max=0.4 --set map.d_min=0.04 "
+      "--set discretization.N=32";
+  const fs::path serial = run("", "contour_map", "serial", reduce + " --threads 1");
+  ASSERT_TRUE(fs::exists(serial / "contour_map.csv"));
+  expect_same_files(serial, run(kMpirun, "contour_map", "ranks", reduce));
+}
+
+}  // namespace
+#endif
