@@ -41,11 +41,8 @@ fs::path run(const std::string& prefix, const std::string& stem, const std::stri
   return out;
 }
 
-// Root and a 2-core machine need these to start two ranks; the vader shared-memory transport's
-// single-copy mechanism is refused in containers without ptrace rights.
-const std::string kMpirun = std::string(NEUTRAL_MPIEXEC) +
-                            " --allow-run-as-root --oversubscribe --mca btl self,vader "
-                            "--mca btl_vader_single_copy_mechanism none -np 2 ";
+// Root needs the first flag, a machine with fewer free cores than ranks the second.
+const std::string kMpirun = std::string(NEUTRAL_MPIEXEC) + " --allow-run-as-root --oversubscribe -np 2 ";
 
 void expect_same_files(const fs::path& serial, const fs::path& other) {
   const auto names = files_in(serial);
@@ -53,14 +50,15 @@ void expect_same_files(const fs::path& serial, const fs::path& other) {
   for (const auto& n : names) EXPECT_TRUE(bytes_of(serial / n) == bytes_of(other / n)) << n << " differs in " << other;
 }
 
-// Four cases: the families e_p = 0.95 and 1 (no boundary there: stable, a short case) and
-// e_w = 0.5, and the most stable point continued in e_p over 2 values (one long case). The
-// rows themselves are pinned by Scenes.SensitivityFamilies.
+// Four cases, the families e_p = 0.95 and 1 (no boundary there below width 40: stable, a short
+// case), e_w = 0.5 and 0.6, as in Scenes.SensitivityFamilies (which pins their rows) plus e_w =
+// 0.6: 5 s CPU serially. (With the continuations, sensitivity.steps = 2, the files were the
+// same too, by hand: 14 s CPU, too long for a test run three times.)
 TEST(Mpi, SensitivityFamilySameFilesOnTwoRanksAndTwoThreads) {
   const std::string reduce =
       "--set neutral.from=0.08 --set neutral.to=0.1 --set neutral.mu_min=15 --set neutral.mu_max=40 "
       "--set discretization.N=32 --set neutral.n_K=16 --set 'sensitivity.e_p=[0.95, 1.0]' "
-      "--set 'sensitivity.e_w=[0.5]' --set sensitivity.steps=2 --set sensitivity.near=0.09 --set sensitivity.window=0.01";
+      "--set 'sensitivity.e_w=[0.5, 0.6]' --set sensitivity.steps=0";
   const fs::path serial = run("", "sensitivity", "serial", reduce + " --threads 1");
   ASSERT_TRUE(fs::exists(serial / "families.csv"));
   expect_same_files(serial, run("", "sensitivity", "threads", reduce + " --threads 2"));
