@@ -4,7 +4,6 @@
 // 128 + signal when stopped by SIGTERM, SIGINT or SIGHUP.
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <streambuf>
 #include <string>
 #include <thread>
@@ -128,8 +127,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   // The output directory is checked (and the run's staging directory made in it) before any
-  // computation.
-  // Only rank 0 has one; every rank learns whether it could be opened.
+  // computation, by rank 0 alone; every rank learns whether it could be.
   nc::OutputDir out(out_dir, out_label);
   int opened = 0;
   if (root) try {

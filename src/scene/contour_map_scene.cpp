@@ -4,7 +4,6 @@
 // terminal, quiet otherwise.
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdint>
 #include <iomanip>
 #include <iostream>
@@ -63,7 +62,7 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
       cells.push_back(c);
     }
   // Every point a case (parallel_cases.hpp), its result as CBOR (doubles bit for bit).
-  std::atomic<size_t> done{0};
+  size_t done = 0;  // the done calls come one at a time
   const bool tty = isatty(STDERR_FILENO);
   CaseOptions co;
   co.threads = threads;  // 0: --threads
