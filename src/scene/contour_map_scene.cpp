@@ -7,17 +7,16 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
+#include <cstdint>
 #include <iomanip>
 #include <iostream>
-#include <mutex>
 #include <ostream>
 #include <sstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/neutral/brute_force.hpp"
 
 namespace nc {
@@ -58,7 +57,7 @@ std::vector<KeySpec> map_keys(const PdeProblem& problem) {
           positive_key("map.K_min", "0.01", "smallest K (when no axis is the wavenumber)"),
           positive_key("map.K_max", "8", "largest K (when no axis is the wavenumber)"),
           integer_key("map.n_K", "20", 5, 10000, "wavenumbers per point (geometric), over which the dominant growth is taken"),
-          integer_key("map.threads", "2", 1, 10000, "worker threads")};
+          integer_key("map.threads", "(--threads)", 1, 10000, "worker threads of this process, in place of --threads (under mpirun: rank 0's)")};
 }
 
 // One axis of the map, resolved from its name.
@@ -121,7 +120,7 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   const Axis x = read_axis(in, "x"), y = read_axis(in, "y");
   const bool at_K = wavenumber_axis(x, y);
   const int nk = f.integer("map.n_K");
-  const int threads = f.integer("map.threads");
+  const int threads = f.find("map.threads") ? f.integer("map.threads") : 0;
   const double k0 = f.number("map.K_min"), k1 = f.number("map.K_max");
   std::vector<double> Ks;
   for (int k = 0; k < nk; ++k) Ks.push_back(k0 * std::pow(k1 / k0, static_cast<double>(k) / (nk - 1)));
@@ -132,7 +131,7 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   // error: the dominant eigenvalue's relative error estimate (check grid and other wall rows,
   // dispersion.hpp); growth_error = error |Omega|, absolute (the growth crosses zero).
   // x, y: the parameter values (or K) the axes set.
-  struct Cell { double x, y, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; std::string error; };
+  struct Cell { double x, y, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; };
   std::vector<Cell> cells;
   for (int j = 0; j < y.n; ++j)
     for (int i = 0; i < x.n; ++i) {
@@ -151,39 +150,40 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
         p[ax->param] = v;
     return p;
   };
-  std::atomic<size_t> next{0}, done{0};
-  std::mutex io;
+  // Every point a case (parallel_cases.hpp), its result as CBOR (doubles bit for bit).
+  size_t done = 0;  // the done calls come one at a time
   const bool tty = isatty(STDERR_FILENO);
-  auto worker = [&] {
-    for (size_t k = next++; k < cells.size(); k = next++) {
-      double K = 0;
-      const std::vector<double> p = point(cells[k], K);
-      try {
-        // At a wavenumber axis the least stable mode at that K; else the dominant one over Ks.
-        const Mode m = at_K ? least_stable(StabilityPoint(*in.problem, grid, p).dispersion(), K)
-                            : dominant_growth(*in.problem, grid, p, Ks).mode;
-        cells[k].growth = m.growth();
-        cells[k].K = m.K;
-        cells[k].symmetry = symmetry_code(m.symmetry);
-        cells[k].error_estimate = m.error;
-        cells[k].growth_error = m.error * std::abs(m.omega);
-      } catch (const std::exception& e) {
-        cells[k].error = e.what();
-      }
-      const size_t n = ++done;
-      if (tty) {
-        std::lock_guard<std::mutex> lock(io);
-        std::clog << "\r  contour map: " << n << "/" << cells.size() << " points" << std::flush;
-      }
-    }
+  CaseOptions co;
+  co.threads = threads;  // 0: --threads
+  co.done = [&](size_t, const std::string&) {
+    if (tty) std::clog << "\r  contour map: " << ++done << "/" << cells.size() << " points" << std::flush;
   };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  const std::vector<std::string> results = run_cases(
+      cells.size(),
+      [&](size_t k) {
+        double K = 0;
+        const std::vector<double> p = point(cells[k], K);
+        Mode m;
+        try {
+          // At a wavenumber axis the least stable mode at that K; else the dominant one over Ks.
+          m = at_K ? least_stable(StabilityPoint(*in.problem, grid, p).dispersion(), K) : dominant_growth(*in.problem, grid, p, Ks).mode;
+        } catch (const std::exception& e) {
+          throw SolveError("contour map at " + column(x) + " = " + num(cells[k].x) + ", " + column(y) + " = " + num(cells[k].y) + ": " + e.what());
+        }
+        const nlohmann::json j{m.growth(), m.K, std::string(1, symmetry_code(m.symmetry)), m.error, m.error * std::abs(m.omega)};
+        const std::vector<std::uint8_t> b = nlohmann::json::to_cbor(j);
+        return std::string(b.begin(), b.end());
+      },
+      co);
   if (tty) std::clog << "\n";
-  for (const auto& c : cells)
-    if (!c.error.empty())
-      throw SolveError("contour map at " + column(x) + " = " + num(c.x) + ", " + column(y) + " = " + num(c.y) + ": " + c.error);
+  for (size_t k = 0; k < cells.size(); ++k) {
+    const nlohmann::json j = nlohmann::json::from_cbor(results[k]);
+    cells[k].growth = j[0].get<double>();
+    cells[k].K = j[1].get<double>();
+    cells[k].symmetry = j[2].get<std::string>()[0];
+    cells[k].error_estimate = j[3].get<double>();
+    cells[k].growth_error = j[4].get<double>();
+  }
 
   // Columns: what each axis sets (a parameter, or the wavenumber), the problem's derived
   // columns, then the mode; K only where it is not an axis.
@@ -246,7 +246,7 @@ SceneKind contour_map_scene() {
           "(the least stable mode), by brute force (contour_map.csv, summary.json, contour_map.png); figure 6 the "
           "paper's way, the (alpha, Re) plane of plane Poiseuille flow",
           map_keys, check_contour_map, run_contour_map,
-          [](const SceneFile& f) { return static_cast<double>(f.integer("map.n_x")) * f.integer("map.n_y"); }};
+          [](const SceneFile& f) { return static_cast<double>(f.integer("map.n_x")) * f.integer("map.n_y"); }, nullptr, true};
 }
 
 }  // namespace nc

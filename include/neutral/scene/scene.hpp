@@ -55,6 +55,9 @@ struct SceneKind {
   // Optional: why the kind does not apply to a problem (a neutral curve of a problem with one
   // parameter), or empty where it does. Null: it applies to every problem.
   std::function<std::string(const PdeProblem&)> not_applicable = nullptr;
+  // True if run() computes its cases through run_cases (parallel_cases.hpp): under mpirun the
+  // other ranks then run it too, to serve them; otherwise they leave at once.
+  bool spreads_cases = false;
 };
 
 const std::vector<SceneKind>& scene_kinds();
