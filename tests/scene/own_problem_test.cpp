@@ -125,7 +125,8 @@ TEST(OwnProblem, IsRegisteredBesideTheToolsOwn) {
 // u = 0: the base state of a linear homogeneous problem, to Newton's round-off.
 TEST(OwnProblem, BaseStateAndSweep) {
   const fs::path b = run_own("base_state");
-  EXPECT_EQ(first_line(b / "profile.csv"), "Y,u");
+  // Each profile field with its per-node error estimate (issue 10).
+  EXPECT_EQ(first_line(b / "profile.csv"), "Y,u,u_error");
   EXPECT_LT(std::abs(read_json(b / "summary.json")["u_center"].get<double>()), 1e-12);
   const fs::path s = run_own("base_sweep");
   const auto rows = read_csv(s / "sweep.csv");
@@ -181,7 +182,8 @@ TEST(OwnProblem, CriticalPointAndConvergence) {
 // Every point of the traced r(K) on (4 - K^2)^2 + pi^2; the minimum at the critical point.
 TEST(OwnProblem, WavenumberCurve) {
   const fs::path w = run_own("wavenumber_curve");
-  EXPECT_EQ(first_line(w / "neutral_curve.csv"), "K,r,omega,speed,branch,growth");
+  // Each row with its error estimate and what it is the error of (issue 10).
+  EXPECT_EQ(first_line(w / "neutral_curve.csv"), "K,r,omega,speed,branch,growth,error,error_of");
   const auto rows = read_csv(w / "neutral_curve.csv");
   ASSERT_GE(rows.size(), 5u);
   for (const auto& r : rows) {
