@@ -70,7 +70,7 @@ TEST(Mpi, SensitivityFamilySameFilesOnTwoRanksAndTwoThreads) {
 // A 2 x 2 contour map: four points, over two ranks.
 TEST(Mpi, ContourMapSameFilesOnTwoRanks) {
   const std::string reduce =
-      "--set map.n_nubar=2 --set map.n_d=2 --set map.n_K=8 --set map.nubar_max=0.4 --set map.d_min=0.04 "
+      "--set map.n_x=2 --set map.n_y=2 --set map.n_K=8 --set map.x_max=0.4 --set map.y_min=0.04 "
       "--set discretization.N=32";
   const fs::path serial = run("", "contour_map", "serial", reduce + " --threads 1");
   ASSERT_TRUE(fs::exists(serial / "contour_map.csv"));
