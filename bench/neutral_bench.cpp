@@ -75,20 +75,34 @@ struct WorkSnapshot {
 // range(0) percent (2: the benchmark of sessions 1-3; 1: issue 9's target). Fresh: a new
 // NeutralSystem and cache each time, so the base state at the start is solved cold from the
 // problem's guess. Counters: the work per point.
-void critical_point(benchmark::State& state, int N) {
-  const double off = 1.0 + 0.01 * static_cast<double>(state.range(0));
-  const Grid g = make_chebyshev_grid(N);
+// Point A's neutral point on g, solved once from the dense dominant mode: what the
+// critical-point benchmarks start from, 1% or 2% off in width.
+struct PointA {
+  Symmetry symmetry;
+  Eigen::VectorXcd dense_right, dense_left;    // the QZ eigenvectors (a cold start's borders)
+  Eigen::VectorXcd solved_right, solved_left;  // the converged borders (a warm start's)
+  NeutralPoint exact;
+};
+PointA neutral_point_A(const Grid& g) {
   const StabilityPoint pt(problem, g, kPointA);
   const Mode m = least_stable(pt.dispersion(), 0.68);
   const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
-  const Eigenpair* e = &nearest_eigenpair(raw, m.omega);
+  const Eigenpair& e = nearest_eigenpair(raw, m.omega);
   NeutralSystem ns(problem, g, kPointA, kWidth, m.symmetry);
-  ns.set_borders(e->right, e->left);
+  ns.set_borders(e.right, e.left);
   const NeutralPoint exact = ns.solve(Eigen::Vector3d(m.omega.imag(), 0.68, 33.3));
+  return {m.symmetry, e.right, e.left, ns.right_border(), ns.left_border(), exact};
+}
+
+void critical_point(benchmark::State& state, int N) {
+  const double off = 1.0 + 0.01 * static_cast<double>(state.range(0));
+  const Grid g = make_chebyshev_grid(N);
+  const PointA a = neutral_point_A(g);
+  const NeutralPoint& exact = a.exact;
   const WorkSnapshot before;
   for (auto _ : state) {
-    NeutralSystem fresh(problem, g, kPointA, kWidth, m.symmetry);
-    fresh.set_borders(e->right, e->left);
+    NeutralSystem fresh(problem, g, kPointA, kWidth, a.symmetry);
+    fresh.set_borders(a.dense_right, a.dense_left);
     benchmark::DoNotOptimize(fresh.solve(Eigen::Vector3d(exact.omega, exact.K, off * exact.mu)));
   }
   before.report(state);
@@ -104,22 +118,17 @@ BENCHMARK(CriticalPointN64)->Arg(1)->Unit(benchmark::kMillisecond);
 void CriticalPointWarm(benchmark::State& state) {
   const double off = 1.0 + 0.01 * static_cast<double>(state.range(0));
   const Grid g = make_chebyshev_grid(48);
-  const StabilityPoint pt(problem, g, kPointA);
-  const Mode m = least_stable(pt.dispersion(), 0.68);
-  const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
-  const Eigenpair* e = &nearest_eigenpair(raw, m.omega);
-  NeutralSystem ns(problem, g, kPointA, kWidth, m.symmetry);
-  ns.set_borders(e->right, e->left);
-  const NeutralPoint exact = ns.solve(Eigen::Vector3d(m.omega.imag(), 0.68, 33.3));
+  const PointA a = neutral_point_A(g);
+  const NeutralPoint& exact = a.exact;
   std::vector<double> start = kPointA;
   start[kWidth] = off * exact.mu;
   const BaseSystem system(problem, g);
   const BaseState warm = solve_base_state(system, start);
   const WorkSnapshot before;
   for (auto _ : state) {
-    NeutralSystem fresh(problem, g, kPointA, kWidth, m.symmetry);
+    NeutralSystem fresh(problem, g, kPointA, kWidth, a.symmetry);
     fresh.cache().insert(warm);
-    fresh.set_borders(ns.right_border(), ns.left_border());
+    fresh.set_borders(a.solved_right, a.solved_left);
     benchmark::DoNotOptimize(fresh.solve(Eigen::Vector3d(exact.omega, exact.K, off * exact.mu)));
   }
   before.report(state);
