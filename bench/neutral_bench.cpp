@@ -54,11 +54,11 @@ BENCHMARK(PhysicalModesWithCheck)->Unit(benchmark::kMillisecond);
 
 // The work of one benchmark iteration, from the process's work counters.
 struct WorkSnapshot {
-  long base_solves, base_jacobians, linearizations, bordered_lus, dense_spectra;
+  long base_solves, base_jacobians, linearizations, bordered_lus, dense_spectra, shift_inverts;
   WorkSnapshot() {
     const WorkCounters& w = work_counters();
     base_solves = w.base_solves, base_jacobians = w.base_jacobians, linearizations = w.linearizations,
-    bordered_lus = w.bordered_lus, dense_spectra = w.dense_spectra;
+    bordered_lus = w.bordered_lus, dense_spectra = w.dense_spectra, shift_inverts = w.shift_inverts;
   }
   void report(benchmark::State& state) const {
     const WorkSnapshot now;
@@ -68,6 +68,7 @@ struct WorkSnapshot {
     state.counters["linearizations"] = (now.linearizations - linearizations) / n;
     state.counters["bordered_lus"] = (now.bordered_lus - bordered_lus) / n;
     state.counters["dense_spectra"] = (now.dense_spectra - dense_spectra) / n;
+    state.counters["shift_inverts"] = (now.shift_inverts - shift_inverts) / n;
   }
 };
 
@@ -163,21 +164,17 @@ BENCHMARK(OrrSommerfeldCriticalPoint)->Unit(benchmark::kMillisecond);
 TraceOptions figure6_options() { return nc::testing::nubar_trace(0.05, 0.6, 8, 60, 0.1, 0.02, 40); }
 void Figure6Boundary(benchmark::State& state) {
   const Grid g = make_chebyshev_grid(64);
+  const WorkSnapshot work;
   for (auto _ : state) {
-    const WorkCounters& w = work_counters();
-    const long l0 = w.linearizations, b0 = w.bordered_lus, d0 = w.dense_spectra, s0 = w.base_solves;
     const NeutralCurve c = trace_neutral_curve(problem, g, nc::testing::granular_params(0.05, 33.3, 0.5), figure6_options());
     state.counters["points"] = static_cast<double>(c.points.size());
     state.counters["audits"] = c.safety_checks;
-    state.counters["linearizations"] = static_cast<double>(w.linearizations - l0);
-    state.counters["bordered_lus"] = static_cast<double>(w.bordered_lus - b0);
-    state.counters["dense_spectra"] = static_cast<double>(w.dense_spectra - d0);
-    state.counters["base_solves"] = static_cast<double>(w.base_solves - s0);
     state.counters["scan_cpu_s"] = c.scan_cpu;
     state.counters["competitor_cpu_s"] = c.competitor_cpu;
     state.counters["total_cpu_s"] = c.total_cpu;
     if (!c.complete) state.SkipWithError(c.message.c_str());
   }
+  work.report(state);
 }
 BENCHMARK(Figure6Boundary)->Iterations(1)->Unit(benchmark::kSecond);
 

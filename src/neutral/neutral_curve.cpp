@@ -194,6 +194,12 @@ struct Competitor {
   FollowedMode mode;  // finite K (long wave: only its class, S)
   LongWaveState lw;   // long wave
   double value = 0;   // its growth at the last point (long wave: a2)
+  // Where it was last evaluated, and how fast its growth changed along the curve there (finite
+  // K): a competitor far from neutral is looked at only every few rows (Tracer::due).
+  double seen_at = NAN, rate = NAN;
+  // Its follow failed at a row: not retried from the stale state at every row after (each try
+  // cost a dense QZ and two Newton runs); the next audit refreshes it if its hump still exists.
+  bool lost = false;
   // A hump born after the audit the trace restarts from is followed only from where it was
   // found stable (NaN: everywhere).
   double active_from = NAN;
@@ -329,6 +335,18 @@ class Tracer {
   bool audit();
   void row(double along, const Eigen::Vector3d& z);
   void snapshot();  // the trace's state now, for a restart from here
+  void restore(size_t s);  // the trace back to snapshots_[s], the later rows discarded
+  bool due(const Competitor& c, double along) const;
+  // c, whose warm state from its last evaluation was too far for the follow to the point p,
+  // followed over the rows that skipped it, then to p; false (c unchanged) if that fails too.
+  bool follow_over_skipped_rows(Competitor& c, const std::vector<double>& p);
+  // A follow over skipped rows that changed the growth far beyond its rate: it converged to
+  // another mode (seen on figure 6: an A hump at growth -0.16 "followed" to one at -19.8).
+  bool jumped(const Competitor& seen, const Competitor& now, double along) const;
+  // Competitor j, evaluated at the row at `along` after rows that skipped it (due), is unstable:
+  // true if it already was at one of them; the trace is then back at the row before that one,
+  // with j's crossing to be solved from there.
+  bool crossed_while_skipped(size_t j, const Competitor& last_seen);
   void say(const std::string& line) {
     if (o_.progress) o_.progress(line);
   }
@@ -420,9 +438,8 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
   std::vector<FollowedMode> out;
   for (const auto& [s, m] : found) {
     const ClassPencil& cp = cache_->class_pencil(p, s);
-    const auto raw = generalized_eigen(cp.pencil.L(m.K), cp.pencil.B.cast<cd>(), true, true);
-    if (raw.empty()) continue;
-    const Eigenpair& e = nearest_eigenpair(raw, m.omega);
+    Eigenpair e;
+    if (!nearest_eigenpair(cp.pencil, m.K, m.omega, e)) continue;
     FollowedMode f;
     f.symmetry = s;
     f.K = m.K;
@@ -477,8 +494,9 @@ Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
   for (const auto& m : modes)
     if (!mass || std::abs(m.omega) < std::abs(mass->omega)) mass = &m;
   if (!mass || std::abs(mass->omega) > 1e3 * K) throw SolveError("no mass mode (Omega -> 0 as K -> 0) among the resolved symmetric modes");
-  const auto raw = pt.dispersion().raw(K, Symmetry::Symmetric, true);
-  const Eigenpair& e = nearest_eigenpair(raw, mass->omega);
+  Eigenpair e;
+  if (!nearest_eigenpair(pt.dispersion().pencil(Symmetry::Symmetric).pencil, K, mass->omega, e))
+    throw SolveError("no mass mode at K = 0.001");
   c.lw.q0 = e.right;
   c.value = c.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a2;
   return c;
@@ -507,9 +525,8 @@ bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
   if (!r.converged && !r.left_window && r.message.find("long-wave") == std::string::npos) {
     // The warm eigenvectors were too far (a long step): the eigenpair nearest the last
     // eigenvalue at the last K from one dense solve, then the same Newton.
-    const auto raw = generalized_eigen(cp.pencil.L(c.mode.K), cp.pencil.B.cast<cd>(), true, true);
-    if (raw.empty()) return false;
-    const Eigenpair& e = nearest_eigenpair(raw, c.mode.omega);
+    Eigenpair e;
+    if (!nearest_eigenpair(cp.pencil, c.mode.K, c.mode.omega, e)) return false;
     m = c.mode;
     m.omega = e.omega;
     m.right = e.right;
@@ -581,6 +598,26 @@ void Tracer::snapshot() {
   snapshots_.push_back({along_, br_.kind, br_.symmetry, br_.z, br_.ns ? br_.ns->right_border() : Eigen::VectorXcd(),
                         br_.ns ? br_.ns->left_border() : Eigen::VectorXcd(), br_.lw, comps_, curve_.points.size(),
                         curve_.switches.size(), branch_id_});
+}
+
+void Tracer::restore(size_t s) {
+  const Snapshot& snap = snapshots_[s];
+  curve_.points.resize(snap.rows);
+  curve_.switches.resize(snap.switches);
+  branch_id_ = snap.branch_id;
+  along_ = snap.along;
+  comps_ = snap.comps;
+  br_.kind = snap.kind;
+  br_.symmetry = snap.symmetry;
+  br_.z = snap.z;
+  br_.lw = snap.lw;
+  br_.ns.reset();
+  if (snap.kind == Kind::FiniteK) {
+    br_.ns = std::make_unique<NeutralSystem>(cache_, at(snap.along, snap.z(2)), o_.mu, snap.symmetry);
+    br_.ns->set_borders(snap.right, snap.left);
+  }
+  snapshots_.resize(s + 1);
+  tell(TraceEvent::Discard);
 }
 
 void Tracer::row(double along, const Eigen::Vector3d& z) {
@@ -747,6 +784,84 @@ bool Tracer::root_below(Competitor c, double hi, double floor, Branch& b) {
 // ends the run; of several, the one whose growth crossed zero first between the last row and
 // this one (linear in `along`). True if the trace stops there (crossing_, cross_along_,
 // cross_z_ set); otherwise the point is the next row.
+// A competitor whose growth is far below zero is not followed at every row: it is looked at
+// again once the trace has gone half the distance its growth, changing at its last rate, would
+// need to reach zero, and at least every quarter chunk. On figure 6 three quarters of the
+// evaluations were of humps at growth -0.3 to -30 whose sign could not change for many rows.
+bool Tracer::due(const Competitor& c, double along) const {
+  if (c.kind != Kind::FiniteK || !std::isfinite(c.seen_at) || !std::isfinite(c.rate) || c.value >= 0) return true;
+  // Every competitor at a chunk end, where an audit may follow: a crossing it would find there
+  // is cheaper solved from the rows than restarted from a snapshot.
+  const double k = (along - o_.from) / o_.chunk;
+  if (std::abs(k - std::round(k)) < 1e-9 || std::abs(along - o_.to) < 1e-12) return true;
+  const double gap = std::abs(along - c.seen_at);
+  return gap >= 0.25 * o_.chunk || 2 * gap * c.rate >= -c.value;
+}
+
+bool Tracer::jumped(const Competitor& seen, const Competitor& now, double along) const {
+  if (!std::isfinite(seen.rate) || curve_.points.empty() || std::abs(curve_.points.back().along - seen.seen_at) < 1e-12) return false;
+  return std::abs(now.value - seen.value) > 4 * seen.rate * std::abs(along - seen.seen_at) + 0.05 * (1 + std::abs(seen.value));
+}
+
+bool Tracer::follow_over_skipped_rows(Competitor& c, const std::vector<double>& p) {
+  const double dir = o_.to > o_.from ? 1.0 : -1.0;
+  if (!std::isfinite(c.seen_at)) return false;
+  Competitor w = c;
+  size_t i = curve_.points.size();
+  while (i > 0 && dir * (curve_.points[i - 1].along - c.seen_at) > 1e-12) --i;
+  if (i == curve_.points.size()) return false;
+  for (; i < curve_.points.size(); ++i)
+    if (!evaluate(w, at(curve_.points[i].along, curve_.points[i].mu))) return false;
+  if (!evaluate(w, p)) return false;
+  c = w;
+  return true;
+}
+
+bool Tracer::crossed_while_skipped(size_t j, const Competitor& last_seen) {
+  const double dir = o_.to > o_.from ? 1.0 : -1.0;
+  size_t i = curve_.points.size();
+  while (i > 0 && dir * (curve_.points[i - 1].along - last_seen.seen_at) > 1e-12) --i;
+  if (i == curve_.points.size()) return false;  // no row skipped it
+  // Rows i .. end skipped it: follow it along them to the first where it is unstable.
+  Competitor w = last_seen;
+  for (size_t r = i; r < curve_.points.size(); ++r) {
+    const CurvePoint q = curve_.points[r];
+    Competitor trial = w;
+    if (!evaluate(trial, at(q.along, q.mu))) return false;  // the crossing is then taken where it was seen
+    trial.seen_at = q.along;
+    if (trial.value <= 0) {
+      w = trial;
+      continue;
+    }
+    if (r == 0) return false;
+    // Back to the row before r (its snapshot: the last one holding r rows), j as it was there.
+    size_t s = snapshots_.size();
+    while (s > 0 && snapshots_[s - 1].rows > r) --s;
+    if (s == 0 || snapshots_[s - 1].rows != r) return false;
+    restore(s - 1);
+    int k = -1;
+    for (size_t m = 0; m < comps_.size(); ++m)
+      if (comps_[m].kind == Kind::FiniteK && same_hump(comps_[m].mode.symmetry, comps_[m].mode.K, w.mode.symmetry, w.mode.K)) k = static_cast<int>(m);
+    if (k < 0) {
+      comps_.push_back(w);
+      k = static_cast<int>(comps_.size()) - 1;
+    }
+    comps_[k] = w;
+    at_last_row_ = comps_;
+    comps_[k] = trial;
+    crossing_ = k;
+    cross_along_ = q.along;
+    cross_z_ = Eigen::Vector3d(q.omega, q.K, q.mu);
+    std::ostringstream m;
+    m << "  the " << symmetry_code(w.mode.symmetry) << " competitor at K = " << w.mode.K << " turned unstable at "
+      << along_name() << " = " << q.along << ", a row that did not evaluate it: back to " << along_name() << " = " << along_;
+    say(m.str());
+    return true;
+  }
+  at_last_row_[j] = w;  // the crossing lies after the last row: j as it was there
+  return false;
+}
+
 bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
   const auto p = at(a, z(2));
   at_last_row_ = comps_;
@@ -755,9 +870,27 @@ bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
   for (size_t j = 0; j < comps_.size(); ++j) {
     Competitor& c = comps_[j];
     if (std::isfinite(c.active_from) && (o_.to - o_.from) * (a - c.active_from) < 0) continue;
+    if (c.lost || !due(c, a)) continue;
+    const Competitor seen = c;
     const double before = c.value;
-    if (!evaluate(c, p)) continue;  // lost; the next audit finds it again if it matters
+    bool followed = evaluate(c, p) && !jumped(seen, c, a);
+    if (!followed && c.kind == Kind::FiniteK) {
+      c = seen;
+      followed = follow_over_skipped_rows(c, p);
+    }
+    if (!followed) {
+      c.lost = true;  // the next audit finds it again if it matters
+      continue;
+    }
+    if (std::isfinite(seen.seen_at) && std::abs(a - seen.seen_at) > 0) {
+      // The larger of this rate and half the last: a growth that flattens for a step is not
+      // taken as one that stopped moving.
+      const double r = std::abs(c.value - seen.value) / std::abs(a - seen.seen_at);
+      c.rate = std::isfinite(seen.rate) ? std::max(r, 0.5 * seen.rate) : r;
+    }
+    c.seen_at = a;
     if (c.value <= 0) continue;
+    if (c.kind == Kind::FiniteK && crossed_while_skipped(j, seen)) return true;
     const double t = before < 0 ? before / (before - c.value) : 0.0;
     if (t < first_cross) first_cross = t, stop = true, crossing_ = static_cast<int>(j);
   }
@@ -1125,9 +1258,8 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
   FollowedMode best;
   double top = -HUGE_VAL;
   for (double K : {0.02, 0.05, 0.1, 0.2, 0.4}) {
-    const auto raw = generalized_eigen(cp.pencil.L(K), cp.pencil.B.cast<cd>(), true, true);
-    if (raw.empty()) continue;
-    const Eigenpair& ep = nearest_eigenpair(raw, long_wave_omega(e, K));
+    Eigenpair ep;
+    if (!nearest_eigenpair(cp.pencil, K, long_wave_omega(e, K), ep)) continue;
     if (ep.omega.real() > top) {
       top = ep.omega.real();
       best.symmetry = Symmetry::Symmetric;
@@ -1233,32 +1365,16 @@ bool Tracer::audit() {
     if (stable_found) {
       const double from_along = curve_.points[k].along;
       for (size_t s = snapshots_.size(); s-- > 0 && !restored;) {
-        const Snapshot& snap = snapshots_[s];
-        if (snap.rows > k + 1) continue;
-        curve_.points.resize(snap.rows);
-        curve_.switches.resize(snap.switches);
-        branch_id_ = snap.branch_id;
-        along_ = snap.along;
-        comps_ = snap.comps;
+        if (snapshots_[s].rows > k + 1) continue;
+        restore(s);
         back.active_from = from_along;
         comps_.push_back(back);
-        br_.kind = snap.kind;
-        br_.symmetry = snap.symmetry;
-        br_.z = snap.z;
-        br_.lw = snap.lw;
-        br_.ns.reset();
-        if (snap.kind == Kind::FiniteK) {
-          br_.ns = std::make_unique<NeutralSystem>(cache_, at(snap.along, snap.z(2)), o_.mu, snap.symmetry);
-          br_.ns->set_borders(snap.right, snap.left);
-        }
-        snapshots_.resize(s + 1);
         restored = true;
         std::ostringstream m;
         m << "  audit at " << along_name() << " = " << audited << ": a " << symmetry_code(f.symmetry) << " mode at K = " << f.K
           << " unstable and unseen since " << along_name() << " = " << from_along << "; tracing again from " << along_name()
-          << " = " << snap.along;
+          << " = " << along_;
         say(m.str());
-        tell(TraceEvent::Discard);
       }
     }
     if (restored && ++restores_ > 8) {

@@ -182,7 +182,7 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
   nlohmann::json summary = recorder.summary("complete");
   summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
                      {"linearizations", w.linearizations.load()}, {"bordered_lus", w.bordered_lus.load()},
-                     {"dense_spectra", w.dense_spectra.load()}};
+                     {"dense_spectra", w.dense_spectra.load()}, {"shift_inverts", w.shift_inverts.load()}};
   summary["error"] = largest_error;
   if (band.parameter > 0) {
     out.write("sensitivity_band.csv", band.header + band.rows.str());

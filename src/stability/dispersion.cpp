@@ -41,6 +41,15 @@ DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& 
   }
 }
 
+bool nearest_eigenpair(const Pencil& P, double K, cd sigma, Eigenpair& out) {
+  const Eigen::MatrixXcd A = P.L(K), B = P.B.cast<cd>();
+  if (eigenpair_near(A, B, sigma, out)) return true;
+  const auto raw = generalized_eigen(A, B, true, true);
+  if (raw.empty()) return false;
+  out = nearest_eigenpair(raw, sigma);
+  return true;
+}
+
 namespace {
 // The pencil's eigenvalue nearest sigma: shift-invert iteration from sigma converges to it
 // (one LU, a few solves). Cheaper than a second full QZ. HUGE_VAL if the iteration breaks down.

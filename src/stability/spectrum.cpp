@@ -46,4 +46,39 @@ std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen
   return out;
 }
 
+bool eigenpair_near(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, std::complex<double> sigma, Eigenpair& out,
+                    double tol, int iterations) {
+  using cd = std::complex<double>;
+  // An exact eigenvalue as the shift would leave a zero pivot.
+  sigma += 1e-10 * std::max(std::abs(sigma), 1.0);
+  ++work_counters().shift_inverts;
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(A - sigma * B);
+  const auto lu_h = lu.adjoint();
+  const int n = static_cast<int>(A.rows());
+  Eigen::VectorXcd x(n), y(n);
+  // Not the ones vector: a symmetry class's start must not be orthogonal to the mode.
+  for (int k = 0; k < n; ++k) x(k) = cd(std::cos(1.7 * k + 0.3), std::sin(0.9 * k + 0.1));
+  y = x;
+  cd lambda = sigma;
+  for (int it = 0; it < iterations; ++it) {
+    const Eigen::VectorXcd xn = lu.solve(B * x);
+    const cd mu = x.dot(xn) / x.squaredNorm();  // about 1 / (lambda - sigma)
+    if (!(std::abs(mu) > 0) || !std::isfinite(std::abs(mu))) return false;
+    const cd next = sigma + 1.0 / mu;
+    x = xn / xn.norm();
+    y = lu_h.solve(B.adjoint() * y);
+    y /= y.norm();
+    const bool settled = it > 0 && std::abs(next - lambda) <= tol * std::max(std::abs(next), 1.0);
+    lambda = next;
+    if (settled) {
+      const cd den = y.dot(B * x);
+      out.omega = std::abs(den) > 0 ? y.dot(A * x) / den : lambda;
+      out.right = x;
+      out.left = y;
+      return std::isfinite(std::abs(out.omega));
+    }
+  }
+  return false;
+}
+
 }  // namespace nc

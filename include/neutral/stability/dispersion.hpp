@@ -74,6 +74,9 @@ class DispersionRelation {
 
 // The eigenpair of `pairs` whose eigenvalue is nearest `target`; throws if there is none.
 const Eigenpair& nearest_eigenpair(const std::vector<Eigenpair>& pairs, cd target);
+// The eigenpair of P at K nearest sigma, with both vectors: shift-invert iteration (one LU), and
+// the dense QZ only where that does not settle. False if P has no finite eigenvalue.
+bool nearest_eigenpair(const Pencil& P, double K, cd sigma, Eigenpair& out);
 
 // The even N2 used for the spurious-mode check of grid N: round(1.5 N) made even.
 int check_resolution(int N);

@@ -19,4 +19,12 @@ struct Eigenpair {
 std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, bool right_vectors,
                                          bool left_vectors);
 
+// The eigenpair nearest sigma (right and left vectors, unit norm; omega their two-sided Rayleigh
+// quotient), by shift-invert iteration from one LU of A - sigma B: the same pair as the nearest
+// of generalized_eigen's, for a fraction of its cost when sigma is close (the iteration
+// contracts by |lambda_1 - sigma| / |lambda_2 - sigma| a step). False if the eigenvalue has not
+// settled to tol relative within `iterations` steps (sigma about equally far from two).
+bool eigenpair_near(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, std::complex<double> sigma, Eigenpair& out,
+                    double tol = 1e-9, int iterations = 12);
+
 }  // namespace nc
