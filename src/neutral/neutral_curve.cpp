@@ -16,6 +16,11 @@ namespace {
 
 enum class Kind { FiniteK, LongWave };
 constexpr int kHumpLeavesZero = -2;  // crossing_: a4 turned positive on the long-wave branch
+// crossing_: a competitor was lost at the row just accepted; an audit there finds it again.
+constexpr int kAuditHere = -3;
+// crossing_: the traced branch turned back in `along` after the last row (a fold): the
+// boundary cannot follow it, so another mode must be unstable there, which an audit finds.
+constexpr int kFold = -4;
 
 // What LOCA traces, with the guards every traced system shares. LOCA scales the arclength so
 // that the parameter's share stays near one half, so a step can move `along` much further
@@ -120,6 +125,19 @@ struct LongWaveState {
     a4 = e.a4;
     return e;
   }
+  // The expansion at P on the branch of `from` (its q0), into *this; false where that branch is
+  // not clearly one of L0's null vectors there. The granular pencils have two (the mass mode's
+  // and another, with w1 near it); the largest overlap with q0 between consecutive accepted
+  // long-wave points was 0.964-0.9996 (e_w = 1, N = 40, after the A -> long-wave switch),
+  // while a line-search iterate 40% away in width had 0.856 with the other branch, whose a2
+  // root the Newton then converged to (kinematic speed 3.87 for 8.2, a false boundary).
+  bool expand_from(const LongWaveState& from, const Pencil& P, LongWaveExpansion& e) {
+    LongWaveState s = from;
+    e = s.expand(P);
+    if (e.null_dimension > 1 && from.q0.size() && e.overlap < 0.9) return false;
+    *this = s;
+    return true;
+  }
 };
 
 // The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
@@ -132,7 +150,7 @@ struct LongWaveState {
 class LongWaveAdapter : public TracedAdapter {
  public:
   LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state)
-      : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state) {
+      : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state), anchor_(state) {
     Eigen::VectorXd d;
     if (parameter_derivative(reduced(Eigen::Vector3d(0, 0, p_[mu_])), p_, mu_, d) && d(0) != 0)
       scale_ = std::abs(d(0) * p_[mu_]) * scale_;
@@ -144,7 +162,12 @@ class LongWaveAdapter : public TracedAdapter {
     if (!trusted(x, p)) return false;
     try {
       f.resize(1);
-      f(0) = state_.expand(cache_.class_pencil(at(p, full(x)(2)), Symmetry::Symmetric).pencil).a2 / scale_;
+      LongWaveExpansion e;
+      if (!state_.expand_from(anchor_, cache_.class_pencil(at(p, full(x)(2)), Symmetry::Symmetric).pencil, e)) {
+        last_refusal_ = "the long-wave branch is not clearly the one of the solve's start there";
+        return false;
+      }
+      f(0) = e.a2 / scale_;
       return std::isfinite(f(0));
     } catch (const std::exception& ex) {
       last_refusal_ = ex.what();
@@ -162,7 +185,9 @@ class LongWaveAdapter : public TracedAdapter {
     if (!trusted(x, p)) return false;
     try {
       const std::vector<double> q = at(p, full(x)(2));
-      const double a2 = state_.expand(cache_.class_pencil(q, Symmetry::Symmetric).pencil).a2;
+      LongWaveExpansion e;
+      if (!state_.expand_from(anchor_, cache_.class_pencil(q, Symmetry::Symmetric).pencil, e)) return false;
+      const double a2 = e.a2;
       const double h = 1e-7 * std::max(1.0, std::abs(q[k]));
       LongWaveState probe = state_;
       const double a2h = probe.expand(cache_.moved_class_pencil(q, Symmetry::Symmetric, k, h).pencil).a2;
@@ -185,6 +210,7 @@ class LongWaveAdapter : public TracedAdapter {
   std::vector<double> p_;
   int mu_;
   LongWaveState& state_;
+  const LongWaveState anchor_;  // the state at the solve's start: every iterate's branch is its
   double scale_ = 1;
 };
 
@@ -197,6 +223,7 @@ struct Competitor {
   // A hump born after the audit the trace restarts from is followed only from where it was
   // found stable (NaN: everywhere).
   double active_from = NAN;
+  std::vector<double> p;  // where mode was last evaluated (empty: not yet)
 };
 
 // The traced branch: its bordered system on the shared cache and its neutral point.
@@ -305,7 +332,10 @@ class Tracer {
   // any_mode: set to whether the scan resolved any mode at all (a long-wave stretch has modes
   // but no hump).
   std::vector<FollowedMode> humps_on(const Grid& g, const std::vector<double>& p, bool* any_mode = nullptr);
+  // c's growth at p, followed from where it was last evaluated (in sub-steps where one step
+  // loses it); false (c unchanged) if it is lost.
   bool evaluate(Competitor& c, const std::vector<double>& p);
+  bool evaluate_once(Competitor& c, const std::vector<double>& p);
   Competitor long_wave_competitor(const std::vector<double>& p);
   // The humps of a scan at p as competitors, and the long-wave mass mode if p has one.
   std::vector<Competitor> competitors(const std::vector<FollowedMode>& found, const std::vector<double>& p);
@@ -323,10 +353,16 @@ class Tracer {
   // failure (curve_.message set).
   bool trace_to(double end);
   bool trace_long_wave_to(double end);
+  double long_wave_slope(double along, double mu);  // d ln mu / d along on the long-wave branch (NaN: unknown)
   bool accept_row(double a, const Eigen::Vector3d& z);
-  bool switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j);
+  // born: a0 is where competitor j was found stable on the chord after the last row.
+  bool switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j, bool born = false);
   bool hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1);
   bool audit();
+  // c, known at row b, followed back along the chord to row a, steps halved where it is lost:
+  // Stable where it first is (its `along` in where; c there), else Reached (c at a) or Lost.
+  enum class Walk { Reached, Stable, Lost };
+  Walk walk_back(Competitor& c, const CurvePoint& a, const CurvePoint& b, double& where);
   void row(double along, const Eigen::Vector3d& z);
   void snapshot();  // the trace's state now, for a restart from here
   void say(const std::string& line) {
@@ -357,6 +393,7 @@ class Tracer {
   // restarts from the last row where that hump was stable, not from the audit before it.
   std::vector<Snapshot> snapshots_;
   int restores_ = 0;
+  bool restored_ = false;  // the last audit traced again from an earlier one
   int crossing_ = -1;     // competitor that turned unstable in the last trace_to
   double cross_along_ = 0;
   Eigen::Vector3d cross_z_;
@@ -484,13 +521,53 @@ Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
   return c;
 }
 
+// A hump followed across a long step (LOCA's steps move the width by up to a half) was lost
+// and, kept stale, never warned again (figure 6 from nubar 0.23, N = 48: the A hump near
+// K = 4.9 followed from 0.2388 to 0.2471 in one step; in eight steps it is found unstable at
+// 0.2471, and the S -> A switch at 0.2451 with it). Where one step loses it, the straight
+// segment in the parameters from where it was last known is walked in steps halved down to
+// 1/64 of it.
 bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
+  if (evaluate_once(c, p)) return true;
+  if (c.p.size() != p.size()) return false;
+  const std::vector<double> from = c.p;
+  Competitor d = c;
+  double t = 0, h = 0.5;
+  while (t < 1) {
+    if (h < 1.0 / 64) return false;
+    const double s = std::min(1.0, t + h);
+    std::vector<double> q = from;
+    for (size_t k = 0; k < q.size(); ++k) q[k] += s * (p[k] - from[k]);
+    if (s == 1) q = p;
+    Competitor e = d;
+    bool ok = false;
+    try {
+      ok = evaluate_once(e, q);
+    } catch (const SolveError&) {
+      // no base state there: as lost, a shorter step
+    }
+    if (!ok) {
+      h *= 0.5;
+      continue;
+    }
+    d = e, t = s;
+  }
+  c = d;
+  return true;
+}
+
+bool Tracer::evaluate_once(Competitor& c, const std::vector<double>& p) {
   const PhaseClock clock(curve_.competitor_cpu);
   const ClassPencil& cp = cache_->class_pencil(p, c.mode.symmetry);
   if (c.kind == Kind::LongWave) {
     try {
-      c.value = c.lw.expand(cp.pencil).a2;
-      return std::isfinite(c.value);
+      LongWaveExpansion e;
+      LongWaveState s;
+      if (!s.expand_from(c.lw, cp.pencil, e) || !std::isfinite(e.a2)) return false;
+      c.lw = s;
+      c.value = e.a2;
+      c.p = p;
+      return true;
     } catch (const std::exception&) {
       return false;
     }
@@ -519,6 +596,7 @@ bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
   if (!r.converged || std::abs(std::log(m.K / c.mode.K)) > std::log(1.5)) return false;
   c.mode = m;
   c.value = m.growth();
+  c.p = p;
   return true;
 }
 
@@ -535,6 +613,11 @@ bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::str
     return true;
   }
   LongWaveAdapter lw(*cache_, at(along, z(2)), o_.along, o_.mu, b.lw);
+  // Iterates within half of the guess's mu, as the finite-K Newton's steps: a step beyond is
+  // refused before any base state is solved there (the line search halves it). Unguarded, a
+  // step in ln mu went to width 3e-14 (e_w = 1, e_p = 0.93, N = 40, nubar 0.315) and the
+  // cache then warm-started every later state from the base state solved there.
+  lw.set_trust(along, z(2), 0);
   Eigen::VectorXd x = lw.reduced(z);
   const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-10, 1e-8, 30});
   if (!r.converged) {
@@ -749,14 +832,26 @@ bool Tracer::root_below(Competitor c, double hi, double floor, Branch& b) {
 // cross_z_ set); otherwise the point is the next row.
 bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
   const auto p = at(a, z(2));
+  if (!curve_.points.empty() && (o_.to - o_.from) * (a - along_) < 0) {
+    crossing_ = kFold;
+    return true;
+  }
   at_last_row_ = comps_;
   bool stop = false;
   double first_cross = HUGE_VAL;
+  std::vector<size_t> lost;
   for (size_t j = 0; j < comps_.size(); ++j) {
     Competitor& c = comps_[j];
     if (std::isfinite(c.active_from) && (o_.to - o_.from) * (a - c.active_from) < 0) continue;
     const double before = c.value;
-    if (!evaluate(c, p)) continue;  // lost; the next audit finds it again if it matters
+    if (!evaluate(c, p)) {
+      // Lost (its maximum moved by half its K, merged, or was not followed across a long
+      // step): kept stale, it would never warn again, and the next audit may be a chunk away
+      // (figure 6 from nubar 0.23: the A hump near K = 2.4 lost at the first step, the S
+      // branch traced on past the S -> A switch at 0.2451 and around its fold).
+      lost.push_back(j);
+      continue;
+    }
     if (c.value <= 0) continue;
     const double t = before < 0 ? before / (before - c.value) : 0.0;
     if (t < first_cross) first_cross = t, stop = true, crossing_ = static_cast<int>(j);
@@ -783,7 +878,11 @@ bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
   along_ = a;
   row(a, z);
   snapshot();
-  return false;
+  if (lost.empty()) return false;
+  // An audit at this row: its scan finds the lost humps where they are now.
+  for (size_t k = lost.size(); k-- > 0;) comps_.erase(comps_.begin() + static_cast<long>(lost[k]));
+  crossing_ = kAuditHere;
+  return true;
 }
 
 // The long-wave branch a2(along, mu) = 0 by natural continuation in `along` on ln mu: a secant
@@ -798,7 +897,10 @@ bool Tracer::trace_long_wave_to(double end) {
   crossing_ = -1;
   const double dir = end > along_ ? 1.0 : -1.0;
   double h = std::min(o_.max_step, std::abs(end - along_)) / 2;
-  double slope = NAN;  // d ln mu / d along over the last step
+  // d ln mu / d along over the last step; at the start the tangent -a2_along / a2_(ln mu): a
+  // long-wave branch can leave a switch nearly vertically (e_w = 1, N = 64: width 51.7 at
+  // nubar 0.305, 30.5 at 0.31), where a start at the old width is outside its Newton's reach.
+  double slope = long_wave_slope(along_, br_.z(2));
   std::string why;
   while (dir * (end - along_) > 1e-12) {
     const double step = std::min(h, std::abs(end - along_));
@@ -831,6 +933,20 @@ bool Tracer::trace_long_wave_to(double end) {
     h = std::min(o_.max_step, step * std::min(1.5, chord > 0 ? 0.9 * std::sqrt(o_.row_tolerance / chord) : 1.5));
   }
   return true;
+}
+
+double Tracer::long_wave_slope(double along, double mu) {
+  try {
+    LongWaveState s = br_.lw;
+    LongWaveAdapter lw(*cache_, at(along, mu), o_.along, o_.mu, s);
+    const Eigen::VectorXd x = lw.reduced(Eigen::Vector3d(0, 0, mu));
+    Eigen::VectorXd da, dm;
+    if (!lw.parameter_derivative(x, at(along, mu), o_.along, da) || !lw.parameter_derivative(x, at(along, mu), o_.mu, dm) || dm(0) == 0)
+      return NAN;
+    return -da(0) / (dm(0) * mu);
+  } catch (const std::exception&) {
+    return NAN;
+  }
 }
 
 // Stable at (along_, mu), mu the top of the window: the competitors followed in `along` at this
@@ -944,7 +1060,7 @@ bool Tracer::trace_to(double end) {
 // The codimension-2 point between the traced branch (neutral at z0 at a0 with competitor j
 // stable, at z1 at a1 with j unstable) and competitor j: Illinois regula falsi in `along` on
 // gap = mu_traced - mu_j, each from its own bordered Newton.
-bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j) {
+bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j, bool born) {
   Competitor c = comps_[j];
   Branch nb = promote(c, a1, Eigen::Vector3d(c.mode.omega.imag(), c.mode.K, z1(2)));
   const bool to_long = c.kind == Kind::LongWave;
@@ -965,6 +1081,12 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
     // positive at a1, and zero exactly at the codimension-2 point (both neutral at one
     // (along, mu), each at its optimal K). Illinois regula falsi, each v from the traced
     // branch's bordered Newton (warm) and the competitor's followed maximum.
+    // A hump born between the rows (audit: active from where it was found stable) has no
+    // state at a0: the bracket starts where it does, on the chord.
+    if (!born && std::isfinite(c.active_from) && (a1 - a0) * (c.active_from - a0) > 0 && (a1 - a0) * (a1 - c.active_from) > 0) {
+      const double t = (c.active_from - a0) / (a1 - a0);
+      return switch_between(c.active_from, z0 + t * (z1 - z0), a1, z1, j, true);
+    }
     const std::string side_a0 = std::to_string(a0);
     double lo = a0, hi = a1, vlo = -1, vhi = c.value;
     // The competitor as it was at the row a0 (followed from there to a1 by accept_row): each
@@ -1178,6 +1300,26 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
   return true;
 }
 
+Tracer::Walk Tracer::walk_back(Competitor& c, const CurvePoint& a, const CurvePoint& b, double& where) {
+  double t = 1, h = 1;  // c is known at the fraction t of the chord from a to b
+  while (h >= 1.0 / 256) {
+    const double s = std::max(0.0, t - h);
+    Competitor e = c;
+    if (!evaluate(e, at(a.along + s * (b.along - a.along), a.mu + s * (b.mu - a.mu)))) {
+      h *= 0.5;
+      continue;
+    }
+    c = e, t = s;
+    if (c.value <= 0) {
+      where = a.along + t * (b.along - a.along);
+      return Walk::Stable;
+    }
+    if (t == 0) return Walk::Reached;
+    h = std::min(1.0, 2 * h);
+  }
+  return Walk::Lost;
+}
+
 // A full scan at coarse N just on the stable side of the last row: humps nobody follows join
 // the competitors. One already unstable means a switch was missed since an earlier audit: it
 // is followed back over the rows to the last audit where it was stable, the trace is restored
@@ -1216,22 +1358,23 @@ bool Tracer::audit() {
     // born: a hump that does not exist further back), then restart from the latest audit
     // before that row with it added, active from that row on.
     Competitor back = c;
-    size_t k = curve_.points.size();
     bool stable_found = false;
+    double from_along = NAN;
+    size_t k = curve_.points.size() - 1;  // back is known at row k (the audited row)
+    if (!evaluate(back, at(curve_.points[k].along, curve_.points[k].mu))) k = 0;
+    // Row by row along the chords between them, steps halved where it is lost: a hump born
+    // between two rows (one that does not exist at the earlier row) may be stable at first.
     while (k > 0) {
-      const CurvePoint& q = curve_.points[k - 1];
-      Competitor trial = back;
-      if (!evaluate(trial, at(q.along, q.mu))) break;
-      back = trial;
-      --k;
-      if (back.value <= 0) {
+      const Walk w = walk_back(back, curve_.points[k - 1], curve_.points[k], from_along);
+      if (w == Walk::Lost) break;
+      --k;  // restart from a snapshot at or before row k
+      if (w == Walk::Stable) {
         stable_found = true;
         break;
       }
     }
     bool restored = false;
     if (stable_found) {
-      const double from_along = curve_.points[k].along;
       for (size_t s = snapshots_.size(); s-- > 0 && !restored;) {
         const Snapshot& snap = snapshots_[s];
         if (snap.rows > k + 1) continue;
@@ -1253,6 +1396,7 @@ bool Tracer::audit() {
         }
         snapshots_.resize(s + 1);
         restored = true;
+        restored_ = true;
         std::ostringstream m;
         m << "  audit at " << along_name() << " = " << audited << ": a " << symmetry_code(f.symmetry) << " mode at K = " << f.K
           << " unstable and unseen since " << along_name() << " = " << from_along << "; tracing again from " << along_name()
@@ -1316,6 +1460,20 @@ void Tracer::trace() {
       }
       if (crossing_ == kHumpLeavesZero) {
         if (!hump_leaves_zero(along_, br_.z, cross_along_, cross_z_)) return;
+        continue;
+      }
+      if (crossing_ == kAuditHere || crossing_ == kFold) {
+        const bool fold = crossing_ == kFold;
+        restored_ = false;
+        if (!audit()) return;
+        if (fold && !restored_) {
+          std::ostringstream m;
+          m << "tracing stopped: the traced branch turns back in " << along_name() << " after " << along_name() << " = "
+            << along_ << " (" << mu_name() << " = " << br_.z(2) << "), and the audit there finds no other mode unstable";
+          curve_.message = m.str();
+          return;
+        }
+        next_audit = next_on_grid(along_);
         continue;
       }
       if (crossing_ < 0) return;  // failed; message set

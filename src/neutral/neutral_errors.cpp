@@ -134,12 +134,23 @@ CheckedPoint NeutralPointChecker::holding(int branch, Symmetry s, const std::vec
   return out;
 }
 
-CheckedPoint NeutralPointChecker::long_wave(int branch, const std::vector<double>& p, double c1) {
+CheckedPoint NeutralPointChecker::long_wave(int branch, const std::vector<double>& p, double c1, int free) {
   CheckedPoint out;
+  const int k = free >= 0 ? free : mu_;
   std::vector<double> q = p;
-  double mu = p[mu_], last = HUGE_VAL;
+  double v = p[k], last = HUGE_VAL;
   try {
     Eigen::VectorXcd& q0 = q0_[branch];
+    const Eigen::VectorXcd q0_before = q0;
+    // A Newton that does not converge must not choose the branch of the next call.
+    struct Restore {
+      Eigen::VectorXcd& q0;
+      const Eigen::VectorXcd& before;
+      const bool& done;
+      ~Restore() {
+        if (!done) q0 = before;
+      }
+    } restore{q0, q0_before, out.converged};
     if (q0.size() == 0) {
       // The branch of the expansion with the row's kinematic wave speed.
       const auto all = long_wave_branches(cache_->class_pencil(q, Symmetry::Symmetric).pencil, 2);
@@ -147,38 +158,39 @@ CheckedPoint NeutralPointChecker::long_wave(int branch, const std::vector<double
       for (const auto& e : all)
         if (std::abs(e.c1 - c1) < best) best = std::abs(e.c1 - c1), q0 = e.q[0];
     }
-    // Newton on a2(mu), da2/dmu one-sided along the base tangent (as the tracer): from the N
+    // Newton on a2(v), da2/dv one-sided along the base tangent (as the tracer): from the N
     // grid's root the first step is of the size of the discretisation error. A step below 1e-6
     // relative is the last: the derivative's error (round-off of a2, 5e-3 relative at width 60)
     // leaves 5e-3 of the step, and the quadratic term 1e-12.
     for (int it = 0; it < 12; ++it) {
-      q[mu_] = mu;
+      q[k] = v;
       const LongWaveExpansion e = long_wave_expansion(cache_->class_pencil(q, Symmetry::Symmetric).pencil, 4, &q0);
       q0 = e.q[0];
-      const double h = 1e-7 * std::max(1.0, std::abs(mu));
+      const double h = 1e-7 * std::max(1.0, std::abs(v));
       const LongWaveExpansion eh =
-          long_wave_expansion(cache_->moved_class_pencil(q, Symmetry::Symmetric, mu_, h).pencil, 2, &q0);
+          long_wave_expansion(cache_->moved_class_pencil(q, Symmetry::Symmetric, k, h).pencil, 2, &q0);
       const double d = (eh.a2 - e.a2) / h;
       last = e.a2;
       if (!(std::isfinite(d) && d != 0)) break;
       const double step = -e.a2 / d;
       out.a4 = e.a4;
-      if (!(std::abs(step) < 0.5 * std::abs(mu))) break;
-      mu += step;
-      if (std::abs(step) <= 1e-6 * std::abs(mu)) {
+      if (!(std::abs(step) < 0.5 * std::abs(v))) break;
+      v += step;
+      if (std::abs(step) <= 1e-6 * std::abs(v)) {
         out.converged = true;
-        out.mu = mu;
+        (free >= 0 ? out.along : out.mu) = v;
+        if (free >= 0) out.mu = p[mu_];
         return out;
       }
     }
     std::ostringstream m;
     m << "long-wave neutral point (a2 = 0) did not converge in 12 Newton steps, last a2 = " << last << " at "
-      << problem_.parameters()[mu_].name << " = " << mu;
+      << problem_.parameters()[k].name << " = " << v;
     out.message = m.str();
   } catch (const std::exception& e) {
     out.message = e.what();
   }
-  out.mu = mu;
+  (free >= 0 ? out.along : out.mu) = v;
   return out;
 }
 
@@ -210,13 +222,23 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
   out.check_N = ch.check_grid().N;
   const auto params = problem.parameters();
   const size_t n = curve.points.size();
-  std::vector<double> delta(n), slope(n, 0), a4(n, 0);
+  std::vector<double> delta(n), slope(n, 0), a4(n, 0), shift(n, NAN);
   for (size_t i = 0; i < n; ++i) {
     const CurvePoint& r = curve.points[i];
     std::vector<double> q = p;
     q[o.along] = r.along;
     q[o.mu] = r.mu;
-    const CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
+    CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
+    if (!c.converged && r.long_wave) {
+      // A long-wave branch leaves an A -> long-wave switch nearly vertically (60 -> 43 over
+      // 0.005 in nubar, figure 6): on the check grid the switch moves in `along`, and at the
+      // row's `along` its long-wave curve may have no root near the row at all (figure 6 at
+      // N = 32, the row at 0.3039, check N = 48: a2 < 0 at every width from 55 to 90). Its
+      // root at the row's mu exists: the curve shifted by d_along there, by -slope d_along in
+      // mu at fixed `along` (slope from the neighbouring row, below).
+      const CheckedPoint at_mu = ch.long_wave(r.branch, q, r.speed, o.along);
+      if (at_mu.converged) c = at_mu, c.mu = r.mu, shift[i] = at_mu.along - r.along;
+    }
     if (!c.converged) {
       std::ostringstream m;
       m << "error estimate of the row at " << params[o.along].name << " = " << r.along << ", " << params[o.mu].name
@@ -233,6 +255,12 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
   for (size_t i = 0; i < n; ++i) {
     const int j = neighbour(curve, static_cast<int>(i));
     if (j >= 0) slope[i] = (curve.points[j].mu - curve.points[i].mu) / (curve.points[j].along - curve.points[i].along);
+    if (std::isfinite(shift[i])) {
+      const CurvePoint& r = curve.points[i];
+      delta[i] = -slope[i] * shift[i];
+      out.rows[i] = check_error(grid, r.mu, r.mu + delta[i]);
+      out.largest = std::max(out.largest, out.rows[i]);
+    }
   }
   const double f = error_factor(grid), floor = eigenvalue_floor(grid);
   for (const auto& s : curve.switches) {

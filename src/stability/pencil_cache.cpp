@@ -1,5 +1,8 @@
 #include "neutral/stability/pencil_cache.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "neutral/core/work_counters.hpp"
 
 namespace nc {
@@ -27,9 +30,28 @@ PencilCache::Entry& PencilCache::at(const std::vector<double>& p) {
   auto it = entries_.find(kp);
   if (it != entries_.end()) return it->second;
   check_admissible(problem_, p);
-  // From the last solved state only: a warm start that fails means the trial point is far,
+  // From the nearest cached state only: a warm start that fails means the trial point is far,
   // and the caller cuts its step; a cold homotopy there would cost more than the whole step.
+  warm_from_nearest(p);
   return store(kp, warm_derivatives_ ? warm_solve(p) : solve_base_state(system_, p));
+}
+
+// The last state solved is usually the nearest, but not after a Newton iterate of a caller
+// that wandered (seen: a long-wave Newton's width 3e-14 at e_w = 1, N = 40): every later
+// state then started from it and failed. The nearest by the largest relative change of a
+// given parameter (entries are few, 12 at most).
+void PencilCache::warm_from_nearest(const std::vector<double>& p) {
+  auto distance = [&](const std::vector<double>& q) {
+    double d = 0;
+    for (int k : system_.given_parameters()) d = std::max(d, std::abs(p[k] - q[k]) / std::max(std::abs(q[k]), 1e-3));
+    return d;
+  };
+  if (!warm_derivatives_) return;
+  double best = distance(warm_.p);
+  for (const auto& [kp, e] : entries_) {
+    const double d = distance(e.state.p);
+    if (d < best) best = d, warm_ = e.state, warm_derivatives_ = e.derivatives;
+  }
 }
 
 void PencilCache::insert(const BaseState& state) {

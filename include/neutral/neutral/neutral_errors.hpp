@@ -19,6 +19,7 @@
 // d_along = -a4 / (da4/dalong) on the check grid's long-wave curve. A finite-K branch joining
 // the long-wave branch where its optimal K falls below long_wave_K (a threshold, not a
 // crossing) carries the larger of its two rows' errors.
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -33,6 +34,7 @@ namespace nc {
 struct CheckedPoint {
   double mu = 0, K = 0, omega = 0;  // on the check grid
   double a4 = 0;                    // long-wave points: a4 there
+  double along = NAN;               // long_wave with free >= 0: the free parameter's value
   bool converged = false;
   std::string message;              // why not, with the last residual
 };
@@ -51,8 +53,10 @@ class NeutralPointChecker {
   // the curve is steep in K: a fold).
   CheckedPoint holding(int branch, Symmetry s, const std::vector<double>& p, double omega, double K, int free);
   // A long-wave point (a2 = 0) of branch `branch` at p; c1 picks the mass mode's branch of the
-  // expansion where L0 has more than one null vector.
-  CheckedPoint long_wave(int branch, const std::vector<double>& p, double c1);
+  // expansion where L0 has more than one null vector. free >= 0: a2 = 0 solved for that
+  // parameter instead of mu (its value in CheckedPoint::along): where the curve is steep in
+  // mu its root at fixed mu exists when the one at fixed `along` may not.
+  CheckedPoint long_wave(int branch, const std::vector<double>& p, double c1, int free = -1);
   const Grid& check_grid() const { return cache_->system().grid(); }
 
  private:

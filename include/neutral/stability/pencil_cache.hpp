@@ -59,6 +59,7 @@ class PencilCache {
   void fill_columns(const BaseState& state, Derivatives& d, const std::vector<int>& ks) const;
   Entry& store(const std::vector<double>& kp, BaseState state);
   BaseState warm_solve(const std::vector<double>& p);
+  void warm_from_nearest(const std::vector<double>& p);  // warm_: the cached state nearest p
   std::map<std::vector<double>, Entry> entries_;
   std::vector<std::vector<double>> order_;  // keys, oldest first: the oldest is evicted
   BaseState warm_;  // the last state solved and its derivatives: the next predictor and chord

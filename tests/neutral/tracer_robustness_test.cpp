@@ -1,0 +1,114 @@
+// The tracer off figure 6's defaults (issue 9): each case failed on main before this change, at
+// reduced size (a stretch of nubar around the failure, the N that failed). The expected numbers
+// are the tracer's own from a trace that did not fail (from nubar 0.05, or a finer N) and the
+// brute force (QZ spectra over the whole K grid, both classes), as in
+// NeutralCurve.FamilyOverWallAndMaterialLiesOnTheBruteForceBoundary.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "base_fixture.hpp"
+#include "neutral/neutral/brute_force.hpp"
+#include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/neutral/neutral_errors.hpp"
+
+using namespace nc;
+using namespace nc::granular;
+using nc::testing::granular_params;
+using nc::testing::nubar_trace;
+
+namespace {
+
+const GranularChannel problem;
+
+std::vector<double> params(double nubar, double width, double e_w, double e_p) {
+  auto p = granular_params(nubar, width, e_w);
+  p[kEp] = e_p;
+  return p;
+}
+
+// The dominant growth over the K grid is negative 0.2% below mu and positive 0.2% above it.
+void expect_on_brute_force_boundary(const Grid& g, std::vector<double> p, double along, double mu,
+                                    const std::vector<double>& K_grid) {
+  p[kNubar] = along;
+  p[kWidth] = mu * (1 - 2e-3);
+  EXPECT_LT(dominant_growth(problem, g, p, K_grid).mode.growth(), 0.0) << "nubar " << along << ", width " << p[kWidth];
+  p[kWidth] = mu * (1 + 2e-3);
+  EXPECT_GT(dominant_growth(problem, g, p, K_grid).mode.growth(), 0.0) << "nubar " << along << ", width " << p[kWidth];
+}
+
+}  // namespace
+
+// Case 2 of the brief (e_w = 1, e_p = 0.93, N = 40), from nubar 0.29 to 0.35: after the
+// A -> long-wave switch at 0.304959 (width 51.6643, the same on main, where the trace from 0.05
+// stops at the same place) the long-wave step to 0.314959 took a Newton step in ln(width) to
+// width 8e-10, solved a base state there, and every later warm start began from it: the trace
+// stopped. Now each long-wave Newton stays within half of its guess's width and the cache warm-
+// starts from its nearest state: the trace completes on the long-wave branch, and its last row
+// lies on the brute-force boundary (N = 40, its own grid).
+TEST(TracerRobustness, LongWaveNewtonAfterTheSwitchAtTheElasticWall) {
+  const Grid g = make_chebyshev_grid(40);
+  const TraceOptions o = nubar_trace(0.29, 0.35, 8, 60, 0.1, 0.02, 40);
+  const auto p = params(0.29, 33.3, 1.0, 0.93);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_EQ(curve.switches.size(), 1u);
+  const BranchSwitch& sw = curve.switches[0];
+  EXPECT_EQ(sw.from_symmetry, Symmetry::Antisymmetric);
+  EXPECT_TRUE(sw.long_wave_to);
+  EXPECT_NEAR(sw.along, 0.304959, 2e-6);
+  EXPECT_NEAR(sw.mu, 51.6643, 1e-3);
+  const CurvePoint& last = curve.points.back();
+  EXPECT_TRUE(last.long_wave);
+  EXPECT_NEAR(last.along, 0.35, 1e-12);
+  std::cout << "e_w = 1, e_p = 0.93, N = 40: last row nubar " << last.along << " width " << last.mu << "\n";
+  expect_on_brute_force_boundary(g, p, last.along, last.mu, o.K_grid);
+}
+
+// Case 4 of the brief: figure 6 at N = 32, whose error estimate failed at the A -> long-wave
+// row (0.303919, 59.7488): on the check grid N = 48 the long-wave curve at that nubar has no
+// root near it (a2 < 0 at every width from 55 to 90: the check grid's switch lies at larger
+// nubar, and the long-wave curve leaves it nearly vertically). The row's error is now taken at
+// its width (the check grid's root in nubar, times the row's slope). Traced from 0.295 to 0.31
+// (the same switch as from 0.05: 0.303919, 59.7488), the estimates complete, and the switch's
+// estimate is not smaller than its true error: against figure 6's switch at N = 64 (0.3044403,
+// 62.20158, docs/validation.md) N = 32's width is 3.9% low.
+TEST(TracerRobustness, ErrorEstimateAtASteepLongWaveSwitchRow) {
+  const Grid g = make_chebyshev_grid(32);
+  const TraceOptions o = nubar_trace(0.295, 0.31, 8, 60, 0.1, 0.02, 40);
+  const auto p = params(0.295, 33.3, 0.5, 0.95);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_EQ(curve.switches.size(), 1u);
+  const BranchSwitch& sw = curve.switches[0];
+  EXPECT_TRUE(sw.long_wave_to);
+  EXPECT_NEAR(sw.along, 0.303919, 2e-6);
+  EXPECT_NEAR(sw.mu, 59.7488, 1e-3);
+  CurveErrors e;
+  ASSERT_NO_THROW(e = estimate_curve_errors(problem, g, p, o, curve));
+  const double true_error = std::abs(sw.mu - 62.20158) / 62.20158;
+  std::cout << "N = 32 switch width " << sw.mu << ": estimate " << e.switches[0] << ", true " << true_error << "\n";
+  for (size_t i = 0; i < curve.points.size(); ++i) EXPECT_TRUE(std::isfinite(e.rows[i])) << "row " << i;
+  EXPECT_GE(e.switches[0], true_error);
+}
+
+// Case 5 of the brief: figure 6 started in the middle of the curve. From nubar 0.23 (N = 48)
+// the A hump near K = 2.4 was lost at the first LOCA step and the one near K = 5 is born after
+// the start (neither is a hump of the scan at (0.23, 42.75)); nobody warned, and the S branch
+// was traced on past the switch, to width 84.7 at 0.27 ("complete", no switch: a wrong
+// verdict). Now a competitor lost at a row calls an audit there. The switch must be where the
+// trace from 0.05 puts it at N = 48: S -> A (K = 4.944) at 0.2451165, width 49.19183.
+TEST(TracerRobustness, StartInTheMiddleFindsTheSwitchOfTheWholeTrace) {
+  const Grid g = make_chebyshev_grid(48);
+  const TraceOptions o = nubar_trace(0.23, 0.27, 8, 60, 0.1, 0.02, 40);
+  const auto p = params(0.23, 33.3, 0.5, 0.95);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_EQ(curve.switches.size(), 1u);
+  const BranchSwitch& sw = curve.switches[0];
+  EXPECT_EQ(sw.from_symmetry, Symmetry::Symmetric);
+  EXPECT_EQ(sw.to_symmetry, Symmetry::Antisymmetric);
+  EXPECT_NEAR(sw.K_to, 4.944, 0.01);
+  EXPECT_NEAR(sw.along, 0.2451165, 1e-6);
+  EXPECT_NEAR(sw.mu, 49.19183, 1e-4);
+}
