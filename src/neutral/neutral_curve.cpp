@@ -353,7 +353,8 @@ class Tracer {
   // failure (curve_.message set).
   bool trace_to(double end);
   bool trace_long_wave_to(double end);
-  double long_wave_slope(double along, double mu);  // d ln mu / d along on the long-wave branch (NaN: unknown)
+  // d ln mu / d along on the long-wave branch at (along, mu) (NaN: unknown); da2/dmu into *a2_mu.
+  double long_wave_slope(double along, double mu, double* a2_mu = nullptr);
   bool accept_row(double a, const Eigen::Vector3d& z);
   // born: a0 is where competitor j was found stable on the chord after the last row.
   bool switch_between(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1, int j, bool born = false);
@@ -900,7 +901,20 @@ bool Tracer::trace_long_wave_to(double end) {
   // d ln mu / d along over the last step; at the start the tangent -a2_along / a2_(ln mu): a
   // long-wave branch can leave a switch nearly vertically (e_w = 1, N = 64: width 51.7 at
   // nubar 0.305, 30.5 at 0.31), where a start at the old width is outside its Newton's reach.
-  double slope = long_wave_slope(along_, br_.z(2));
+  double a2_mu = NAN;
+  double slope = long_wave_slope(along_, br_.z(2), &a2_mu);
+  if (a2_mu < 0) {
+    // a2 > 0 just below the row: long waves grow in narrower channels, so the row is no
+    // boundary (e_w = 1, e_p = 0.93, N = 40: at the A -> long-wave crossing 0.304959 / 51.66,
+    // the brute force finds S modes near K = 0.03 growing at nubar 0.31 from width 36 to 50;
+    // a2 = 0 folds there, and the boundary drops to its lower root, about 30 at 0.31).
+    std::ostringstream m;
+    m << "tracing stopped: the long-wave branch at " << along_name() << " = " << along_ << " (" << mu_name() << " = "
+      << br_.z(2) << ") has long waves growing below it (da2/d" << mu_name() << " = " << a2_mu
+      << " < 0): the boundary jumps to a lower " << mu_name() << " there, which this tracer does not follow";
+    curve_.message = m.str();
+    return false;
+  }
   std::string why;
   while (dir * (end - along_) > 1e-12) {
     const double step = std::min(h, std::abs(end - along_));
@@ -935,7 +949,7 @@ bool Tracer::trace_long_wave_to(double end) {
   return true;
 }
 
-double Tracer::long_wave_slope(double along, double mu) {
+double Tracer::long_wave_slope(double along, double mu, double* a2_mu) {
   try {
     LongWaveState s = br_.lw;
     LongWaveAdapter lw(*cache_, at(along, mu), o_.along, o_.mu, s);
@@ -943,6 +957,7 @@ double Tracer::long_wave_slope(double along, double mu) {
     Eigen::VectorXd da, dm;
     if (!lw.parameter_derivative(x, at(along, mu), o_.along, da) || !lw.parameter_derivative(x, at(along, mu), o_.mu, dm) || dm(0) == 0)
       return NAN;
+    if (a2_mu) *a2_mu = dm(0);  // F = a2 / scale, scale > 0
     return -da(0) / (dm(0) * mu);
   } catch (const std::exception&) {
     return NAN;

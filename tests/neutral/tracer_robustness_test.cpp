@@ -39,30 +39,37 @@ void expect_on_brute_force_boundary(const Grid& g, std::vector<double> p, double
 
 }  // namespace
 
-// Case 2 of the brief (e_w = 1, e_p = 0.93, N = 40), from nubar 0.29 to 0.35: after the
-// A -> long-wave switch at 0.304959 (width 51.6643, the same on main, where the trace from 0.05
-// stops at the same place) the long-wave step to 0.314959 took a Newton step in ln(width) to
-// width 8e-10, solved a base state there, and every later warm start began from it: the trace
-// stopped. Now each long-wave Newton stays within half of its guess's width and the cache warm-
-// starts from its nearest state: the trace completes on the long-wave branch, and its last row
-// lies on the brute-force boundary (N = 40, its own grid).
-TEST(TracerRobustness, LongWaveNewtonAfterTheSwitchAtTheElasticWall) {
+// Case 2 of the brief (e_w = 1, e_p = 0.93, N = 40), from nubar 0.29 to 0.35. After the
+// A -> long-wave switch at 0.304959 (width 51.6643, as in the trace from 0.05) the long-wave
+// step to 0.314959 took a Newton step in ln(width) to width 8e-10, solved a base state there,
+// and every later warm start began from it. With its iterates held within half the guess's
+// width and on the branch of L0's null space it started on, the step shows what is there: a2
+// falls with the width at the switch (long waves grow below it), so the crossing is no
+// boundary. The brute force on the same grid agrees: at nubar 0.31 width 36 the dominant growth
+// is positive (S, K = 0.033: +6.8e-4), well below the switch's 51.66. The trace stops there
+// with that reason, its rows up to the switch kept (main's trace, past the wandering Newton,
+// converged on L0's other null vector: kinematic speed 3.87 for the mass mode's 8.2, width
+// 48.99 at 0.30996). N = 40 is too coarse here: at N = 48 a2 rises with the width at the
+// switch (0.304355 / 51.303) and the long-wave branch falls steeply from it (38.66 at 0.30685),
+// traced to the end by the family test.
+TEST(TracerRobustness, LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelowIt) {
   const Grid g = make_chebyshev_grid(40);
   const TraceOptions o = nubar_trace(0.29, 0.35, 8, 60, 0.1, 0.02, 40);
   const auto p = params(0.29, 33.3, 1.0, 0.93);
   const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
-  ASSERT_TRUE(curve.complete) << curve.message;
+  EXPECT_FALSE(curve.complete);
+  EXPECT_NE(curve.message.find("long waves growing below it"), std::string::npos) << curve.message;
   ASSERT_EQ(curve.switches.size(), 1u);
   const BranchSwitch& sw = curve.switches[0];
   EXPECT_EQ(sw.from_symmetry, Symmetry::Antisymmetric);
   EXPECT_TRUE(sw.long_wave_to);
   EXPECT_NEAR(sw.along, 0.304959, 2e-6);
   EXPECT_NEAR(sw.mu, 51.6643, 1e-3);
-  const CurvePoint& last = curve.points.back();
-  EXPECT_TRUE(last.long_wave);
-  EXPECT_NEAR(last.along, 0.35, 1e-12);
-  std::cout << "e_w = 1, e_p = 0.93, N = 40: last row nubar " << last.along << " width " << last.mu << "\n";
-  expect_on_brute_force_boundary(g, p, last.along, last.mu, o.K_grid);
+  EXPECT_LE(curve.points.back().along, sw.along + 1e-12);
+  auto q = p;
+  q[kNubar] = 0.31;
+  q[kWidth] = 36;
+  EXPECT_GT(dominant_growth(problem, g, q, o.K_grid).mode.growth(), 0.0);
 }
 
 // Case 4 of the brief: figure 6 at N = 32, whose error estimate failed at the A -> long-wave
@@ -111,4 +118,7 @@ TEST(TracerRobustness, StartInTheMiddleFindsTheSwitchOfTheWholeTrace) {
   EXPECT_NEAR(sw.K_to, 4.944, 0.01);
   EXPECT_NEAR(sw.along, 0.2451165, 1e-6);
   EXPECT_NEAR(sw.mu, 49.19183, 1e-4);
+  // The brute force on N = 64 (on 48 its spurious-mode check refuses the A hump near K = 5 as
+  // unresolved, as in the family test).
+  expect_on_brute_force_boundary(make_chebyshev_grid(64), p, sw.along, sw.mu, o.K_grid);
 }
