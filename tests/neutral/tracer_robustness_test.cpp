@@ -37,6 +37,27 @@ void expect_on_brute_force_boundary(const Grid& g, std::vector<double> p, double
   EXPECT_GT(dominant_growth(problem, g, p, K_grid).mode.growth(), 0.0) << "nubar " << along << ", width " << p[kWidth];
 }
 
+// A granular trace in nubar from `from` to `to` on Chebyshev N (40 K from 0.01 to 8, width 8-60,
+// audits every 0.1), with what made it.
+struct Traced {
+  Grid g;
+  TraceOptions o;
+  std::vector<double> p;
+  NeutralCurve curve;
+};
+Traced traced(int N, double from, double to, double e_w, double e_p) {
+  Traced t{make_chebyshev_grid(N), nubar_trace(from, to, 8, 60, 0.1, 0.02, 40), params(from, 33.3, e_w, e_p), {}};
+  t.curve = trace_neutral_curve(problem, t.g, t.p, t.o);
+  return t;
+}
+
+// A trace expected to complete with one switch; its switch, or null (the failure reported).
+const BranchSwitch* one_switch(const NeutralCurve& curve) {
+  EXPECT_TRUE(curve.complete) << curve.message;
+  EXPECT_EQ(curve.switches.size(), 1u);
+  return curve.complete && curve.switches.size() == 1 ? &curve.switches[0] : nullptr;
+}
+
 }  // namespace
 
 // Case 2 of the brief (e_w = 1, e_p = 0.93, N = 40), from nubar 0.29 to 0.35. After the
@@ -53,10 +74,8 @@ void expect_on_brute_force_boundary(const Grid& g, std::vector<double> p, double
 // switch (0.304355 / 51.303) and the long-wave branch falls steeply from it (38.66 at 0.30685),
 // traced to the end by the family test.
 TEST(TracerRobustness, LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelowIt) {
-  const Grid g = make_chebyshev_grid(40);
-  const TraceOptions o = nubar_trace(0.29, 0.35, 8, 60, 0.1, 0.02, 40);
-  const auto p = params(0.29, 33.3, 1.0, 0.93);
-  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  const Traced t = traced(40, 0.29, 0.35, 1.0, 0.93);
+  const NeutralCurve& curve = t.curve;
   EXPECT_FALSE(curve.complete);
   EXPECT_NE(curve.message.find("long waves growing below it"), std::string::npos) << curve.message;
   ASSERT_EQ(curve.switches.size(), 1u);
@@ -66,10 +85,10 @@ TEST(TracerRobustness, LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelo
   EXPECT_NEAR(sw.along, 0.304959, 2e-6);
   EXPECT_NEAR(sw.mu, 51.6643, 1e-3);
   EXPECT_LE(curve.points.back().along, sw.along + 1e-12);
-  auto q = p;
+  auto q = t.p;
   q[kNubar] = 0.31;
   q[kWidth] = 36;
-  EXPECT_GT(dominant_growth(problem, g, q, o.K_grid).mode.growth(), 0.0);
+  EXPECT_GT(dominant_growth(problem, t.g, q, t.o.K_grid).mode.growth(), 0.0);
 }
 
 // Case 4 of the brief: figure 6 at N = 32, whose error estimate failed at the A -> long-wave
@@ -81,18 +100,16 @@ TEST(TracerRobustness, LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelo
 // estimate is not smaller than its true error: against figure 6's switch at N = 64 (0.3044403,
 // 62.20158, docs/validation.md) N = 32's width is 3.9% low.
 TEST(TracerRobustness, ErrorEstimateAtASteepLongWaveSwitchRow) {
-  const Grid g = make_chebyshev_grid(32);
-  const TraceOptions o = nubar_trace(0.295, 0.31, 8, 60, 0.1, 0.02, 40);
-  const auto p = params(0.295, 33.3, 0.5, 0.95);
-  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
-  ASSERT_TRUE(curve.complete) << curve.message;
-  ASSERT_EQ(curve.switches.size(), 1u);
-  const BranchSwitch& sw = curve.switches[0];
+  const Traced t = traced(32, 0.295, 0.31, 0.5, 0.95);
+  const NeutralCurve& curve = t.curve;
+  const BranchSwitch* s = one_switch(curve);
+  ASSERT_TRUE(s);
+  const BranchSwitch& sw = *s;
   EXPECT_TRUE(sw.long_wave_to);
   EXPECT_NEAR(sw.along, 0.303919, 2e-6);
   EXPECT_NEAR(sw.mu, 59.7488, 1e-3);
   CurveErrors e;
-  ASSERT_NO_THROW(e = estimate_curve_errors(problem, g, p, o, curve));
+  ASSERT_NO_THROW(e = estimate_curve_errors(problem, t.g, t.p, t.o, curve));
   const double true_error = std::abs(sw.mu - 62.20158) / 62.20158;
   std::cout << "N = 32 switch width " << sw.mu << ": estimate " << e.switches[0] << ", true " << true_error << "\n";
   for (size_t i = 0; i < curve.points.size(); ++i) EXPECT_TRUE(std::isfinite(e.rows[i])) << "row " << i;
@@ -106,13 +123,11 @@ TEST(TracerRobustness, ErrorEstimateAtASteepLongWaveSwitchRow) {
 // verdict). Now a competitor lost at a row calls an audit there. The switch must be where the
 // trace from 0.05 puts it at N = 48: S -> A (K = 4.944) at 0.2451165, width 49.19183.
 TEST(TracerRobustness, StartInTheMiddleFindsTheSwitchOfTheWholeTrace) {
-  const Grid g = make_chebyshev_grid(48);
-  const TraceOptions o = nubar_trace(0.23, 0.27, 8, 60, 0.1, 0.02, 40);
-  const auto p = params(0.23, 33.3, 0.5, 0.95);
-  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
-  ASSERT_TRUE(curve.complete) << curve.message;
-  ASSERT_EQ(curve.switches.size(), 1u);
-  const BranchSwitch& sw = curve.switches[0];
+  const Traced t = traced(48, 0.23, 0.27, 0.5, 0.95);
+  const NeutralCurve& curve = t.curve;
+  const BranchSwitch* s = one_switch(curve);
+  ASSERT_TRUE(s);
+  const BranchSwitch& sw = *s;
   EXPECT_EQ(sw.from_symmetry, Symmetry::Symmetric);
   EXPECT_EQ(sw.to_symmetry, Symmetry::Antisymmetric);
   EXPECT_NEAR(sw.K_to, 4.944, 0.01);
@@ -120,5 +135,5 @@ TEST(TracerRobustness, StartInTheMiddleFindsTheSwitchOfTheWholeTrace) {
   EXPECT_NEAR(sw.mu, 49.19183, 1e-4);
   // The brute force on N = 64 (on 48 its spurious-mode check refuses the A hump near K = 5 as
   // unresolved, as in the family test).
-  expect_on_brute_force_boundary(make_chebyshev_grid(64), p, sw.along, sw.mu, o.K_grid);
+  expect_on_brute_force_boundary(make_chebyshev_grid(64), t.p, sw.along, sw.mu, t.o.K_grid);
 }
