@@ -210,7 +210,7 @@ class LongWaveAdapter : public TracedAdapter {
   std::vector<double> p_;
   int mu_;
   LongWaveState& state_;
-  const LongWaveState anchor_;  // the state at the solve's start: every iterate's branch is its
+  const LongWaveState anchor_;  // the state at the solve's start, whose null branch every iterate keeps
   double scale_ = 1;
 };
 
@@ -524,7 +524,7 @@ Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
 
 // A hump followed across a long step (LOCA's steps move the width by up to a half) was lost
 // and, kept stale, never warned again (figure 6 from nubar 0.23, N = 48: the A hump near
-// K = 4.9 followed from 0.2388 to 0.2471 in one step; in eight steps it is found unstable at
+// K = 4.9, lost in one step from 0.2388 to 0.2471; in shorter ones it is found unstable at
 // 0.2471, and the S -> A switch at 0.2451 with it). Where one step loses it, the straight
 // segment in the parameters from where it was last known is walked in steps halved down to
 // 1/64 of it.
