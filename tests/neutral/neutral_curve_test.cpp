@@ -244,8 +244,9 @@ TEST(NeutralCurve, AuditCatchesAHumpWhoseFollowWasLost) {
 // A -> long wave 0.30435 (width 51.303). Coarser grids fail this family: at N = 32 an extra
 // A -> A switch appears at (0.6, 0.95) and A -> long wave is 4% lower in width; at N = 40 the
 // tracer's brute force refuses the A hump near K = 5 as unresolved, and (1, 0.93)
-// stops on the long-wave branch just after the A -> long-wave switch. (0.6, 0.95) at N = 48
-// stops at its audit at 0.25 (an A hump near K = 5 "born unstable"): open, in the notes.
+// stops at the A -> long-wave switch, where a2 falls with the width on N = 40
+// (TracerRobustness.LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelowIt). (0.6, 0.95)
+// at N = 48 completes since session 6 (docs/validation.md).
 TEST(NeutralCurve, FamilyOverWallAndMaterialLiesOnTheBruteForceBoundary) {
   const Grid g = make_chebyshev_grid(48);
   // The brute force on N = 64: on 48 its strict spurious-mode check (1e-4 against 1.5 N)
