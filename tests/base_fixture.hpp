@@ -37,8 +37,8 @@ inline std::vector<double> geometric_K(double a, double b, int n) {
 inline TraceOptions nubar_trace(double from, double to, double mu_min, double mu_max, double chunk, double max_step,
                                 int n_K) {
   TraceOptions o;
-  o.along = granular::kNubar;
-  o.mu = granular::kWidth;
+  o.along = "nubar";
+  o.solve_for = "width";
   o.from = from;
   o.to = to;
   o.mu_min = mu_min;

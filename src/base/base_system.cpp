@@ -37,7 +37,7 @@ void BaseSystem::node_residual(int i, const S* p, const Jet<S>* b, S* out) const
   problem_.base_to_full(p, b, q.data());
   std::vector<S> r(nf), rw(nf);
   const std::vector<S> q_t(nf, S(0));
-  problem_.interior(p, q.data(), q_t.data(), r.data());
+  problem_.interior(p, grid_.y(i), q.data(), q_t.data(), r.data());
   const bool at_wall = (i == 0 || i == grid_.N);
   if (at_wall) problem_.wall(i == 0 ? -1 : +1, p, q.data(), rw.data());
   for (int k = 0; k < n_base_; ++k) out[k] = (at_wall && wall_row_[rows_[k]]) ? rw[rows_[k]] : r[rows_[k]];

@@ -58,7 +58,7 @@ Eigen::VectorXcd apply_operator(const BaseSystem& system, const Eigen::VectorXd&
       q[f] = Jet<Fad>(jet(b.v, a), jet(0.0, iK * a), jet(b.y, ay), jet(0.0, -K * K * a), jet(0.0, iK * ay), jet(b.yy, ayy));
       qt[f] = jet(0.0, Omega * a);
     }
-    problem.interior(p.data(), q.data(), qt.data(), r.data());
+    problem.interior(p.data(), g.y(i), q.data(), qt.data(), r.data());
     const bool at_wall = (i == 0 || i == g.N);
     if (at_wall) problem.wall(i == 0 ? -1 : +1, p.data(), q.data(), rw.data());
     for (int row = 0; row < nf; ++row) {
@@ -100,7 +100,7 @@ cd derivative_along_tangent(PencilCache& cache, const std::vector<double>& p, in
   const Eigen::VectorXd t = cache.tangent(p, k);
   const BaseState& st = cache.at(p).state;
   const BaseSystem& sys = cache.system();
-  const int first = sys.grid().N / 2;
+  const int first = class_first_node(sys.problem(), sys.grid().N);
   auto value = [&](double h) {
     std::vector<double> q = st.p;
     q[k] += h;

@@ -278,7 +278,7 @@ class PhaseClock {
 class Tracer {
  public:
   Tracer(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o)
-      : problem_(problem), grid_(grid), p_(std::move(p)), o_(o), cache_(std::make_shared<PencilCache>(problem, grid)) {
+      : problem_(problem), grid_(grid), p_(std::move(p)), o_(o), plane_(trace_plane(problem, o)), cache_(std::make_shared<PencilCache>(problem, grid)) {
     // Half the grid's N did not resolve the antisymmetric hump near K = 5 at (0.235, 45) of
     // figure 6 (N = 64): three quarters did.
     int Na = o.audit_N > 0 ? o.audit_N : std::max(24, 3 * grid.N / 4);
@@ -292,12 +292,12 @@ class Tracer {
   void trace();
   std::vector<double> at(double along, double mu) const {
     std::vector<double> p = p_;
-    p[o_.along] = along;
-    p[o_.mu] = mu;
+    p[plane_.along] = along;
+    p[plane_.mu] = mu;
     return p;
   }
-  const std::string& along_name() const { return names_[o_.along]; }
-  const std::string& mu_name() const { return names_[o_.mu]; }
+  const std::string& along_name() const { return names_[plane_.along]; }
+  const std::string& mu_name() const { return names_[plane_.mu]; }
 
   // Dense scan at p: every hump (interior local maximum over K of the least stable resolved
   // mode, per class, and a growing end at K_max) refined on the fine grid into a followed mode.
@@ -340,6 +340,7 @@ class Tracer {
   const Grid& grid_;
   std::vector<double> p_;
   const TraceOptions& o_;
+  const TracePlane plane_;
   std::shared_ptr<PencilCache> cache_;
   Grid audit_grid_;
   std::vector<std::string> names_ = [&] {
@@ -524,7 +525,7 @@ bool Tracer::evaluate(Competitor& c, const std::vector<double>& p) {
 
 bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::string* why) {
   if (b.kind == Kind::FiniteK) {
-    b.ns->set_parameter(o_.along, along);
+    b.ns->set_parameter(plane_.along, along);
     const NeutralPoint np = b.ns->solve(z);
     if (!np.converged) {
       if (!np.residuals.empty()) curve_.last_residual = np.residuals.back();
@@ -534,7 +535,7 @@ bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::str
     z = Eigen::Vector3d(np.omega, np.K, np.mu);
     return true;
   }
-  LongWaveAdapter lw(*cache_, at(along, z(2)), o_.along, o_.mu, b.lw);
+  LongWaveAdapter lw(*cache_, at(along, z(2)), plane_.along, plane_.mu, b.lw);
   Eigen::VectorXd x = lw.reduced(z);
   const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-10, 1e-8, 30});
   if (!r.converged) {
@@ -555,7 +556,7 @@ Branch Tracer::promote(const Competitor& c, double along, const Eigen::Vector3d&
     b.z = Eigen::Vector3d(0, 0, guess(2));
     return b;
   }
-  b.ns = std::make_unique<NeutralSystem>(cache_, at(along, guess(2)), o_.mu, b.symmetry);
+  b.ns = std::make_unique<NeutralSystem>(cache_, at(along, guess(2)), plane_.mu, b.symmetry);
   b.ns->set_borders(c.mode.right, c.mode.left);
   b.z = guess;
   return b;
@@ -894,7 +895,7 @@ bool Tracer::march_at(double mu) {
 bool Tracer::trace_to(double end) {
   if (br_.long_wave()) return trace_long_wave_to(end);
   crossing_ = -1;
-  NeutralAdapter neutral_adapter(*br_.ns, o_.along);
+  NeutralAdapter neutral_adapter(*br_.ns, plane_.along);
   TracedAdapter& adapter = neutral_adapter;
   std::vector<double> pa = at(along_, br_.z(2));
   ArclengthOptions ao;
@@ -917,7 +918,7 @@ bool Tracer::trace_to(double end) {
       return;
     }
     if (!br_.long_wave()) {
-      br_.ns->set_parameter(o_.along, a);
+      br_.ns->set_parameter(plane_.along, a);
       try {
         const NeutralEvaluation e = br_.ns->evaluate(z);
         br_.ns->set_borders(e.phi, e.psi);
@@ -1248,7 +1249,7 @@ bool Tracer::audit() {
         br_.lw = snap.lw;
         br_.ns.reset();
         if (snap.kind == Kind::FiniteK) {
-          br_.ns = std::make_unique<NeutralSystem>(cache_, at(snap.along, snap.z(2)), o_.mu, snap.symmetry);
+          br_.ns = std::make_unique<NeutralSystem>(cache_, at(snap.along, snap.z(2)), plane_.mu, snap.symmetry);
           br_.ns->set_borders(snap.right, snap.left);
         }
         snapshots_.resize(s + 1);

@@ -206,7 +206,8 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
                                   const TraceOptions& o, const NeutralCurve& curve) {
   const auto t0 = std::chrono::steady_clock::now();
   CurveErrors out;
-  NeutralPointChecker ch(problem, grid, p, o.mu);
+  const TracePlane plane = trace_plane(problem, o);
+  NeutralPointChecker ch(problem, grid, p, plane.mu);
   out.check_N = ch.check_grid().N;
   const auto params = problem.parameters();
   const size_t n = curve.points.size();
@@ -214,12 +215,12 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
   for (size_t i = 0; i < n; ++i) {
     const CurvePoint& r = curve.points[i];
     std::vector<double> q = p;
-    q[o.along] = r.along;
-    q[o.mu] = r.mu;
+    q[plane.along] = r.along;
+    q[plane.mu] = r.mu;
     const CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
     if (!c.converged) {
       std::ostringstream m;
-      m << "error estimate of the row at " << params[o.along].name << " = " << r.along << ", " << params[o.mu].name
+      m << "error estimate of the row at " << o.along << " = " << r.along << ", " << o.solve_for
         << " = " << r.mu << " (" << (r.long_wave ? "long-wave" : "finite K") << ", class " << symmetry_code(r.symmetry)
         << ") on the check grid " << ch.check_grid().describe() << ": " << c.message;
       throw SolveError(m.str());

@@ -128,6 +128,7 @@ std::vector<WavenumberCurvePoint> fill_gaps(NeutralSystem& ns, const std::vector
 WavenumberCurve trace_wavenumber_curve(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                        const WavenumberCurveOptions& o) {
   WavenumberCurve curve;
+  const int mu = problem.param_index(o.solve_for);  // resolved once: the solves index p
   // The first point: the eigenpair of the least stable mode at (p, K) as borders, then Newton
   // on (omega, ln mu) at that K.
   const StabilityPoint pt(problem, grid, p);
@@ -135,12 +136,12 @@ WavenumberCurve trace_wavenumber_curve(const PdeProblem& problem, const Grid& gr
   curve.symmetry = m.symmetry;
   const auto raw = pt.dispersion().raw(o.K, m.symmetry, true);
   const Eigenpair& e = nearest_eigenpair(raw, m.omega);
-  NeutralSystem ns(problem, grid, p, o.mu, m.symmetry);
+  NeutralSystem ns(problem, grid, p, mu, m.symmetry);
   ns.set_borders(e.right, e.left);
   FixedWavenumberAdapter adapter(ns);
   std::vector<double> pa = p;
   pa.push_back(o.K);
-  Eigen::VectorXd x0 = FixedWavenumberAdapter::to_x(e.omega.imag(), p[o.mu]);
+  Eigen::VectorXd x0 = FixedWavenumberAdapter::to_x(e.omega.imag(), p[mu]);
   const NewtonResult start = solve_newton(adapter, x0, pa, NewtonOptions{1e-10, 1e-7, 30});
   if (!start.converged) {
     curve.message = "no neutral point at " + adapter.K_name() + " = " + std::to_string(o.K) + ": " + start.message;
@@ -209,8 +210,8 @@ WavenumberCurve trace_wavenumber_curve(const PdeProblem& problem, const Grid& gr
 
   // The critical point: the traced minimum refined with Re dOmega/dK = 0 added.
   std::vector<double> pm = ns.parameters();
-  pm[o.mu] = pts[curve.minimum].mu;
-  curve.critical = solve_critical_point(problem, grid, pm, o.mu, pts[curve.minimum].K, &curve.symmetry);
+  pm[mu] = pts[curve.minimum].mu;
+  curve.critical = solve_critical_point(problem, grid, pm, mu, pts[curve.minimum].K, &curve.symmetry);
   if (!curve.critical.converged) {
     curve.message = "refining the traced minimum: " + curve.critical.message;
     return curve;

@@ -45,7 +45,7 @@ double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const 
   const auto params = in.problem->parameters();
   const std::string par = in.file.string("sweep.parameter");
   const int ip = in.problem->param_index(par);
-  const double from = in.file.number("sweep.from", 0), to = in.file.number("sweep.to", 0);
+  const double from = in.file.number("sweep.from"), to = in.file.number("sweep.to");
   const double max_step = in.file.number("sweep.max_step", std::abs(to - from) / 40);
 
   // Columns: the problem's sweep columns, then the continued and varying parameters not among them.
@@ -231,7 +231,7 @@ void check_sweep(const SceneInput& in) {
       if (!name.empty()) in.file.fail(key, "'" + key + "' breaks the rule " + rule);
     }
   }
-  if (in.file.number("sweep.from", 0) == in.file.number("sweep.to", 0))
+  if (in.file.number("sweep.from") == in.file.number("sweep.to"))
     in.file.fail("sweep.to", "'sweep.to' must differ from 'sweep.from'");
 }
 

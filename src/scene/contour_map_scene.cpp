@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <iomanip>
 #include <iostream>
 #include <ostream>
@@ -17,7 +16,7 @@
 
 #include "kinds.hpp"
 #include "neutral/core/parallel_cases.hpp"
-#include "neutral/neutral/brute_force.hpp"
+#include "neutral/neutral/growth_map.hpp"
 
 namespace nc {
 namespace {
@@ -60,17 +59,10 @@ std::vector<KeySpec> map_keys(const PdeProblem& problem) {
           integer_key("map.threads", "(--threads)", 1, 10000, "worker threads of this process, in place of --threads (under mpirun: rank 0's)")};
 }
 
-// One axis of the map, resolved from its name.
-struct Axis {
+// One axis of the map, resolved from its name: the engine's axis (growth_map.hpp) and the
+// key and name the scene gave it.
+struct Axis : MapAxis {
   std::string key, name;
-  int param = -1;           // the parameter it sets; -1: the wavenumber
-  bool reciprocal = false;  // a derived column: the parameter is 1 / the axis value
-  double lo = 0, hi = 0;
-  int n = 2;
-  double value(int i) const { return lo + (hi - lo) * i / (n - 1); }
-  // The parameter's value at an axis value, and the axis value at a parameter value (1/v is
-  // its own inverse).
-  double parameter(double v) const { return reciprocal ? 1.0 / v : v; }
 };
 
 Axis read_axis(const SceneInput& in, const std::string& a) {
@@ -84,6 +76,7 @@ Axis read_axis(const SceneInput& in, const std::string& a) {
   for (const auto& d : presentation_of(*in.problem).derived)
     if (d.name == ax.name) ax.param = in.problem->param_index(d.parameter), ax.reciprocal = true;
   if (!ax.reciprocal && ax.name != presentation_of(*in.problem).wavenumber) ax.param = in.problem->param_index(ax.name);
+  ax.column = ax.param < 0 ? ax.name : in.problem->parameters()[ax.param].name;
   return ax;
 }
 
@@ -124,80 +117,31 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   const double k0 = f.number("map.K_min"), k1 = f.number("map.K_max");
   std::vector<double> Ks;
   for (int k = 0; k < nk; ++k) Ks.push_back(k0 * std::pow(k1 / k0, static_cast<double>(k) / (nk - 1)));
-  const auto params = in.problem->parameters();
-  auto column = [&](const Axis& a) { return a.param < 0 ? a.name : params[a.param].name; };
   const Grid grid = in.grid.make();
-
-  // error: the dominant eigenvalue's relative error estimate (check grid and other wall rows,
-  // dispersion.hpp); growth_error = error |Omega|, absolute (the growth crosses zero).
-  // x, y: the parameter values (or K) the axes set.
-  struct Cell { double x, y, growth = 0, K = 0, error_estimate = 0, growth_error = 0; char symmetry = '-'; };
-  std::vector<Cell> cells;
-  for (int j = 0; j < y.n; ++j)
-    for (int i = 0; i < x.n; ++i) {
-      Cell c;
-      c.x = x.parameter(x.value(i));
-      c.y = y.parameter(y.value(j));
-      cells.push_back(c);
-    }
-  // The parameter vector of a cell, and its wavenumber if an axis sets it.
-  auto point = [&](const Cell& c, double& K) {
-    std::vector<double> p = in.cases[0].p;
-    for (const auto& [ax, v] : {std::pair<const Axis*, double>{&x, c.x}, {&y, c.y}})
-      if (ax->param < 0)
-        K = v;
-      else
-        p[ax->param] = v;
-    return p;
-  };
-  // Every point a case (parallel_cases.hpp), its result as CBOR (doubles bit for bit).
   size_t done = 0;  // the done calls come one at a time
   const bool tty = isatty(STDERR_FILENO);
   CaseOptions co;
   co.threads = threads;  // 0: --threads
   co.done = [&](size_t, const std::string&) {
-    if (tty) std::clog << "\r  contour map: " << ++done << "/" << cells.size() << " points" << std::flush;
+    if (tty) std::clog << "\r  contour map: " << ++done << "/" << static_cast<size_t>(x.n) * y.n << " points" << std::flush;
   };
-  const std::vector<std::string> results = run_cases(
-      cells.size(),
-      [&](size_t k) {
-        double K = 0;
-        const std::vector<double> p = point(cells[k], K);
-        Mode m;
-        try {
-          // At a wavenumber axis the least stable mode at that K; else the dominant one over Ks.
-          m = at_K ? least_stable(StabilityPoint(*in.problem, grid, p).dispersion(), K) : dominant_growth(*in.problem, grid, p, Ks).mode;
-        } catch (const std::exception& e) {
-          throw SolveError("contour map at " + column(x) + " = " + num(cells[k].x) + ", " + column(y) + " = " + num(cells[k].y) + ": " + e.what());
-        }
-        const nlohmann::json j{m.growth(), m.K, std::string(1, symmetry_code(m.symmetry)), m.error, m.error * std::abs(m.omega)};
-        const std::vector<std::uint8_t> b = nlohmann::json::to_cbor(j);
-        return std::string(b.begin(), b.end());
-      },
-      co);
+  const std::vector<MapCell> cells = growth_map(*in.problem, grid, in.cases[0].p, x, y, Ks, co);
   if (tty) std::clog << "\n";
-  for (size_t k = 0; k < cells.size(); ++k) {
-    const nlohmann::json j = nlohmann::json::from_cbor(results[k]);
-    cells[k].growth = j[0].get<double>();
-    cells[k].K = j[1].get<double>();
-    cells[k].symmetry = j[2].get<std::string>()[0];
-    cells[k].error_estimate = j[3].get<double>();
-    cells[k].growth_error = j[4].get<double>();
-  }
+  auto point = [&](const MapCell& c, double& K) { return map_point(in.cases[0].p, x, y, c, K); };
 
   // Columns: what each axis sets (a parameter, or the wavenumber), the problem's derived
   // columns, then the mode; K only where it is not an axis.
   std::ostringstream csv, dat;
   double K_unused = 0;
   const auto derived_names = derived_values(*in.problem, point(cells[0], K_unused).data());
-  csv << column(x) << "," << column(y);
+  csv << x.column << "," << y.column;
   for (const auto& d : derived_names) csv << "," << d.first;
   csv << ",growth" << (at_K ? "" : ",K") << ",symmetry,error,growth_error\n";
   double largest_error = 0;
   int unstable = 0;
   for (int j = 0; j < y.n; ++j) {
     for (int i = 0; i < x.n; ++i) {
-      const Cell& c = cells[j * x.n + i];
+      const MapCell& c = cells[j * x.n + i];
       double K = 0;
       const std::vector<double> p = point(c, K);
       csv << num(c.x) << "," << num(c.y);

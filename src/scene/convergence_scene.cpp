@@ -2,18 +2,14 @@
 // offered (Chebyshev; finite differences of each order asked for), with the wall time of each
 // solve: error against run time, the measure of a method's worth.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdint>
-#include <iomanip>
 #include <ostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
-#include "neutral/core/parallel_cases.hpp"
-#include "neutral/neutral/neutral_system.hpp"
+#include "neutral/neutral/convergence_table.hpp"
 
 namespace nc {
 namespace {
@@ -51,53 +47,19 @@ void check_convergence(const SceneInput& in) {
 
 int run_convergence(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto& f = in.file;
-  const int imu = in.problem->param_index(f.string("convergence.solve_for", ""));
-  const double K = f.number("convergence.K", 1.0);
-  const auto cheb = f.numbers("convergence.chebyshev_N", {});
-  const auto fd = f.numbers("convergence.fd_N", {});
-  const auto orders = f.numbers("convergence.fd_orders", {2, 4, 6});
-  struct Row { std::string method; int N; double seconds, K, mu, omega; };
-  std::vector<Row> rows;
-  // The branch is fixed on the finest Chebyshev grid (resolution-checked); every other grid
-  // starts from its raw eigenvalue nearest that mode, so coarse grids show their real error.
-  if (cheb.empty()) f.fail("convergence.chebyshev_N", "'convergence.chebyshev_N' needs at least one resolution");
-  const Grid finest = make_chebyshev_grid(static_cast<int>(cheb.back()));
-  const StabilityPoint ref_point(*in.problem, finest, in.cases[0].p);
-  const Mode ref_mode = least_stable(ref_point.dispersion(), K);
-  // Every resolution a case (parallel_cases.hpp), one at a time in each process so that its
-  // seconds are those of a solve alone; under mpirun the ranks share them out.
-  struct Task { std::string method; int N, order; };
-  std::vector<Task> tasks;
-  std::vector<double> cost;  // dense solves: N^3
-  for (double n : cheb) tasks.push_back({"chebyshev", static_cast<int>(n), 0});
-  for (double o : orders)
-    for (double n : fd) tasks.push_back({"fd" + std::to_string(static_cast<int>(o)), static_cast<int>(n), static_cast<int>(o)});
-  for (const auto& t : tasks) cost.push_back(std::pow(static_cast<double>(t.N), 3));
-  CaseOptions co;
-  co.cost = cost;
-  co.threads = 1;
-  co.in_order = true;
-  co.done = [&log](size_t, const std::string& bytes) { log << nlohmann::json::from_cbor(bytes)["log"].get<std::string>() << std::flush; };
-  auto run = [&](size_t i) {
-    const Task& t = tasks[i];
-    const Grid g = t.order ? make_fd_grid(t.N, t.order) : make_chebyshev_grid(t.N);
-    const auto t0 = std::chrono::steady_clock::now();
-    const NeutralPoint np =
-        solve_critical_point_near(*in.problem, g, in.cases[0].p, imu, K, ref_mode.symmetry, ref_mode.omega);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!np.converged) throw SolveError("convergence: " + t.method + " N = " + std::to_string(g.N) + ": " + np.message);
-    std::ostringstream line;
-    line << "  " << std::setw(10) << t.method << " N = " << std::setw(4) << g.N << ": " << std::setprecision(12) << np.mu
-         << "  (" << std::setprecision(3) << s << " s)" << std::endl;
-    const std::vector<std::uint8_t> b =
-        nlohmann::json::to_cbor(nlohmann::json{{"row", {s, np.K, np.mu, np.omega}}, {"log", line.str()}});
-    return std::string(b.begin(), b.end());
+  const int imu = in.problem->param_index(f.string("convergence.solve_for"));
+  const double K = f.number("convergence.K");
+  // Resolutions as integers (the schema's Integer type has checked them).
+  auto ints = [&](const std::string& key) {
+    std::vector<int> v;
+    for (double x : f.numbers(key)) v.push_back(static_cast<int>(x));
+    return v;
   };
-  const std::vector<std::string> results = run_cases(tasks.size(), run, co);
-  for (size_t i = 0; i < tasks.size(); ++i) {
-    const nlohmann::json r = nlohmann::json::from_cbor(results[i])["row"];
-    rows.push_back({tasks[i].method, tasks[i].N, r[0].get<double>(), r[1].get<double>(), r[2].get<double>(), r[3].get<double>()});
-  }
+  const std::vector<int> cheb = ints("convergence.chebyshev_N");
+  if (cheb.empty()) f.fail("convergence.chebyshev_N", "'convergence.chebyshev_N' needs at least one resolution");
+  const std::vector<ConvergenceRow> rows =
+      convergence_table(*in.problem, in.cases[0].p, imu, K, cheb, ints("convergence.fd_N"), ints("convergence.fd_orders"),
+                        [&log](const std::string& line) { log << line << std::flush; });
   double reference = 0;
   for (const auto& r : rows)
     if (r.method == "chebyshev") reference = r.mu;  // the finest Chebyshev value

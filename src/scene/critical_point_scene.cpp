@@ -18,10 +18,7 @@ std::vector<KeySpec> critical_keys(const PdeProblem& problem) {
   const KeySpec mu =
       parameter_key(problem, "critical.solve_for", "", "the parameter to solve for (its scene value is the starting guess)");
   const KeySpec k = positive_key("critical.K", "", "starting guess of the wavenumber");
-  KeySpec s{"critical.symmetry", KeyType::String};
-  s.choices = {"S", "A", "either"};
-  s.default_text = "either";
-  s.help = "the symmetry class of the branch (either: the least stable at the guess)";
+  const KeySpec s = symmetry_key(problem, "critical.symmetry", "the symmetry class of the branch (either: the least stable at the guess)");
   return {mu, k, s, tolerance_key()};
 }
 
@@ -32,9 +29,9 @@ void check_critical_point(const SceneInput& in) {
 
 int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto& f = in.file;
-  const int imu = in.problem->param_index(f.string("critical.solve_for", ""));
-  const double K = f.number("critical.K", 1.0);
-  const std::string cls = f.string("critical.symmetry", "either");
+  const int imu = in.problem->param_index(f.string("critical.solve_for"));
+  const double K = f.number("critical.K");
+  const std::string cls = f.string("critical.symmetry");
   if (in.cases.size() != 1) f.fail("", "a critical_point scene takes single parameter values");
   const std::vector<double>& p = in.cases[0].p;
   const Symmetry only = cls == "A" ? Symmetry::Antisymmetric : Symmetry::Symmetric;

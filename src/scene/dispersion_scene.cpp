@@ -21,7 +21,7 @@ std::vector<KeySpec> dispersion_keys(const PdeProblem&) {
 }
 
 void check_dispersion(const SceneInput& in) {
-  if (in.file.number("dispersion.K_max", 5) <= in.file.number("dispersion.K_min", 0.05))
+  if (in.file.number("dispersion.K_max") <= in.file.number("dispersion.K_min"))
     in.file.fail("dispersion.K_max", "'dispersion.K_max' must exceed 'dispersion.K_min'");
 }
 
@@ -30,8 +30,8 @@ void check_dispersion(const SceneInput& in) {
 // its growth is refused (SolveError) unless `raise` (a finer N is still to come): then HUGE_VAL.
 double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, bool raise, const OutputDir& out,
                      std::ostream& log) {
-  const double kmin = in.file.number("dispersion.K_min", 0.05), kmax = in.file.number("dispersion.K_max", 5);
-  const int nk = in.file.integer("dispersion.n_K", 100), nmodes = in.file.integer("dispersion.modes", 3);
+  const double kmin = in.file.number("dispersion.K_min"), kmax = in.file.number("dispersion.K_max");
+  const int nk = in.file.integer("dispersion.n_K"), nmodes = in.file.integer("dispersion.modes");
   std::ostringstream csv;
   for (const auto& n : in.varying_names) csv << n << ",";
   csv << "K,symmetry,rank,growth,frequency,speed,error,confirmed\n";
@@ -46,7 +46,7 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
     std::vector<std::pair<double, Symmetry>> best(nk, {-HUGE_VAL, Symmetry::Symmetric});
     for (int k = 0; k < nk; ++k) {
       Ks[k] = kmin + (kmax - kmin) * k / (nk - 1);
-      for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
+      for (Symmetry s : symmetry_classes(*in.problem)) {
         const auto modes = d.modes(Ks[k], s, nmodes);
         for (size_t r = 0; r < modes.size(); ++r) {
           for (const auto& v : c.varying) csv << num(v.second) << ",";
@@ -134,7 +134,8 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
         << (panel ? "" : "set arrow from graph 0, first 0 to graph 1, first 0 nohead dt 2\n") << "plot ";
       int n = 0;
       for (size_t ci = 0; ci < in.cases.size(); ++ci)
-        for (const char* s : {"S", "A"}) {
+        for (Symmetry sc : symmetry_classes(*in.problem)) {
+          const std::string s(1, symmetry_code(sc));
           std::string cond = "strcol(" + std::to_string(lead + 2) + ") eq '" + s + "' && $" + std::to_string(lead + 3) + " == 0";
           for (int v = 0; v < lead; ++v)
             cond += " && abs($" + std::to_string(v + 1) + " - (" + num(in.cases[ci].varying[v].second) + ")) < 1e-12";

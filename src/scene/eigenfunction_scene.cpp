@@ -67,7 +67,9 @@ std::vector<Panel> read_panels(const SceneInput& in) {
       const YAML::Node v = it->second;
       if (key == "symmetry") {
         const std::string s = v.IsScalar() ? v.as<std::string>() : "";
-        if (s != "S" && s != "A") in.file.fail_at(v, "'panels[" + std::to_string(i) + "].symmetry' is S or A");
+        if (s != "S" && (s != "A" || !in.problem->mirror_symmetric()))
+          in.file.fail_at(v, "'panels[" + std::to_string(i) + "].symmetry' is " +
+                                 (in.problem->mirror_symmetric() ? "S or A" : "S (problem " + in.problem->name() + " has no Y -> -Y symmetry: one class)"));
         panel.symmetry = s == "S" ? 0 : 1;
         continue;
       }
@@ -108,7 +110,7 @@ void check_eigenfunction(const SceneInput& in) {
 
 int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto panels = read_panels(in);
-  const int nx = in.file.integer("eigenfunction.n_X", 81), ny = in.file.integer("eigenfunction.n_Y", 61);
+  const int nx = in.file.integer("eigenfunction.n_X"), ny = in.file.integer("eigenfunction.n_Y");
   const std::string field = in.file.string("eigenfunction.field");
   const auto fields = in.problem->fields();
   int nu_field = 0;

@@ -38,6 +38,10 @@ KeySpec parameter_key(const PdeProblem& problem, const std::string& path, const 
 // scene's problem.
 void check_parameter_key(const SceneInput& in, const std::string& key);
 
+// A key choosing a symmetry class: the problem's classes (S and A, or S alone without the
+// Y -> -Y symmetry) and "either", its default.
+KeySpec symmetry_key(const PdeProblem& problem, const std::string& path, const std::string& help);
+
 // For SceneKind::not_applicable: empty if `problem` has at least n user-set parameters, else
 // "<what> needs n parameters and the problem has m (a, b)".
 std::string needs_parameters(const PdeProblem& problem, int n, const std::string& what);

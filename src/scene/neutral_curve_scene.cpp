@@ -54,11 +54,12 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
 // A failure after the trace published rows (its estimates, the plot) leaves them saying so.
 int run_neutral_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const TraceOptions o = read_trace_options(in);
+  const TracePlane plane = trace_plane(*in.problem, o);
   // The boundary's gradient in every material and wall parameter (boundary_gradient.hpp), and
   // in `along` (the curve's own slope, which a switch's movement needs): appended columns.
-  std::vector<int> gparams = {o.along};
+  std::vector<int> gparams = {plane.along};
   for (int k : gradient_parameters(*in.problem))
-    if (k != o.along && k != o.mu) gparams.push_back(k);  // a material `along` is there already
+    if (k != plane.along && k != plane.mu) gparams.push_back(k);  // a material `along` is there already
   const CurveTables tables(in, o, gparams);
   TraceRecorder recorder(in, o, tables, out, log);
   try {
@@ -75,7 +76,8 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
   TraceOptions o = read_trace_options(in);
   o.progress = [&log](const std::string& line) { log << line << std::endl; };
   const auto params = in.problem->parameters();
-  const std::string a = params[o.along].name, m = params[o.mu].name;
+  const TracePlane plane = trace_plane(*in.problem, o);
+  const std::string a = o.along, m = o.solve_for;
 
   Band band;
   if (const auto bp = in.file.find("plot.sensitivity.parameter")) {
@@ -114,7 +116,7 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
         recorder.publish_failure(c, curve, nullptr, nullptr);
       } else {
         try {
-          const auto grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
+          const auto grads = curve_gradients(*in.problem, grid, c.p, plane.along, plane.mu, curve, gparams);
           const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
           recorder.publish_failure(c, curve, &err, &grads);
         } catch (const std::exception& e) {
@@ -127,7 +129,7 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     log << "  traced: " << curve.points.size() << " rows, " << curve.switches.size()
         << " switches; their gradients and error estimates next" << std::endl;
     const auto t1 = std::chrono::steady_clock::now();
-    const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, o.along, o.mu, curve, gparams);
+    const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, plane.along, plane.mu, curve, gparams);
     const auto t2 = std::chrono::steady_clock::now();
     trace_seconds += std::chrono::duration<double>(t1 - t0).count() - (to_tolerance ? traced.errors.seconds : 0.0);
     gradient_seconds += std::chrono::duration<double>(t2 - t1).count();

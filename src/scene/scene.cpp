@@ -114,14 +114,14 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   in.file.schema = schema;
   validate(f, schema);
 
-  in.grid.method = f.string("discretization.method", "chebyshev") == "fd" ? Method::FiniteDifference : Method::Chebyshev;
-  in.grid.N = f.integer("discretization.N", 48);
-  in.grid.fd_order = f.integer("discretization.fd_order", 4);
+  in.grid.method = f.string("discretization.method") == "fd" ? Method::FiniteDifference : Method::Chebyshev;
+  in.grid.N = f.integer("discretization.N");
+  in.grid.fd_order = f.integer("discretization.fd_order");
   if (in.grid.N % 2) f.fail("discretization.N", "'discretization.N' must be even (a node on the centreline, symmetric grids)");
   if (in.grid.fd_order % 2) f.fail("discretization.fd_order", "'discretization.fd_order' must be even");
   if (in.grid.method == Method::FiniteDifference && in.grid.N < in.grid.fd_order + 2)
     f.fail("discretization.N", "'discretization.N' must be at least fd_order + 2 for finite differences");
-  in.plot = f.boolean("output.plot", true);
+  in.plot = f.boolean("output.plot");
 
   // The work bound, counted before any case is built.
   const auto params = in.problem->parameters();
@@ -138,7 +138,7 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   }
   const double points = kind->points_per_case ? kind->points_per_case(f) : 1;
   const double work = count * points;
-  const int limit = f.integer("limits.max_cases", 1000);
+  const int limit = f.integer("limits.max_cases");
   if (work > limit) {
     std::ostringstream o;
     o.precision(15);
@@ -212,6 +212,16 @@ KeySpec parameter_key(const PdeProblem& problem, const std::string& path, const 
   return k;
 }
 
+KeySpec symmetry_key(const PdeProblem& problem, const std::string& path, const std::string& help) {
+  KeySpec k{path, KeyType::String};
+  for (Symmetry s : symmetry_classes(problem)) k.choices.push_back(std::string(1, symmetry_code(s)));
+  k.choices.push_back("either");
+  if (!problem.mirror_symmetric()) k.choice_noun = "a class of problem " + problem.name() + " (no Y -> -Y symmetry: one class)";
+  k.default_text = "either";
+  k.help = help;
+  return k;
+}
+
 void check_parameter_key(const SceneInput& in, const std::string& key) {
   const std::string name = in.file.string(key);
   for (const auto& p : in.problem->parameters())
@@ -247,7 +257,7 @@ KeySpec tolerance_key() {
   return k;
 }
 
-double read_tolerance(const SceneInput& in) { return in.file.number("discretization.tolerance", 0); }
+double read_tolerance(const SceneInput& in) { return in.file.number("discretization.tolerance"); }
 
 std::vector<int> tolerance_ladder(int N, int cap) {
   std::vector<int> out = {N};

@@ -27,18 +27,19 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
                                     const OutputDir& out, std::ostream& log) {
   const PdeProblem& problem = *in.problem;
   const auto params = problem.parameters();
-  const std::string a = params[o.along].name, m = params[o.mu].name;
+  const TracePlane plane = trace_plane(problem, o);
+  const std::string a = o.along, m = o.solve_for;
   const auto t0 = std::chrono::steady_clock::now();
   log << "reference curve at the scene's values:" << std::endl;
   o.progress = [&log](const std::string& line) { log << line << std::endl; };
   const TracedBoundary traced = trace_to_tolerance(in, p, o, "the reference curve", log);
   const NeutralCurve& c = traced.curve;
   if (!c.complete) throw SolveError("sensitivity, the reference curve: " + c.message);
-  std::vector<int> gparams = {o.along};
+  std::vector<int> gparams = {plane.along};
   for (int k : gradient_parameters(problem)) gparams.push_back(k);
   auto derived = [&](std::vector<double> q, double along, double mu) {
-    q[o.along] = along;
-    q[o.mu] = mu;
+    q[plane.along] = along;
+    q[plane.mu] = mu;
     return derived_values(problem, q.data());
   };
   const std::string dname = derived(p, o.from, 1.0).empty() ? "" : derived(p, o.from, 1.0)[0].first;
@@ -70,7 +71,7 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
     return j;
   }
   const auto t1 = std::chrono::steady_clock::now();
-  const std::vector<BoundaryGradient> grads = curve_gradients(problem, traced.grid, p, o.along, o.mu, c, gparams);
+  const std::vector<BoundaryGradient> grads = curve_gradients(problem, traced.grid, p, plane.along, plane.mu, c, gparams);
   for (size_t r = 0; r < c.points.size(); ++r) {
     const CurvePoint& pt = c.points[r];
     ref << num(pt.along) << "," << num(pt.mu) << "," << num(d_over_delta(p, pt.along, pt.mu)) << "," << num(pt.K) << ","
@@ -84,7 +85,7 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
   const std::vector<int> rows = movement_rows(c);
   const NeutralCurve sub = rows_of(c, rows);
   const std::vector<PointMovement> checked =
-      boundary_movement(sub, curve_gradients(problem, check_grid(traced.grid), p, o.along, o.mu, sub, gparams));
+      boundary_movement(sub, curve_gradients(problem, check_grid(traced.grid), p, plane.along, plane.mu, sub, gparams));
   if (checked.size() != moves.size()) throw std::logic_error("sensitivity: the check grid's movement has other points");
   const auto t2 = std::chrono::steady_clock::now();
 

@@ -93,9 +93,10 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   const auto& f = in.file;
   const TraceOptions base_options = read_trace_options(in);
   const auto params = in.problem->parameters();
-  const std::string a = params[base_options.along].name, m = params[base_options.mu].name;
-  const double near = f.number("sensitivity.near", 0.3), window = f.number("sensitivity.window", 0.04);
-  const int steps = f.integer("sensitivity.steps", 5);
+  const TracePlane plane = trace_plane(*in.problem, base_options);
+  const std::string a = base_options.along, m = base_options.solve_for;
+  const double near = f.number("sensitivity.near"), window = f.number("sensitivity.window");
+  const int steps = f.integer("sensitivity.steps");
   const Grid grid = in.grid.make();
   std::vector<double> p0 = in.cases.at(0).p;
 
@@ -110,8 +111,8 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   sens << "parameter,value," << a << "," << m << "," << derived_header << "K,symmetry,kind,error\n";
   double largest_error = 0;
   auto derived = [&](std::vector<double> p, double along, double mu) {
-    p[base_options.along] = along;
-    p[base_options.mu] = mu;
+    p[plane.along] = along;
+    p[plane.mu] = mu;
     std::string cells;
     for (const auto& d : derived_values(*in.problem, p.data())) cells += num(d.second) + ",";
     return cells;
@@ -122,19 +123,19 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   auto growth_at_top = [&](std::vector<double> p, const TraceOptions& o) {
     double g = -HUGE_VAL;
     for (double t : {0.0, 0.5, 1.0}) {
-      p[o.along] = o.from + t * (o.to - o.from);
-      p[o.mu] = o.mu_max;
+      p[plane.along] = o.from + t * (o.to - o.from);
+      p[plane.mu] = o.mu_max;
       g = std::max(g, dominant_growth(*in.problem, grid, p, o.K_grid).mode.growth());
     }
     return g;
   };
 
   // 0. The answer from one curve: the reference boundary's gradient.
-  const bool gradient = f.boolean("sensitivity.gradient", true);
+  const bool gradient = f.boolean("sensitivity.gradient");
   if (gradient) {
     std::map<std::string, std::vector<double>> lists;
     for (const int ci : varied_parameters(*in.problem)) lists[params[ci].name] = f.numbers("sensitivity." + params[ci].name);
-    const nlohmann::json mv = sensitivity_movement(in, p0, base_options, f.number("sensitivity.delta", 0.01), lists, out, log);
+    const nlohmann::json mv = sensitivity_movement(in, p0, base_options, f.number("sensitivity.delta"), lists, out, log);
     summary["reference"] = mv["reference"];
     summary["movement"] = mv["movement"];
     largest_error = std::max(largest_error, mv["error"].get<double>());
@@ -153,7 +154,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       log << "family " << coef << " = " << v << ":" << std::endl;
       TraceOptions o = base_options;
       o.progress = [&log](const std::string& line) { log << line << std::endl; };
-      o.on_update = trace_progress(in, o, log);
+      o.on_update = trace_progress(o, log);
       // At the N that meets discretization.tolerance, if one is set (traced_boundary.hpp).
       const TracedBoundary traced = trace_to_tolerance(in, p, o, coef + " = " + num(v), log, true);
       const NeutralCurve& c = traced.curve;

@@ -73,8 +73,8 @@ void check_trace_keys(const SceneInput& in) {
 TraceOptions read_trace_options(const SceneInput& in) {
   TraceOptions o;
   const auto& f = in.file;
-  o.along = in.problem->param_index(f.string("neutral.along"));
-  o.mu = in.problem->param_index(f.string("neutral.solve_for"));
+  o.along = f.string("neutral.along");
+  o.solve_for = f.string("neutral.solve_for");
   o.from = f.number("neutral.from");
   o.to = f.number("neutral.to");
   o.mu_min = f.number("neutral.mu_min");
@@ -82,7 +82,7 @@ TraceOptions read_trace_options(const SceneInput& in) {
   o.chunk = f.number("neutral.chunk");
   o.max_step = f.number("neutral.max_step");
   o.long_wave_K = f.number("neutral.long_wave_K");
-  o.at = f.numbers("neutral.at", {});
+  o.at = f.numbers("neutral.at");
   const double kmin = f.number("neutral.K_min"), kmax = f.number("neutral.K_max");
   const int nk = f.integer("neutral.n_K");
   for (int k = 0; k < nk; ++k) o.K_grid.push_back(kmin * std::pow(kmax / kmin, static_cast<double>(k) / (nk - 1)));

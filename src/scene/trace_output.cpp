@@ -19,9 +19,9 @@ std::string signal_name(int sig) {
 }  // namespace
 
 CurveTables::CurveTables(const SceneInput& in, const TraceOptions& o, std::vector<int> gparams)
-    : in_(in), o_(o), gparams_(std::move(gparams)) {
+    : in_(in), o_(o), plane_(trace_plane(*in.problem, o)), gparams_(std::move(gparams)) {
   const auto params = in.problem->parameters();
-  const std::string a = params[o.along].name, m = params[o.mu].name;
+  const std::string a = o.along, m = o.solve_for;
   std::ostringstream csv, sw;
   for (const auto& v : in.varying_names) csv << v << ",", sw << v << ",";
   csv << a << "," << m;
@@ -40,8 +40,8 @@ CurveTables::CurveTables(const SceneInput& in, const TraceOptions& o, std::vecto
 
 std::vector<std::pair<std::string, double>> CurveTables::derived(const Case& c, double along, double mu) const {
   std::vector<double> p = c.p;
-  p[o_.along] = along;
-  p[o_.mu] = mu;
+  p[plane_.along] = along;
+  p[plane_.mu] = mu;
   return derived_values(*in_.problem, p.data());
 }
 
@@ -128,10 +128,9 @@ void RowProgress::operator()(const NeutralCurve& curve, TraceEvent e) {
   if (std::chrono::steady_clock::now() - last_ > std::chrono::seconds(2)) line(last, " (accepted, not yet audited)");
 }
 
-std::function<void(const NeutralCurve&, TraceEvent)> trace_progress(const SceneInput& in, const TraceOptions& o,
+std::function<void(const NeutralCurve&, TraceEvent)> trace_progress(const TraceOptions& o,
                                                                      std::ostream& log) {
-  const auto params = in.problem->parameters();
-  auto p = std::make_shared<RowProgress>(log, params[o.along].name, params[o.mu].name);
+  auto p = std::make_shared<RowProgress>(log, o.along, o.solve_for);
   return [p](const NeutralCurve& curve, TraceEvent e) { (*p)(curve, e); };
 }
 
@@ -141,7 +140,7 @@ TraceRecorder::TraceRecorder(const SceneInput& in, const TraceOptions& o, const 
       o_(o),
       tables_(tables),
       out_(out),
-      progress_(log, in.problem->parameters()[o.along].name, in.problem->parameters()[o.mu].name) {}
+      progress_(log, o.along, o.solve_for) {}
 
 void TraceRecorder::add_complete(const std::string& curve_rows, const std::string& switch_rows, nlohmann::json case_json) {
   done_curve_ += curve_rows;
@@ -160,8 +159,7 @@ nlohmann::json TraceRecorder::summary(const std::string& status) const {
 void TraceRecorder::render(const Case& c, const NeutralCurve& curve, const CurveErrors* err,
                            const std::vector<BoundaryGradient>* grads, const std::string& status, const std::string& reason,
                            std::string& csv, std::string& sw, nlohmann::json& summary) const {
-  const auto params = in_.problem->parameters();
-  const std::string a = params[o_.along].name, m = params[o_.mu].name;
+  const std::string a = o_.along, m = o_.solve_for;
   csv = curve_csv() + tables_.curve_rows(c, curve, err, grads);
   sw = switch_csv() + tables_.switch_rows(c, curve, err, grads);
   summary = this->summary(status);

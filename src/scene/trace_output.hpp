@@ -46,6 +46,7 @@ class CurveTables {
  private:
   const SceneInput& in_;
   const TraceOptions& o_;
+  const TracePlane plane_;
   std::vector<int> gparams_;
   std::string curve_header_, switch_header_;
 };
@@ -68,7 +69,7 @@ class RowProgress {
 };
 
 // An on_update that prints RowProgress's lines (a scene that writes its files at the end).
-std::function<void(const NeutralCurve&, TraceEvent)> trace_progress(const SceneInput& in, const TraceOptions& o,
+std::function<void(const NeutralCurve&, TraceEvent)> trace_progress(const TraceOptions& o,
                                                                      std::ostream& log);
 
 class TraceRecorder {

@@ -19,10 +19,7 @@ namespace {
 std::vector<KeySpec> curve_keys(const PdeProblem& problem) {
   const KeySpec mu = parameter_key(problem, "curve.solve_for", "",
                                    "the parameter solved for at each wavenumber (its scene value is the guess at curve.K)");
-  KeySpec s{"curve.symmetry", KeyType::String};
-  s.choices = {"S", "A", "either"};
-  s.default_text = "either";
-  s.help = "the symmetry class of the branch (either: the least stable at curve.K)";
+  const KeySpec s = symmetry_key(problem, "curve.symmetry", "the symmetry class of the branch (either: the least stable at curve.K)");
   KeySpec verify{"curve.verify", KeyType::Bool};
   verify.default_text = "true";
   verify.help = "check every traced point by an independent dense eigenvalue solve (column growth: the real part of the QZ eigenvalue nearest the traced one)";
@@ -40,43 +37,44 @@ std::vector<KeySpec> curve_keys(const PdeProblem& problem) {
 void check_curve(const SceneInput& in) {
   const auto& f = in.file;
   if (in.cases.size() != 1) f.fail("", "a wavenumber_curve scene takes single parameter values");
-  const std::string name = f.string("curve.solve_for", "");
+  const std::string name = f.string("curve.solve_for");
   const auto params = in.problem->parameters();
   const auto it = std::find_if(params.begin(), params.end(), [&](const ParamInfo& p) { return p.name == name; });
   if (it == params.end() || !it->user_set())
     f.fail("curve.solve_for", "'curve.solve_for' = " + name + " is not a parameter of problem " + in.problem->name());
-  const double K = f.number("curve.K", 1), lo = f.number("curve.K_min", 0.1), hi = f.number("curve.K_max", 10);
+  const double K = f.number("curve.K"), lo = f.number("curve.K_min"), hi = f.number("curve.K_max");
   if (!(lo < K)) f.fail("curve.K_min", "'curve.K_min' must be below curve.K");
   if (!(K < hi)) f.fail("curve.K_max", "'curve.K_max' must be above curve.K");
   const double guess = in.cases[0].p[in.problem->param_index(name)];
-  if (!(guess < f.number("curve.mu_max", 1e6)))
+  if (!(guess < f.number("curve.mu_max")))
     f.fail("curve.mu_max", "'curve.mu_max' must be above the starting value of " + name);
 }
 
 int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const auto& f = in.file;
   WavenumberCurveOptions o;
-  o.mu = in.problem->param_index(f.string("curve.solve_for", ""));
-  o.K = f.number("curve.K", 1);
-  const std::string cls = f.string("curve.symmetry", "either");
+  o.solve_for = f.string("curve.solve_for");
+  o.K = f.number("curve.K");
+  const std::string cls = f.string("curve.symmetry");
   const Symmetry only = cls == "A" ? Symmetry::Antisymmetric : Symmetry::Symmetric;
   if (cls != "either") o.only = &only;
-  o.K_min = f.number("curve.K_min", 0.1);
-  o.K_max = f.number("curve.K_max", 10);
-  o.mu_max = f.number("curve.mu_max", 1e6);
-  o.max_step = f.number("curve.max_step", 0.05);
-  o.max_steps = f.integer("curve.max_steps", 400);
+  o.K_min = f.number("curve.K_min");
+  o.K_max = f.number("curve.K_max");
+  o.mu_max = f.number("curve.mu_max");
+  o.max_step = f.number("curve.max_step");
+  o.max_steps = f.integer("curve.max_steps");
   o.progress = [&log](const std::string& line) { log << line << std::endl; };
-  const bool verify = f.boolean("curve.verify", true);
+  const bool verify = f.boolean("curve.verify");
   const Grid grid = in.grid.make();
   const std::vector<double>& p = in.cases[0].p;
   const PdeProblem& problem = *in.problem;
   const WavenumberCurve curve = trace_wavenumber_curve(problem, grid, p, o);
   if (!curve.complete) throw SolveError("neutral curve in " + presentation_of(problem).wavenumber + ": " + curve.message);
 
-  const std::string kn = presentation_of(problem).wavenumber, mn = problem.parameters()[o.mu].name, cn = presentation_of(problem).speed;
+  const std::string kn = presentation_of(problem).wavenumber, mn = o.solve_for, cn = presentation_of(problem).speed;
   // Every row re-converged on the check grid (issue 10; neutral_errors.hpp).
-  const std::vector<FixedKError> row_errors = estimate_wavenumber_curve_errors(problem, grid, p, o.mu, curve);
+  const int mu = problem.param_index(o.solve_for);
+  const std::vector<FixedKError> row_errors = estimate_wavenumber_curve_errors(problem, grid, p, mu, curve);
   double largest_row = 0;
   std::ostringstream csv;
   csv << kn << "," << mn << ",omega," << cn << ",branch" << (verify ? ",growth" : "") << ",error,error_of\n";
@@ -89,7 +87,7 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
       // Independent of the bordered system: the eigenvalue of the dense (QZ) spectrum there
       // nearest to the traced Omega = i omega; its real part is the growth rate.
       std::vector<double> q = p;
-      q[o.mu] = pt.mu;
+      q[mu] = pt.mu;
       const StabilityPoint sp(problem, grid, q);
       const auto raw = sp.dispersion().raw(pt.K, curve.symmetry);
       const double growth = nearest_eigenpair(raw, cd(0, pt.omega)).omega.real();
@@ -102,10 +100,10 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   out.write("neutral_curve.csv", csv.str());
 
   const WavenumberCurvePoint& lowest = curve.points[curve.minimum];
-  nlohmann::json crit = critical_point_json(problem, grid, curve.critical, o.mu);
+  nlohmann::json crit = critical_point_json(problem, grid, curve.critical, mu);
   // The critical point re-converged on the check grid (issue 10).
-  const PointErrors err = estimate_point_errors(problem, grid, curve.critical, o.mu);
-  add_point_errors(crit, problem, err, o.mu);
+  const PointErrors err = estimate_point_errors(problem, grid, curve.critical, mu);
+  add_point_errors(crit, problem, err, mu);
   crit["traced_minimum"] = {{mn, lowest.mu}, {kn, lowest.K}};
   out.write_json("critical.json", crit);
 

@@ -26,7 +26,7 @@ DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& 
   // The class pencils straight from the AD node coefficients of the half grid (equal entry by
   // entry to restricting the full pencil, at a fraction of its cost: no full matrices).
   auto classes = [&](const BaseSystem& sys, const BaseState& st, int variant, ClassPencil& sym, ClassPencil& anti) {
-    const NodeLinearization nodes = linearize_nodes(sys, st, variant, sys.grid().N / 2);
+    const NodeLinearization nodes = linearize_nodes(sys, st, variant, class_first_node(pr, sys.grid().N));
     sym = build_class_pencil(nodes, pr, sys.grid(), Symmetry::Symmetric);
     anti = build_class_pencil(nodes, pr, sys.grid(), Symmetry::Antisymmetric);
   };
@@ -84,6 +84,7 @@ cd DispersionRelation::eigenvalue_near(double K, Symmetry s, cd sigma) const {
 
 std::vector<Eigenpair> DispersionRelation::raw(double K, Symmetry s, bool vectors) const {
   const ClassPencil& c = pencil(s);
+  if (c.pencil.size() == 0) return {};  // the absent A class of a problem without the symmetry
   return generalized_eigen(c.pencil.L(K), c.pencil.B.cast<cd>(), vectors, vectors);
 }
 

@@ -9,6 +9,13 @@ namespace nc {
 
 char symmetry_code(Symmetry s) { return s == Symmetry::Symmetric ? 'S' : 'A'; }
 
+std::vector<Symmetry> symmetry_classes(const PdeProblem& problem) {
+  if (!problem.mirror_symmetric()) return {Symmetry::Symmetric};
+  return {Symmetry::Symmetric, Symmetry::Antisymmetric};
+}
+
+int class_first_node(const PdeProblem& problem, int N) { return problem.mirror_symmetric() ? N / 2 : 0; }
+
 NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& state, int variant, int first_node) {
   ++work_counters().linearizations;
   const PdeProblem& problem = system.problem();
@@ -41,7 +48,7 @@ NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& sta
                       Fad(nd, kDirs * f + XX, 0.0), Fad(nd, kDirs * f + XY, 0.0), Fad(nd, kDirs * f + YY, b.yy));
       qt[f] = Fad(nd, kDirs * f + T, 0.0);
     }
-    problem.interior(p.data(), q.data(), qt.data(), r.data());
+    problem.interior(p.data(), g.y(i), q.data(), qt.data(), r.data());
     const bool at_wall = (i == 0 || i == g.N);
     if (at_wall) problem.wall(i == 0 ? -1 : +1, p.data(), q.data(), rw.data());
     for (int row = 0; row < nf; ++row) {
@@ -91,6 +98,9 @@ namespace {
 struct ClassLayout {
   std::vector<std::pair<int, int>> keep;
   std::vector<double> sign;
+  bool mirrored = true;  // false: the whole grid, no mirror images
+  // Whether column (field, node j) adds its mirror image's column.
+  bool adds_mirror(int j, int mid) const { return mirrored && j != mid; }
 };
 
 ClassLayout class_layout(const PdeProblem& problem, int N, Symmetry s) {
@@ -98,6 +108,13 @@ ClassLayout class_layout(const PdeProblem& problem, int N, Symmetry s) {
   const auto fields = problem.fields();
   ClassLayout c;
   c.sign.resize(nf);
+  if (!problem.mirror_symmetric()) {
+    c.mirrored = false;
+    if (s == Symmetry::Symmetric)
+      for (int f = 0; f < nf; ++f)
+        for (int i = 0; i <= N; ++i) c.keep.push_back({f, i});
+    return c;
+  }
   for (int f = 0; f < nf; ++f) {
     const bool even = (fields[f].symmetric_parity == Parity::Even) == (s == Symmetry::Symmetric);
     c.sign[f] = even ? 1.0 : -1.0;
@@ -114,7 +131,7 @@ void set_maps(ClassPencil& c, const ClassLayout& layout, int nf, int N) {
   for (int k = 0; k < m; ++k) {
     const auto [f, i] = layout.keep[k];
     c.expand(f * n + i, k) = 1.0;
-    if (i != mid) c.expand(f * n + (N - i), k) = layout.sign[f];
+    if (layout.adds_mirror(i, mid)) c.expand(f * n + (N - i), k) = layout.sign[f];
     c.restrict_rows(k, f * n + i) = 1.0;
   }
 }
@@ -139,7 +156,7 @@ ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int
       const int col = f * n + j, mirror = f * n + (N - j);
       for (int k = 0; k < m; ++k) {
         const int row = keep[k].first * n + keep[k].second;
-        R(k, l) = (j == mid) ? M(row, col) : M(row, col) + sign[f] * M(row, mirror);
+        R(k, l) = layout.adds_mirror(j, mid) ? M(row, col) + sign[f] * M(row, mirror) : M(row, col);
       }
     }
     return R;
@@ -153,8 +170,9 @@ ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int
 
 ClassPencil build_class_pencil(const NodeLinearization& nodes, const PdeProblem& problem, const Grid& grid, Symmetry s) {
   const int N = grid.N, n = N + 1, nf = nodes.n_fields, mid = N / 2;
-  if (nodes.first_node > mid) throw std::invalid_argument("build_class_pencil: the node coefficients start above the centreline");
   const ClassLayout layout = class_layout(problem, N, s);
+  if (nodes.first_node > class_first_node(problem, N))
+    throw std::invalid_argument("build_class_pencil: the node coefficients start above the class's first node");
   const auto& keep = layout.keep;
   const auto& sign = layout.sign;
   const int m = static_cast<int>(keep.size());
@@ -186,7 +204,7 @@ ClassPencil build_class_pencil(const NodeLinearization& nodes, const PdeProblem&
       const int first = static_cast<int>(std::lower_bound(keep.begin(), keep.end(), std::make_pair(f, -1)) - keep.begin());
       for (int l = first; l < m && keep[l].first == f; ++l) {
         const int j = keep[l].second;
-        if (j == mid) {
+        if (!layout.adds_mirror(j, mid)) {
           l0(k, l) = r0[j], l1(k, l) = r1[j], l2(k, l) = r2[j], b(k, l) = rb[j];
         } else {
           const int jm = N - j;

@@ -44,7 +44,7 @@ PencilCache::Entry& PencilCache::store(const std::vector<double>& kp, BaseState 
   }
   order_.push_back(kp);
   Entry& e = entries_[kp];
-  e.nodes = linearize_nodes(system_, st, 0, system_.grid().N / 2);  // only ever built into a class
+  e.nodes = linearize_nodes(system_, st, 0, class_first_node(problem_, system_.grid().N));  // only ever built into a class
   e.state = std::move(st);
   e.derivatives = factor(e.state);
   warm_ = e.state;
@@ -147,7 +147,7 @@ ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmet
   moved.x = st.x + h * t;
   moved.p[k] += h;
   moved.p = system_.with_unknowns(moved.x, moved.p);
-  return build_class_pencil(linearize_nodes(system_, moved, 0, system_.grid().N / 2), problem_, system_.grid(), s);
+  return build_class_pencil(linearize_nodes(system_, moved, 0, class_first_node(problem_, system_.grid().N)), problem_, system_.grid(), s);
 }
 
 }  // namespace nc

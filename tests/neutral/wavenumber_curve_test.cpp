@@ -16,7 +16,7 @@ namespace {
 // The symmetric branch of plane Poiseuille flow from alpha = 1.02 (Re guess 5800), Re up to 2e4.
 WavenumberCurveOptions poiseuille_options(const Symmetry* s, double K_min, double K_max) {
   WavenumberCurveOptions o;
-  o.mu = poiseuille::kRe;
+  o.solve_for = "Re";
   o.K = 1.02;
   o.only = s;
   o.K_min = K_min;
@@ -72,7 +72,7 @@ TEST(WavenumberCurve, RayleighBenardSingleValued) {
   const rayleigh_benard::RayleighBenard problem;
   const Grid grid = make_chebyshev_grid(24);
   WavenumberCurveOptions o;
-  o.mu = rayleigh_benard::kRa;
+  o.solve_for = "Ra";
   o.K = 3.1;
   o.K_min = 2;
   o.K_max = 4.5;
@@ -101,14 +101,15 @@ void expect_row_estimates_bound_true_errors(const PdeProblem& problem, const Gri
                                             const WavenumberCurveOptions& o) {
   const WavenumberCurve c = trace_wavenumber_curve(problem, grid, p, o);
   ASSERT_TRUE(c.complete) << c.message;
-  const std::vector<FixedKError> est = estimate_wavenumber_curve_errors(problem, grid, p, o.mu, c);
+  const int mu = problem.param_index(o.solve_for);
+  const std::vector<FixedKError> est = estimate_wavenumber_curve_errors(problem, grid, p, mu, c);
   ASSERT_EQ(est.size(), c.points.size());
-  NeutralPointChecker fine(problem, make_chebyshev_grid(96), p, o.mu, true);
+  NeutralPointChecker fine(problem, make_chebyshev_grid(96), p, mu, true);
   double lo = HUGE_VAL, hi = 0;
   for (size_t i = 0; i < c.points.size(); ++i) {
     const auto& r = c.points[i];
     std::vector<double> q = p;
-    q[o.mu] = r.mu;
+    q[mu] = r.mu;
     const CheckedPoint f = fine.holding(0, c.symmetry, q, r.omega, r.K, est[i].of_K ? 1 : 2);
     ASSERT_TRUE(f.converged) << f.message;
     const double true_error = est[i].of_K ? std::abs(r.K - f.K) / f.K : std::abs(r.mu - f.mu) / f.mu;
@@ -132,7 +133,7 @@ TEST(WavenumberCurve, PlanePoiseuilleRowEstimatesBoundTheirTrueErrors) {
 // Rayleigh-Benard, rigid plates, Pr = 1, at Chebyshev N = 12, k from 2 to 4.5.
 TEST(WavenumberCurve, RayleighBenardRowEstimatesBoundTheirTrueErrors) {
   WavenumberCurveOptions o;
-  o.mu = rayleigh_benard::kRa;
+  o.solve_for = "Ra";
   o.K = 3.1;
   o.K_min = 2;
   o.K_max = 4.5;

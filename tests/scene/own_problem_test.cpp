@@ -27,6 +27,8 @@
 #include "neutral/core/registry.hpp"
 #include "neutral/scene/scene.hpp"
 #include "scene/result_files.hpp"
+#include "scene/run_in_process.hpp"
+#include "scene/swift_hohenberg_base.hpp"
 
 namespace fs = std::filesystem;
 using namespace nc;
@@ -34,22 +36,16 @@ using namespace nc::result_files;
 
 namespace {
 
-class SwiftHohenbergChannel : public ProblemModel<SwiftHohenbergChannel> {
+class SwiftHohenbergChannel : public nc::testing::SwiftHohenbergBase<SwiftHohenbergChannel> {
  public:
   enum Param { kR = 0, kD, kU };
   std::string name() const override { return "swift_hohenberg_channel"; }
   std::string citation() const override { return "tests/scene/own_problem_test.cpp (a known spectrum)"; }
-  std::vector<FieldInfo> fields() const override { return {{"u", Parity::Even}, {"w", Parity::Even}}; }
   std::vector<ParamInfo> parameters() const override {
     return {{"r", ParamRole::State, 5.0, {0.0, 1e6, false, true}, "growth of the linear term"},
             {"D", ParamRole::Material, 1.0, {0.0, 100.0, false, true}, "diffusivity across the channel"},
             {"U", ParamRole::Material, 1.0, {-100.0, 100.0, true, true}, "advection speed along the channel"}};
   }
-  std::vector<int> wall_rows() const override { return {0, 1}; }
-  std::vector<std::string> base_fields() const override { return {"u"}; }
-  std::vector<int> base_rows() const override { return {0}; }
-  std::vector<BaseConstraint> base_constraints() const override { return {}; }
-  void base_guess(double*, double, double* b) const override { b[0] = 0; }
   std::vector<std::pair<std::string, double>> base_summary(const double*, const std::vector<std::vector<double>>& q,
                                                            const std::vector<double>& w) const override {
     return {{"u_center", q[0][w.size() / 2]}};
@@ -58,56 +54,19 @@ class SwiftHohenbergChannel : public ProblemModel<SwiftHohenbergChannel> {
   void interior_t(const S* p, const Jet<S>* q, const S* q_t, S* r) const {
     const Jet<S>&u = q[0], &w = q[1];
     r[0] = (p[kR] * u - (dX(dX(w)) + 4.0 * w) + p[kD] * dY(dY(u)) - p[kU] * dX(u)).v - q_t[0];
-    r[1] = (w - (dX(dX(u)) + 4.0 * u)).v;
+    r[1] = w_row(q);
   }
-  template <class S>
-  void wall_t(int, const S*, const Jet<S>* q, S* r) const {
-    r[0] = q[0].v;
-    r[1] = q[1].v;
-  }
-  template <class S>
-  void base_to_full_t(const S*, const Jet<S>* b, Jet<S>* q) const {
-    q[0] = b[0];
-    q[1] = 4.0 * b[0];  // w = u_XX + 4 u, X-independent
-  }
-  template <class S>
-  S constraint_integrand_t(int, const S*, const Jet<S>*) const { return S(0); }
 };
 
-Presentation shown() {
-  Presentation s;
-  s.profile_fields = {"u"};
-  s.sweep_columns = {"r", "u_center"};
-  s.along = "D";
-  s.solve_for = "r";
-  s.map_x = "K";
-  s.map_y = "r";
-  return s;
-}
-
-const bool registered = register_problem("swift_hohenberg_channel", [] { return std::make_unique<SwiftHohenbergChannel>(); }, shown());
+const bool registered = register_problem("swift_hohenberg_channel", [] { return std::make_unique<SwiftHohenbergChannel>(); },
+                                         nc::testing::swift_hohenberg_presentation({"r", "u_center"}));
 
 double growth(double r, double D, double K, int n = 1) { return r - std::pow(4 - K * K, 2) - D * std::pow(n * M_PI, 2); }
 
 // Runs tests/scene/own_problem/STEM.yaml in this process, as the tool would; returns its directory.
 fs::path run_own(const std::string& stem, const std::vector<std::string>& sets = {}) {
-  const std::string yaml = std::string(NEUTRAL_SOURCE_DIR) + "/tests/scene/own_problem/" + stem + ".yaml";
-  const SceneInput in = read_scene(yaml, sets);
-  const fs::path dir = fs::temp_directory_path() / ("neutral_own_problem_" + stem);
-  fs::remove_all(dir);
-  OutputDir out(dir.string());
-  out.open();
-  std::ostringstream log;
-  int status = -1;
-  try {
-    status = find_scene_kind(in.kind)->run(in, out, log);
-    out.commit();
-  } catch (const std::exception& e) {
-    out.discard();
-    ADD_FAILURE() << stem << ": " << e.what() << "\n" << log.str();
-  }
-  EXPECT_EQ(status, 0) << stem << "\n" << log.str();
-  return dir;
+  return nc::testing::run_in_process(std::string(NEUTRAL_SOURCE_DIR) + "/tests/scene/own_problem/" + stem + ".yaml",
+                                     "own_problem_" + stem, sets);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "neutral/neutral/growth_map.hpp"
 #include "neutral/stability/dispersion.hpp"
 #include "neutral/stability/stability_point.hpp"
 
@@ -48,4 +49,25 @@ TEST(AnalyticSpectrum, AdvectionDiffusionEigenvaluesToRoundOff) {
       EXPECT_LT(std::abs(modes[j].omega - exact), 1e-9 * std::abs(exact)) << "m = " << m;
     }
   }
+}
+
+// The growth map (growth_map.hpp) called without a scene, on a (K, c) grid: each point the least
+// stable mode at its K, Omega = -pi^2 - K^2 - i c K (m = 1, class S), in rows of c.
+TEST(AnalyticSpectrum, GrowthMapOnAWavenumberAxis) {
+  AdvectionDiffusion problem;
+  MapAxis K, c;
+  K.column = "K", K.lo = 0.5, K.hi = 1.5, K.n = 3;
+  c.column = "c", c.param = 0, c.lo = -1, c.hi = 2, c.n = 2;
+  CaseOptions serial;
+  serial.threads = 1;
+  const std::vector<MapCell> cells = growth_map(problem, make_chebyshev_grid(24), {2.5}, K, c, {}, serial);
+  ASSERT_EQ(cells.size(), 6u);
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const MapCell& m = cells[j * 3 + i];
+      EXPECT_EQ(m.x, K.value(i));
+      EXPECT_EQ(m.y, c.value(j));
+      EXPECT_NEAR(m.growth, -M_PI * M_PI - m.x * m.x, 1e-9 * M_PI * M_PI);
+      EXPECT_EQ(m.symmetry, 'S');
+    }
 }

@@ -80,7 +80,7 @@ TEST(Pencil, MatchesFiniteDifferencesOfTheNonlinearResidual) {
         }
         r.assign(nf, 0.0);
         std::vector<double> rw(nf, 0.0);
-        problem.interior(f.state.p.data(), jets.data(), qt.data(), r.data());
+        problem.interior(f.state.p.data(), g.y(i), jets.data(), qt.data(), r.data());
         if (i == 0 || i == g.N) {
           problem.wall(i == 0 ? -1 : 1, f.state.p.data(), jets.data(), rw.data());
           for (int row : problem.wall_rows()) r[row] = rw[row];

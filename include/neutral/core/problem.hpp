@@ -4,10 +4,11 @@
 // A problem is a system of n_fields PDEs in (tau, X, Y) on the channel Y in [-1/2, 1/2],
 // written once as a residual templated on the scalar type:
 //
-//     r_f(q, dq/dtau; p) = 0,   f = 0 .. n_fields-1,
+//     r_f(q, dq/dtau; p, Y) = 0,   f = 0 .. n_fields-1,
 //
-// with q a Jet (value and X, Y derivatives to second order) per field and p the parameter
-// vector. Row f belongs to field f. At each wall a declared subset of the rows is replaced by
+// with q a Jet (value and X, Y derivatives to second order) per field, p the parameter
+// vector and Y the point (a residual that does not need it omits the argument). Row f belongs
+// to field f. At each wall a declared subset of the rows is replaced by
 // boundary conditions; the other rows keep the PDE up to the wall.
 //
 // The steady, X-independent base state solves a subset of the rows (base_rows) for a smaller
@@ -19,6 +20,8 @@
 // never writes a Jacobian.
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Sacado.hpp>
@@ -81,9 +84,15 @@ class PdeProblem {
   virtual std::vector<FieldInfo> fields() const = 0;
   virtual std::vector<ParamInfo> parameters() const = 0;
 
-  // Interior residual, all rows.
-  virtual void interior(const double* p, const Jet<double>* q, const double* q_t, double* r) const = 0;
-  virtual void interior(const Fad* p, const Jet<Fad>* q, const Fad* q_t, Fad* r) const = 0;
+  // Whether the problem is symmetric under Y -> -Y (equations, walls and base state). If so the
+  // engine splits every spectrum into the classes S and A on the half grid (fields() gives the
+  // parities); if not, the spectrum is one class, the whole grid, reported as class S, and
+  // fields()' parities are not read.
+  virtual bool mirror_symmetric() const { return true; }
+
+  // Interior residual at Y, all rows.
+  virtual void interior(const double* p, double Y, const Jet<double>* q, const double* q_t, double* r) const = 0;
+  virtual void interior(const Fad* p, double Y, const Jet<Fad>* q, const Fad* q_t, Fad* r) const = 0;
   // Wall residual at side = -1 (Y = -1/2) or +1 (Y = +1/2); rows not in wall_rows() are ignored.
   virtual std::vector<int> wall_rows() const = 0;
   // Where the wall conditions sit in the stability problem. Variant 0 puts the condition of
@@ -117,14 +126,25 @@ class PdeProblem {
   int param_index(const std::string& name) const;
 };
 
+namespace detail {
+// Whether Derived's interior_t takes the point Y: interior_t(p, Y, q, q_t, r).
+template <class Derived, class S, class = void>
+struct interior_takes_y : std::false_type {};
+template <class Derived, class S>
+struct interior_takes_y<Derived, S,
+                        std::void_t<decltype(std::declval<const Derived&>().interior_t(
+                            std::declval<const S*>(), 0.0, std::declval<const Jet<S>*>(), std::declval<const S*>(),
+                            std::declval<S*>()))>> : std::true_type {};
+}  // namespace detail
+
 // Implements the virtual double/Fad pairs of PdeProblem from one set of member templates in
-// Derived: interior_t, wall_t, base_to_full_t, constraint_integrand_t. The residual is written
-// once.
+// Derived: interior_t (with or without Y), wall_t, base_to_full_t, constraint_integrand_t. The
+// residual is written once.
 template <class Derived>
 class ProblemModel : public PdeProblem {
  public:
-  void interior(const double* p, const Jet<double>* q, const double* q_t, double* r) const override { self().interior_t(p, q, q_t, r); }
-  void interior(const Fad* p, const Jet<Fad>* q, const Fad* q_t, Fad* r) const override { self().interior_t(p, q, q_t, r); }
+  void interior(const double* p, double Y, const Jet<double>* q, const double* q_t, double* r) const override { call_interior(p, Y, q, q_t, r); }
+  void interior(const Fad* p, double Y, const Jet<Fad>* q, const Fad* q_t, Fad* r) const override { call_interior(p, Y, q, q_t, r); }
   void wall(int side, const double* p, const Jet<double>* q, double* r) const override { self().wall_t(side, p, q, r); }
   void wall(int side, const Fad* p, const Jet<Fad>* q, Fad* r) const override { self().wall_t(side, p, q, r); }
   void base_to_full(const double* p, const Jet<double>* b, Jet<double>* q) const override { self().base_to_full_t(p, b, q); }
@@ -134,6 +154,13 @@ class ProblemModel : public PdeProblem {
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
+  template <class S>
+  void call_interior(const S* p, double Y, const Jet<S>* q, const S* q_t, S* r) const {
+    if constexpr (detail::interior_takes_y<Derived, S>::value)
+      self().interior_t(p, Y, q, q_t, r);
+    else
+      self().interior_t(p, q, q_t, r);
+  }
 };
 
 }  // namespace nc

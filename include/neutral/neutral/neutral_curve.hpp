@@ -56,7 +56,9 @@ struct NeutralCurve;
 enum class TraceEvent { Row, Audit, Discard };
 
 struct TraceOptions {
-  int along = 0, mu = 0;            // parameter indices
+  // The plane by parameter name (lenses, as the scene's neutral.along and neutral.solve_for):
+  // traced along `along`, solved for `solve_for`; the tracer resolves them once (trace_plane).
+  std::string along, solve_for;
   double from = 0, to = 0;          // range of `along`
   double mu_min = 5, mu_max = 60;   // where to look for the first boundary point
   double chunk = 0.05;              // audits every `chunk` in `along`
@@ -85,6 +87,14 @@ struct NeutralCurve {
   // competitors at the rows, and the whole trace (the rest is the traced branch's own solves).
   double scan_cpu = 0, competitor_cpu = 0, total_cpu = 0;
 };
+
+// The parameter indices of the options' plane in `problem`, resolved once by name: the hot
+// loops index the parameter vector. Throws std::invalid_argument naming a parameter the
+// problem lacks, or the same parameter twice.
+struct TracePlane {
+  int along = 0, mu = 0;
+};
+TracePlane trace_plane(const PdeProblem& problem, const TraceOptions& options);
 
 NeutralCurve trace_neutral_curve(const PdeProblem& problem, const Grid& grid, std::vector<double> p,
                                  const TraceOptions& options);

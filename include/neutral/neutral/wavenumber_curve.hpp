@@ -21,7 +21,7 @@
 namespace nc {
 
 struct WavenumberCurveOptions {
-  int mu = 0;                       // index of the parameter solved for (Re, Ra)
+  std::string solve_for;            // the parameter solved for, by name (Re, Ra)
   double K = 1;                     // the wavenumber of the first point (p[mu] its guess)
   const Symmetry* only = nullptr;   // the class of the branch (else the least stable at K)
   double K_min = 0.1, K_max = 10;   // range of K

@@ -54,13 +54,20 @@ NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& sta
 
 // Symmetry classes under Y -> -Y: Symmetric (fields with their declared parity, e.g. the
 // symmetric density waves of granular flow: u, nu, T even, v odd) and Antisymmetric (all
-// parities flipped).
+// parities flipped). A problem without the symmetry (PdeProblem::mirror_symmetric() false)
+// has one class, the whole grid, under the name Symmetric, and an empty Antisymmetric class:
+// every loop over the two classes then sees the one.
 enum class Symmetry { Symmetric, Antisymmetric };
 char symmetry_code(Symmetry s);  // 'S' or 'A'
+// The classes that hold modes: S and A, or S alone for a problem without the symmetry.
+std::vector<Symmetry> symmetry_classes(const PdeProblem& problem);
+// The lowest node a class pencil reads: the centreline N/2 (half grid), or 0 without the symmetry.
+int class_first_node(const PdeProblem& problem, int N);
 
 // The restriction of the pencil to one symmetry class on the half grid Y >= 0: unknowns and
 // rows at nodes N/2..N, except the centreline node of fields odd in that class (zero there).
-// expand maps half-grid unknowns to the whole grid.
+// expand maps half-grid unknowns to the whole grid. Without the symmetry the one class is the
+// whole pencil (expand the identity).
 struct ClassPencil {
   Symmetry symmetry;
   Pencil pencil;

@@ -30,7 +30,7 @@ TEST(GranularBaseState, ExactIdentities) {
     const auto c = closures(st.p.data(), jets[i][kNu]);
     EXPECT_NEAR(c.f1.v * jets[i][kT].v, 1.0, 1e-14);
     std::vector<double> r(4), qt(4, 0.0);
-    problem.interior(st.p.data(), jets[i].data(), qt.data(), r.data());
+    problem.interior(st.p.data(), s.grid().y(i), jets[i].data(), qt.data(), r.data());
     EXPECT_NEAR(r[kV], 0.0, 1e-11) << "y-momentum at node " << i;
     EXPECT_NEAR(r[kNu], 0.0, 1e-15) << "continuity at node " << i;
     mass += s.grid().w(i) * jets[i][kNu].v;
