@@ -9,7 +9,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "scene/result_files.hpp"
 #include "scene/run_in_process.hpp"
@@ -24,19 +26,35 @@ fs::path run_text(const std::string& tag, const std::string& text) {
   std::ofstream(yaml) << text << "output: {plot: false}\n";
   return nc::testing::run_in_process(yaml.string(), "verification_" + tag);
 }
+// summary.json of a base state of `problem` at its defaults, N = 16.
+nlohmann::json base_summary(const std::string& tag, const std::string& problem) {
+  return read_json(run_text(tag, "scene: base_state\nproblem: " + problem + "\ndiscretization: {N: 16}\n") / "summary.json");
+}
+// sweep.csv of a base sweep of `problem` in `parameter` from `from` to `to`, N = 16.
+std::vector<std::map<std::string, std::string>> sweep_rows(const std::string& tag, const std::string& problem,
+                                                           const std::string& parameter, int from, int to, int step) {
+  return read_csv(run_text(tag, "scene: base_sweep\nproblem: " + problem + "\nsweep: {parameter: " + parameter +
+                                    ", from: " + std::to_string(from) + ", to: " + std::to_string(to) + ", max_step: " +
+                                    std::to_string(step) + "}\ndiscretization: {N: 16}\n") /
+                  "sweep.csv");
+}
+// The dominant mode of a dispersion scene of `problem` at `state`, K in [K_min, K_max], N.
+nlohmann::json dominant(const std::string& tag, const std::string& problem, const std::string& state, double K_min,
+                        double K_max, int N) {
+  return read_json(run_text(tag, "scene: dispersion\nproblem: " + problem + "\nstate: {" + state + "}\ndispersion: {K_min: " +
+                                     std::to_string(K_min) + ", K_max: " + std::to_string(K_max) +
+                                     ", n_K: 5, modes: 2}\ndiscretization: {N: " + std::to_string(N) + "}\n") /
+                   "dominant.json");
+}
 }  // namespace
 
 // U = 1 - 4 Y^2 (1 - y^2 on y = 2 Y): centreline 1, mean 2/3, for every Re of the sweep (to
 // the 10 significant digits of sweep.csv).
 TEST(VerificationProblems, PlanePoiseuilleBaseStateAndSweep) {
-  const auto b = read_json(run_text("pp_base", "scene: base_state\nproblem: plane_poiseuille\ndiscretization: {N: 16}\n") /
-                           "summary.json");
+  const auto b = base_summary("pp_base", "plane_poiseuille");
   EXPECT_NEAR(b["u_center"].get<double>(), 1, 1e-12);
   EXPECT_NEAR(b["ubar"].get<double>(), 2.0 / 3, 1e-12);
-  const auto rows = read_csv(run_text("pp_sweep",
-                                      "scene: base_sweep\nproblem: plane_poiseuille\nsweep: {parameter: Re, from: 1000, to: 3000, "
-                                      "max_step: 1000}\ndiscretization: {N: 16}\n") /
-                             "sweep.csv");
+  const auto rows = sweep_rows("pp_sweep", "plane_poiseuille", "Re", 1000, 3000, 1000);
   ASSERT_GE(rows.size(), 2u);
   for (const auto& r : rows) EXPECT_NEAR(cell(r, "ubar"), 2.0 / 3, 1e-10) << r.at("Re");
   EXPECT_NEAR(cell(rows.back(), "Re"), 3000, 1e-9);
@@ -46,10 +64,7 @@ TEST(VerificationProblems, PlanePoiseuilleBaseStateAndSweep) {
 // symmetric Tollmien-Schlichting wave, neutral to 1e-5 (Re_c = 5772.2218 at N = 64) with
 // c = 0.264 at alpha = 1.0206. (dominant.json names them K and speed, not alpha and c.)
 TEST(VerificationProblems, PlanePoiseuilleDispersion) {
-  const auto j = read_json(run_text("pp_dispersion",
-                                    "scene: dispersion\nproblem: plane_poiseuille\nstate: {Re: 5772.22}\n"
-                                    "dispersion: {K_min: 0.9, K_max: 1.1, n_K: 5, modes: 2}\ndiscretization: {N: 64}\n") /
-                           "dominant.json");
+  const auto j = dominant("pp_dispersion", "plane_poiseuille", "Re: 5772.22", 0.9, 1.1, 64);
   EXPECT_LT(std::abs(j["growth"].get<double>()), 1e-5);
   EXPECT_NEAR(j["K"].get<double>(), 1.0206, 1e-3);
   EXPECT_NEAR(j["speed"].get<double>(), 0.264, 5e-4);
@@ -58,14 +73,10 @@ TEST(VerificationProblems, PlanePoiseuilleDispersion) {
 
 // Conduction: T = -z, so T = 1/2 at the hot plate and -1/2 at the cold one, for every Ra.
 TEST(VerificationProblems, RayleighBenardBaseStateAndSweep) {
-  const auto b = read_json(run_text("rb_base", "scene: base_state\nproblem: rayleigh_benard\ndiscretization: {N: 16}\n") /
-                           "summary.json");
+  const auto b = base_summary("rb_base", "rayleigh_benard");
   EXPECT_NEAR(b["T_bottom"].get<double>(), 0.5, 1e-12);
   EXPECT_NEAR(b["T_top"].get<double>(), -0.5, 1e-12);
-  const auto rows = read_csv(run_text("rb_sweep",
-                                      "scene: base_sweep\nproblem: rayleigh_benard\nsweep: {parameter: Ra, from: 1000, to: 2000, "
-                                      "max_step: 500}\ndiscretization: {N: 16}\n") /
-                             "sweep.csv");
+  const auto rows = sweep_rows("rb_sweep", "rayleigh_benard", "Ra", 1000, 2000, 500);
   ASSERT_GE(rows.size(), 2u);
   EXPECT_NEAR(cell(rows.back(), "Ra"), 2000, 1e-9);
 }
@@ -73,10 +84,7 @@ TEST(VerificationProblems, RayleighBenardBaseStateAndSweep) {
 // At (Ra, k) = (1707.762, 3.1163) the onset is neutral and stationary (Reid & Harris 1958):
 // growth within 1e-5 of 0 (Ra_c = 1707.7618 at N = 32), frequency 0.
 TEST(VerificationProblems, RayleighBenardDispersionAndEigenfunction) {
-  const auto j = read_json(run_text("rb_dispersion",
-                                    "scene: dispersion\nproblem: rayleigh_benard\nstate: {Ra: 1707.762}\n"
-                                    "dispersion: {K_min: 3.0, K_max: 3.2, n_K: 5, modes: 2}\ndiscretization: {N: 32}\n") /
-                           "dominant.json");
+  const auto j = dominant("rb_dispersion", "rayleigh_benard", "Ra: 1707.762", 3.0, 3.2, 32);
   EXPECT_LT(std::abs(j["growth"].get<double>()), 1e-5);
   EXPECT_NEAR(j["K"].get<double>(), 3.1163, 1e-3);
   EXPECT_LT(std::abs(j["frequency"].get<double>()), 1e-9);
@@ -94,9 +102,8 @@ TEST(VerificationProblems, RayleighBenardDispersionAndEigenfunction) {
 // A (k, Ra) map around the critical point: stable at Ra = 1650, unstable at 1770 near k_c,
 // whatever the k of the grid (Ra_c(k) < 1770 for k in [2.8, 3.4]).
 TEST(VerificationProblems, RayleighBenardContourMap) {
-  const auto rows = read_csv(run_text("rb_map",
-                                      "scene: contour_map\nproblem: rayleigh_benard\nmap: {x: k, x_min: 2.8, x_max: 3.4, n_x: 3, "
-                                      "y: Ra, y_min: 1650, y_max: 1770, n_y: 2, threads: 1}\ndiscretization: {N: 24}\n") /
+  const std::string map = "map: {x: k, x_min: 2.8, x_max: 3.4, n_x: 3, y: Ra, y_min: 1650, y_max: 1770, n_y: 2, threads: 1}";
+  const auto rows = read_csv(run_text("rb_map", "scene: contour_map\nproblem: rayleigh_benard\n" + map + "\ndiscretization: {N: 24}\n") /
                              "contour_map.csv");
   ASSERT_EQ(rows.size(), 6u);
   for (const auto& r : rows) EXPECT_EQ(cell(r, "growth") > 0, cell(r, "Ra") > 1700) << r.at("k") << " " << r.at("Ra");
@@ -106,10 +113,10 @@ TEST(VerificationProblems, RayleighBenardContourMap) {
 // k = 3.1163 along the whole trace (Chandrasekhar 1961, ch. II): 1707.761777 at N = 24 (the
 // column is K in neutral_curve.csv, whatever the problem calls it).
 TEST(VerificationProblems, RayleighBenardNeutralCurveInPr) {
-  const auto rows = read_csv(run_text("rb_neutral",
-                                      "scene: neutral_curve\nproblem: rayleigh_benard\nneutral: {along: Pr, solve_for: Ra, from: 1, "
-                                      "to: 2, mu_min: 1000, mu_max: 3000, K_min: 1, K_max: 8, n_K: 12}\ndiscretization: {N: 24}\n") /
-                             "neutral_curve.csv");
+  const std::string neutral =
+      "neutral: {along: Pr, solve_for: Ra, from: 1, to: 2, mu_min: 1000, mu_max: 3000, K_min: 1, K_max: 8, n_K: 12}";
+  const fs::path out = run_text("rb_neutral", "scene: neutral_curve\nproblem: rayleigh_benard\n" + neutral + "\ndiscretization: {N: 24}\n");
+  const auto rows = read_csv(out / "neutral_curve.csv");
   ASSERT_GE(rows.size(), 2u);
   EXPECT_NEAR(cell(rows.front(), "Pr"), 1, 1e-12);
   EXPECT_NEAR(cell(rows.back(), "Pr"), 2, 1e-12);
