@@ -218,7 +218,8 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
                                   const TraceOptions& o, const NeutralCurve& curve) {
   const auto t0 = std::chrono::steady_clock::now();
   CurveErrors out;
-  NeutralPointChecker ch(problem, grid, p, o.mu);
+  const TracePlane plane = trace_plane(problem, o);
+  NeutralPointChecker ch(problem, grid, p, plane.mu);
   out.check_N = ch.check_grid().N;
   const auto params = problem.parameters();
   const size_t n = curve.points.size();
@@ -226,8 +227,8 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
   for (size_t i = 0; i < n; ++i) {
     const CurvePoint& r = curve.points[i];
     std::vector<double> q = p;
-    q[o.along] = r.along;
-    q[o.mu] = r.mu;
+    q[plane.along] = r.along;
+    q[plane.mu] = r.mu;
     CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
     if (!c.converged && r.long_wave) {
       // A long-wave branch leaves an A -> long-wave switch nearly vertically (60 -> 43 over
@@ -236,12 +237,12 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
       // N = 32, the row at 0.3039, check N = 48: a2 < 0 at every width from 55 to 90). Its
       // root at the row's mu exists: the curve shifted by d_along there, by -slope d_along in
       // mu at fixed `along` (slope from the neighbouring row, below).
-      const CheckedPoint at_mu = ch.long_wave(r.branch, q, r.speed, o.along);
+      const CheckedPoint at_mu = ch.long_wave(r.branch, q, r.speed, plane.along);
       if (at_mu.converged) c = at_mu, c.mu = r.mu, shift[i] = at_mu.along - r.along;
     }
     if (!c.converged) {
       std::ostringstream m;
-      m << "error estimate of the row at " << params[o.along].name << " = " << r.along << ", " << params[o.mu].name
+      m << "error estimate of the row at " << o.along << " = " << r.along << ", " << o.solve_for
         << " = " << r.mu << " (" << (r.long_wave ? "long-wave" : "finite K") << ", class " << symmetry_code(r.symmetry)
         << ") on the check grid " << ch.check_grid().describe() << ": " << c.message;
       throw SolveError(m.str());
