@@ -166,6 +166,7 @@ void Figure6Boundary(benchmark::State& state) {
   for (auto _ : state) {
     const WorkCounters& w = work_counters();
     const long l0 = w.linearizations, b0 = w.bordered_lus, d0 = w.dense_spectra, s0 = w.base_solves;
+    const long j0 = w.base_jacobians;
     const NeutralCurve c = trace_neutral_curve(problem, g, nc::testing::granular_params(0.05, 33.3, 0.5), figure6_options());
     state.counters["points"] = static_cast<double>(c.points.size());
     state.counters["audits"] = c.safety_checks;
@@ -173,6 +174,7 @@ void Figure6Boundary(benchmark::State& state) {
     state.counters["bordered_lus"] = static_cast<double>(w.bordered_lus - b0);
     state.counters["dense_spectra"] = static_cast<double>(w.dense_spectra - d0);
     state.counters["base_solves"] = static_cast<double>(w.base_solves - s0);
+    state.counters["base_jacobians"] = static_cast<double>(w.base_jacobians - j0);
     state.counters["scan_cpu_s"] = c.scan_cpu;
     state.counters["competitor_cpu_s"] = c.competitor_cpu;
     state.counters["total_cpu_s"] = c.total_cpu;

@@ -17,6 +17,7 @@ void NeutralSystem::set_parameter(int index, double value) { p_[index] = value; 
 void NeutralSystem::set_borders(const Eigen::VectorXcd& right, const Eigen::VectorXcd& left) {
   c_ = right / right.squaredNorm();
   b_ = left / left.norm();
+  last_.reset();
 }
 
 std::vector<double> NeutralSystem::parameters_at(double mu) const {
@@ -27,7 +28,16 @@ std::vector<double> NeutralSystem::parameters_at(double mu) const {
 
 const Pencil& NeutralSystem::pencil_at(double mu) { return cache_->class_pencil(parameters_at(mu), s_).pencil; }
 
-NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) { return evaluate_at(pencil_at(z(2)), z(0), z(1)); }
+NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) {
+  // LOCA asks for F, then for the Jacobian and dF/dp at the same x, each of which needs the
+  // evaluation there: the last one is kept, keyed by the pencil it was made from (a serial
+  // number: an evicted and re-solved base state is a new pencil), z and the parameters.
+  const ClassPencil& P = cache_->class_pencil(parameters_at(z(2)), s_);
+  if (last_ && last_serial_ == P.serial && last_z_ == z && last_p_ == p_) return *last_;
+  last_ = std::make_shared<NeutralEvaluation>(evaluate_at(P.pencil, z(0), z(1)));
+  last_serial_ = P.serial, last_z_ = z, last_p_ = p_;
+  return *last_;
+}
 
 NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, double K) const {
   BorderedSolve b = bordered_solve(P, cd(0, omega), K, b_, c_);
@@ -85,7 +95,7 @@ class Substitution {
     rhs.head(m) = Ms_phi;
     const Eigen::VectorXcd x_s = at_.lu->solve(rhs);
     rhs.head(m) = MsH_psi;
-    const Eigen::VectorXcd y_s = at_.lu->adjoint().solve(rhs);  // evaluated whole: Eigen has no block of it
+    const Eigen::VectorXcd y_s = adjoint_solve(*at_.lu, rhs);
     const Eigen::VectorXcd phi_s = -x_s.head(m), psi_s = -y_s.head(m);
     ChangeResult r;
     r.g = -at_.psi.dot(Ms_phi);
@@ -106,8 +116,7 @@ class Substitution {
 
 // Row 2, columns 0-1, exact (M_omega = -i B, M_K = L_K, (L_K)_K = 2 L2), instead of an LU
 // per difference.
-void exact_third_row(const Pencil& P, double K, const NeutralEvaluation& at, Eigen::Matrix3d& J) {
-  const Substitution sub(P, K, at);
+void exact_third_row(const Pencil& P, const NeutralEvaluation& at, const Substitution& sub, Eigen::Matrix3d& J) {
   const cd i_unit(0, 1);
   const Eigen::VectorXcd LKH_psi = sub.LK().adjoint() * at.psi, BH_psi = P.B.transpose() * at.psi;
   J(2, 0) = sub.along(-i_unit * sub.B_phi(), i_unit * BH_psi, nullptr, nullptr).omega_K.real();
@@ -128,20 +137,25 @@ struct PencilProducts {
     LK_v = L1_v + (2.0 * K) * L2_v;
   }
 };
-}  // namespace
 
-Eigen::Vector3d NeutralSystem::parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
-  // The pencil's change along the tangent, one-sided with parameter_column's h; F's derivative
-  // along it by back-substitution with `at`'s LU instead of the moved pencil's own LU.
-  const std::vector<double> p = parameters_at(z(2));
+// The pencil's change along the tangent, one-sided with parameter_column's h (p: the
+// parameters at z); F's derivative along it by back-substitution with `at`'s LU (in sub)
+// instead of the moved pencil's own LU.
+Eigen::Vector3d substituted_column(PencilCache& cache, const std::vector<double>& p, Symmetry s, const Pencil& P,
+                                   const Eigen::Vector3d& z, const NeutralEvaluation& at, int k, const Substitution& sub) {
   const double h = 1e-7 * std::max(1.0, std::abs(p[k])), K = z(1);
-  const ClassPencil moved = cache_->moved_class_pencil(p, s_, k, h);
-  const Pencil& P = pencil_at(z(2));
+  const ClassPencil moved = cache.moved_class_pencil(p, s, k, h);
   const cd Omega(0, z(0));
   const PencilProducts a(moved.pencil, K, Omega, at.phi, at.psi), b(P, K, Omega, at.phi, at.psi);
   const Eigen::VectorXcd LKs_phi = (a.LK_v - b.LK_v) / h, Bs_phi = (a.B_v - b.B_v) / h;
-  const ChangeResult r = Substitution(P, K, at).along((a.M_v - b.M_v) / h, (a.MH_w - b.MH_w) / h, &LKs_phi, &Bs_phi);
+  const ChangeResult r = sub.along((a.M_v - b.M_v) / h, (a.MH_w - b.MH_w) / h, &LKs_phi, &Bs_phi);
   return Eigen::Vector3d(r.g.real(), r.g.imag(), r.omega_K.real());
+}
+}  // namespace
+
+Eigen::Vector3d NeutralSystem::parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
+  const Pencil& P = pencil_at(z(2));
+  return substituted_column(*cache_, parameters_at(z(2)), s_, P, z, at, k, Substitution(P, z(1), at));
 }
 
 Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {
@@ -187,10 +201,13 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
     if (it == max_iterations) break;
     // Exact omega and K columns, and the parameter column along the base tangent, all by
     // back-substitution: no LU besides the evaluation's.
+    // One Substitution (L_K, L_K phi, B phi) serves the third row and the parameter column.
+    const Pencil& P = pencil_at(z(2));
+    const Substitution sub(P, z(1), e);
     Eigen::Matrix3d J;
-    g_columns(pencil_at(z(2)), z(1), e, J);
-    exact_third_row(pencil_at(z(2)), z(1), e, J);
-    J.col(2) = parameter_column_substituted(z, e, mu_);
+    g_columns(P, z(1), e, J);
+    exact_third_row(P, e, sub, J);
+    J.col(2) = substituted_column(*cache_, parameters_at(z(2)), s_, P, z, e, mu_, sub);
     const Eigen::Vector3d dz = J.partialPivLu().solve(-e.F);
     // Keep K and mu positive, and mu within a factor 1.5 a step: halve a step that would not.
     // (Unbounded, Newton from point A's guess at e_p = 1, where there is no boundary, walked to
@@ -243,7 +260,7 @@ std::pair<Eigen::VectorXcd, Eigen::VectorXcd> eigenvectors_near(const Pencil& P,
   Eigen::VectorXcd right = Eigen::VectorXcd::Ones(P.size()), left = right;
   for (int step = 0; step < 2; ++step) {
     right = lu.solve(B * right);
-    left = lu.adjoint().solve(B.adjoint() * left);
+    left = adjoint_solve(lu, B.adjoint() * left);
     right /= right.norm();
     left /= left.norm();
   }

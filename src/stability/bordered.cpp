@@ -3,6 +3,13 @@
 
 namespace nc {
 
+Eigen::VectorXcd adjoint_solve(const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu, const Eigen::VectorXcd& rhs) {
+  // A = P^-1 L U, so A^H = U^H L^H P: Eigen's own _solve_impl_transposed<true>, step by step.
+  Eigen::VectorXcd x = lu.matrixLU().triangularView<Eigen::Upper>().adjoint().solve(rhs);
+  lu.matrixLU().triangularView<Eigen::UnitLower>().adjoint().solveInPlace(x);
+  return lu.permutationP().transpose() * x;
+}
+
 BorderedSolve bordered_solve(const Pencil& P, cd Omega, double K, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c) {
   const int m = P.size();
   Eigen::MatrixXcd A(m + 1, m + 1);
@@ -17,7 +24,7 @@ BorderedSolve bordered_solve(const Pencil& P, cd Omega, double K, const Eigen::V
   Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + 1);
   rhs(m) = 1.0;
   const Eigen::VectorXcd x = s.lu.solve(rhs);
-  const Eigen::VectorXcd y = s.lu.adjoint().solve(rhs);
+  const Eigen::VectorXcd y = adjoint_solve(s.lu, rhs);
   s.phi = x.head(m);
   s.g = x(m);
   s.psi = y.head(m);

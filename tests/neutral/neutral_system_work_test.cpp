@@ -1,0 +1,80 @@
+// The work a bordered evaluation does, by the process's work counters: what is computed once
+// is not computed again at the same state (issue 9: one neutral point in 10 ms).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "base_fixture.hpp"
+#include "neutral/core/work_counters.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/stability_point.hpp"
+
+using namespace nc;
+using namespace nc::granular;
+using nc::testing::granular_params;
+
+namespace {
+const GranularChannel problem;
+}  // namespace
+
+// adjoint_solve runs Eigen's own three steps on the LU in place instead of on its copy: the
+// same bits as lu.adjoint().solve(), entry by entry, on a random 60 x 60 complex system.
+TEST(AdjointSolve, EqualsEigensAdjointSolveBitForBit) {
+  std::mt19937 gen(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::MatrixXcd A(60, 60);
+  Eigen::VectorXcd b(60);
+  for (int i = 0; i < 60; ++i) {
+    b(i) = cd(n(gen), n(gen));
+    for (int j = 0; j < 60; ++j) A(i, j) = cd(n(gen), n(gen));
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(A);
+  const Eigen::VectorXcd mine = adjoint_solve(lu, b), eigens = lu.adjoint().solve(b);
+  for (int i = 0; i < 60; ++i) EXPECT_EQ(mine(i), eigens(i)) << "entry " << i;
+  EXPECT_LT((A.adjoint() * mine - b).norm(), 1e-10 * b.norm());
+}
+
+// LOCA asks for F, the Jacobian and dF/dp at one x: the second evaluate() there returns the
+// first's result (one bordered LU, not two, and the same F to the bit); new borders or a new z
+// make a new LU.
+TEST(NeutralSystem, EvaluateAtTheSamePointReusesItsLU) {
+  const Grid g = make_chebyshev_grid(24);
+  const auto p = granular_params(0.15, 33.3, 0.5);
+  const StabilityPoint pt(problem, g, p);
+  const Mode m = least_stable(pt.dispersion(), 0.68);
+  const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
+  const Eigenpair& start = nearest_eigenpair(raw, m.omega);
+  NeutralSystem ns(problem, g, p, kWidth, m.symmetry);
+  ns.cache().insert(pt.state());
+  ns.set_borders(start.right, start.left);
+  const Eigen::Vector3d z(m.omega.imag(), 0.68, 33.3);
+  const long lus0 = work_counters().bordered_lus;
+  const NeutralEvaluation a = ns.evaluate(z);
+  const NeutralEvaluation b = ns.evaluate(z);
+  EXPECT_EQ(work_counters().bordered_lus - lus0, 1);
+  EXPECT_EQ(a.F, b.F);
+  ns.evaluate(Eigen::Vector3d(z(0), 0.69, z(2)));
+  EXPECT_EQ(work_counters().bordered_lus - lus0, 2);
+  ns.set_borders(start.right, start.left);
+  const NeutralEvaluation c = ns.evaluate(z);
+  EXPECT_EQ(work_counters().bordered_lus - lus0, 3);
+  EXPECT_EQ(a.F, c.F);  // the same borders again: the same numbers
+}
+
+// A base state's Jacobian is assembled when a tangent or a warm start first needs it, once:
+// inserting a state costs none, its first tangent one, a second tangent (another parameter)
+// none.
+TEST(PencilCache, FactorsTheBaseJacobianOnFirstUseOnly) {
+  const Grid g = make_chebyshev_grid(24);
+  const auto p = granular_params(0.15, 33.3, 0.5);
+  const StabilityPoint pt(problem, g, p);
+  PencilCache cache(problem, g);
+  const long j0 = work_counters().base_jacobians;
+  cache.insert(pt.state());
+  EXPECT_EQ(work_counters().base_jacobians - j0, 0);
+  const Eigen::VectorXd t = cache.tangent(p, kWidth);
+  EXPECT_EQ(work_counters().base_jacobians - j0, 1);
+  cache.tangent(p, kNubar);
+  EXPECT_EQ(work_counters().base_jacobians - j0, 1);
+  EXPECT_GT(t.norm(), 0.0);
+}
