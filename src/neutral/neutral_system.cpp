@@ -1,4 +1,5 @@
 #include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/adjoint_solve.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -17,7 +18,6 @@ void NeutralSystem::set_parameter(int index, double value) { p_[index] = value; 
 void NeutralSystem::set_borders(const Eigen::VectorXcd& right, const Eigen::VectorXcd& left) {
   c_ = right / right.squaredNorm();
   b_ = left / left.norm();
-  last_.reset();
 }
 
 std::vector<double> NeutralSystem::parameters_at(double mu) const {
@@ -28,15 +28,45 @@ std::vector<double> NeutralSystem::parameters_at(double mu) const {
 
 const Pencil& NeutralSystem::pencil_at(double mu) { return cache_->class_pencil(parameters_at(mu), s_).pencil; }
 
+namespace {
+// LOCA asks for F, then for the Jacobian and for dF/dp at the same x, each of which starts from
+// the evaluation there (a bordered LU). An evaluation is a function of the class pencil, z and
+// the borders only, and the pencil of its base state (x, p), class, problem and grid: the last
+// one per thread is kept, keyed by all of these by value (the pencil's address alone could be
+// reused after an eviction), so a hit returns exactly what a new evaluation would.
+struct EvaluationMemo {
+  const PdeProblem* problem = nullptr;
+  const ClassPencil* pencil = nullptr;
+  Symmetry s = Symmetry::Symmetric;
+  Method method = Method::Chebyshev;
+  int fd_order = 0;
+  Eigen::VectorXd y, x;
+  std::vector<double> p;
+  Eigen::Vector3d z;
+  Eigen::VectorXcd b, c;
+  NeutralEvaluation e;
+  bool valid = false;
+};
+thread_local EvaluationMemo memo;
+
+template <class V> bool same(const V& a, const V& b) { return a.size() == b.size() && a == b; }
+}  // namespace
+
 NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) {
-  // LOCA asks for F, then for the Jacobian and dF/dp at the same x, each of which needs the
-  // evaluation there: the last one is kept, keyed by the pencil it was made from (a serial
-  // number: an evicted and re-solved base state is a new pencil), z and the parameters.
-  const ClassPencil& P = cache_->class_pencil(parameters_at(z(2)), s_);
-  if (last_ && last_serial_ == P.serial && last_z_ == z && last_p_ == p_) return *last_;
-  last_ = std::make_shared<NeutralEvaluation>(evaluate_at(P.pencil, z(0), z(1)));
-  last_serial_ = P.serial, last_z_ = z, last_p_ = p_;
-  return *last_;
+  const std::vector<double> p = parameters_at(z(2));
+  const BaseState& state = cache_->at(p).state;
+  const ClassPencil& P = cache_->class_pencil(p, s_);
+  const Grid& g = cache_->system().grid();
+  EvaluationMemo& m = memo;
+  if (m.valid && m.problem == &problem_ && m.pencil == &P && m.s == s_ && m.method == g.method && m.fd_order == g.fd_order &&
+      same(m.y, g.y) && same(m.x, state.x) && m.p == state.p && m.z == z && same(m.b, b_) && same(m.c, c_))
+    return m.e;
+  m.valid = false;
+  m.e = evaluate_at(P.pencil, z(0), z(1));
+  m.problem = &problem_, m.pencil = &P, m.s = s_, m.method = g.method, m.fd_order = g.fd_order;
+  m.y = g.y, m.x = state.x, m.p = state.p, m.z = z, m.b = b_, m.c = c_;
+  m.valid = true;
+  return m.e;
 }
 
 NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, double K) const {

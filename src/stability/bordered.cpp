@@ -1,4 +1,5 @@
 #include "neutral/stability/bordered.hpp"
+#include "neutral/stability/adjoint_solve.hpp"
 #include "neutral/core/work_counters.hpp"
 
 namespace nc {

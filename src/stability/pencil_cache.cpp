@@ -46,28 +46,32 @@ PencilCache::Entry& PencilCache::store(const std::vector<double>& kp, BaseState 
   Entry& e = entries_[kp];
   e.nodes = linearize_nodes(system_, st, 0, system_.grid().N / 2);  // only ever built into a class
   e.state = std::move(st);
-  e.derivatives = fresh_derivatives();
+  e.derivatives = factor(e.state);
   warm_ = e.state;
   warm_derivatives_ = e.derivatives;
   return e;
 }
 
-std::shared_ptr<PencilCache::Derivatives> PencilCache::fresh_derivatives() {
+// The LU is left to factored(), on first use: a state no tangent or warm start needs (a single
+// critical point's last iterate) needs no Jacobian.
+std::shared_ptr<PencilCache::Derivatives> PencilCache::factor(const BaseState&) {
   auto d = std::make_shared<Derivatives>();
   d->dfdp.setZero(system_.size(), problem_.n_params());
   d->have.assign(problem_.n_params(), 0);
   return d;
 }
 
-PencilCache::Derivatives& PencilCache::factored(const BaseState& state, Derivatives& d) const {
-  if (!d.factored) {
+namespace {
+// d with its LU of the base Jacobian at `state`, computed now if not yet (an empty LU).
+PencilCache::Derivatives& factored(const BaseSystem& system, const BaseState& state, PencilCache::Derivatives& d) {
+  if (d.lu.rows() == 0) {
     Eigen::MatrixXd J;
-    system_.jacobian(state.x, state.p, J);
+    system.jacobian(state.x, state.p, J);
     d.lu.compute(J);
-    d.factored = true;
   }
   return d;
 }
+}  // namespace
 
 void PencilCache::fill_columns(const BaseState& state, Derivatives& d, const std::vector<int>& ks) const {
   std::vector<int> missing;
@@ -93,7 +97,7 @@ BaseState PencilCache::warm_solve(const std::vector<double>& p) {
   for (int k : system_.given_parameters())
     if (p[k] != warm_.p[k]) dp(k) = p[k] - warm_.p[k], moved.push_back(k);
   // The columns of parameters that did not move would multiply zeros: not computed.
-  Derivatives& d = factored(warm_, *warm_derivatives_);
+  Derivatives& d = factored(system_, warm_, *warm_derivatives_);
   fill_columns(warm_, d, moved);
   Eigen::VectorXd x = warm_.x + d.lu.solve(-(d.dfdp * dp));
   Eigen::VectorXd f;
@@ -137,16 +141,13 @@ BaseState PencilCache::warm_solve(const std::vector<double>& p) {
 const ClassPencil& PencilCache::class_pencil(const std::vector<double>& p, Symmetry s) {
   Entry& e = at(p);
   auto& c = e.classes[s == Symmetry::Symmetric ? 0 : 1];
-  if (!c) {
-    c = std::make_unique<ClassPencil>(build_class_pencil(e.nodes, problem_, system_.grid(), s));
-    c->serial = ++serials_;
-  }
+  if (!c) c = std::make_unique<ClassPencil>(build_class_pencil(e.nodes, problem_, system_.grid(), s));
   return *c;
 }
 
 Eigen::VectorXd PencilCache::tangent(const std::vector<double>& p, int k) {
   Entry& e = at(p);
-  Derivatives& d = factored(e.state, *e.derivatives);
+  Derivatives& d = factored(system_, e.state, *e.derivatives);
   fill_columns(e.state, d, {k});
   return d.lu.solve(-d.dfdp.col(k));
 }

@@ -7,6 +7,7 @@
 #include "base_fixture.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/adjoint_solve.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 using namespace nc;
@@ -35,8 +36,8 @@ TEST(AdjointSolve, EqualsEigensAdjointSolveBitForBit) {
 }
 
 // LOCA asks for F, the Jacobian and dF/dp at one x: the second evaluate() there returns the
-// first's result (one bordered LU, not two, and the same F to the bit); new borders or a new z
-// make a new LU.
+// first's result (one bordered LU, not two, and the same F to the bit); a new z or new borders
+// make a new LU, and the same borders set again do not.
 TEST(NeutralSystem, EvaluateAtTheSamePointReusesItsLU) {
   const Grid g = make_chebyshev_grid(24);
   const auto p = granular_params(0.15, 33.3, 0.5);
@@ -55,10 +56,16 @@ TEST(NeutralSystem, EvaluateAtTheSamePointReusesItsLU) {
   EXPECT_EQ(a.F, b.F);
   ns.evaluate(Eigen::Vector3d(z(0), 0.69, z(2)));
   EXPECT_EQ(work_counters().bordered_lus - lus0, 2);
-  ns.set_borders(start.right, start.left);
-  const NeutralEvaluation c = ns.evaluate(z);
+  const NeutralEvaluation back = ns.evaluate(z);
   EXPECT_EQ(work_counters().bordered_lus - lus0, 3);
-  EXPECT_EQ(a.F, c.F);  // the same borders again: the same numbers
+  EXPECT_EQ(a.F, back.F);  // a fresh LU at the same point: the same numbers
+  ns.set_borders(start.right, start.left);
+  ns.evaluate(z);
+  EXPECT_EQ(work_counters().bordered_lus - lus0, 3);
+  ns.set_borders(start.right + 0.1 * start.left, start.left);
+  const NeutralEvaluation other = ns.evaluate(z);
+  EXPECT_EQ(work_counters().bordered_lus - lus0, 4);
+  EXPECT_NE(a.F, other.F);
 }
 
 // A base state's Jacobian is assembled when a tangent or a warm start first needs it, once:

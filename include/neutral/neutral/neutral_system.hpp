@@ -93,11 +93,6 @@ class NeutralSystem {
   int mu_;
   Symmetry s_;
   Eigen::VectorXcd b_, c_;
-  // evaluate()'s last result and what it was made from (reset by set_borders).
-  std::shared_ptr<const NeutralEvaluation> last_;
-  unsigned long last_serial_ = 0;
-  Eigen::Vector3d last_z_;
-  std::vector<double> last_p_;
 };
 
 // The critical point of the branch of the least stable mode at the guess (p, K), in class

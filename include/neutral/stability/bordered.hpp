@@ -21,11 +21,6 @@ struct BorderedSolve {
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu;  // of the bordered matrix, for further solves
 };
 
-// x with A^H x = rhs from A's LU. Eigen's lu.adjoint().solve(rhs) nests the decomposition by
-// value, a copy of the whole factorisation per solve; this runs the same three steps (the
-// same triangular solves in the same order, so the same bits) on the LU in place.
-Eigen::VectorXcd adjoint_solve(const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu, const Eigen::VectorXcd& rhs);
-
 BorderedSolve bordered_solve(const Pencil& P, cd Omega, double K, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c);
 
 // The second derivative of the eigenvalue in K at a converged solve (g = 0): with phi_K from

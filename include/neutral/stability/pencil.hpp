@@ -64,7 +64,6 @@ char symmetry_code(Symmetry s);  // 'S' or 'A'
 struct ClassPencil {
   Symmetry symmetry;
   Pencil pencil;
-  unsigned long serial = 0;  // PencilCache's: unique per pencil it builds (0 elsewhere)
   Eigen::MatrixXd expand;   // (n_fields (N+1)) x (reduced size)
   Eigen::MatrixXd restrict_rows;  // reduced rows x full rows (a selection)
 };

@@ -24,7 +24,6 @@ class PencilCache {
   // tangent costs one solve, and a column only the AD of its own direction (a trace moves one
   // or two of the eight parameters).
   struct Derivatives {
-    bool factored = false;   // lu is computed on first use: a state no one steps from needs none
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     Eigen::MatrixXd dfdp;    // size x n_params; column k holds F_{p_k} where have[k]
     std::vector<char> have;
@@ -55,9 +54,7 @@ class PencilCache {
   const PdeProblem& problem_;
   BaseSystem system_;
   std::vector<double> key(const std::vector<double>& p) const;  // p without the base unknowns
-  std::shared_ptr<Derivatives> fresh_derivatives();  // empty: nothing computed yet
-  // d, with its LU of the base Jacobian at `state` computed if not yet.
-  Derivatives& factored(const BaseState& state, Derivatives& d) const;
+  std::shared_ptr<Derivatives> factor(const BaseState& state);
   // F_p's columns `ks` at `state` into d, each computed once (one AD pass for the missing ones).
   void fill_columns(const BaseState& state, Derivatives& d, const std::vector<int>& ks) const;
   Entry& store(const std::vector<double>& kp, BaseState state);
@@ -66,7 +63,6 @@ class PencilCache {
   std::vector<std::vector<double>> order_;  // keys, oldest first: the oldest is evicted
   BaseState warm_;  // the last state solved and its derivatives: the next predictor and chord
   std::shared_ptr<Derivatives> warm_derivatives_;
-  unsigned long serials_ = 0;  // the last ClassPencil::serial given
 };
 
 }  // namespace nc
