@@ -39,16 +39,14 @@ TEST(AdjointSolve, EqualsEigensAdjointSolveBitForBit) {
 // first's result (one bordered LU, not two, and the same F to the bit); a new z or new borders
 // make a new LU, and the same borders set again do not.
 TEST(NeutralSystem, EvaluateAtTheSamePointReusesItsLU) {
+  // Any borders not orthogonal to the null vectors keep the bordered matrix regular: ones.
   const Grid g = make_chebyshev_grid(24);
   const auto p = granular_params(0.15, 33.3, 0.5);
-  const StabilityPoint pt(problem, g, p);
-  const Mode m = least_stable(pt.dispersion(), 0.68);
-  const auto raw = pt.dispersion().raw(0.68, m.symmetry, true);
-  const Eigenpair& start = nearest_eigenpair(raw, m.omega);
-  NeutralSystem ns(problem, g, p, kWidth, m.symmetry);
-  ns.cache().insert(pt.state());
-  ns.set_borders(start.right, start.left);
-  const Eigen::Vector3d z(m.omega.imag(), 0.68, 33.3);
+  NeutralSystem ns(problem, g, p, kWidth, Symmetry::Symmetric);
+  const int m = ns.cache().class_pencil(p, Symmetry::Symmetric).pencil.size();
+  const Eigen::VectorXcd ones = Eigen::VectorXcd::Ones(m), ramp = Eigen::VectorXcd::LinSpaced(m, 1.0, 2.0);
+  const Eigen::Vector3d z(-0.2, 0.68, 33.3);
+  ns.set_borders(ones, ones);
   const long lus0 = work_counters().bordered_lus;
   const NeutralEvaluation a = ns.evaluate(z);
   const NeutralEvaluation b = ns.evaluate(z);
@@ -59,10 +57,10 @@ TEST(NeutralSystem, EvaluateAtTheSamePointReusesItsLU) {
   const NeutralEvaluation back = ns.evaluate(z);
   EXPECT_EQ(work_counters().bordered_lus - lus0, 3);
   EXPECT_EQ(a.F, back.F);  // a fresh LU at the same point: the same numbers
-  ns.set_borders(start.right, start.left);
+  ns.set_borders(ones, ones);
   ns.evaluate(z);
   EXPECT_EQ(work_counters().bordered_lus - lus0, 3);
-  ns.set_borders(start.right + 0.1 * start.left, start.left);
+  ns.set_borders(ramp, ones);
   const NeutralEvaluation other = ns.evaluate(z);
   EXPECT_EQ(work_counters().bordered_lus - lus0, 4);
   EXPECT_NE(a.F, other.F);
