@@ -1,4 +1,5 @@
 #include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/adjoint_solve.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -27,7 +28,46 @@ std::vector<double> NeutralSystem::parameters_at(double mu) const {
 
 const Pencil& NeutralSystem::pencil_at(double mu) { return cache_->class_pencil(parameters_at(mu), s_).pencil; }
 
-NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) { return evaluate_at(pencil_at(z(2)), z(0), z(1)); }
+namespace {
+// LOCA asks for F, then for the Jacobian and for dF/dp at the same x, each of which starts from
+// the evaluation there (a bordered LU). An evaluation is a function of the class pencil, z and
+// the borders only, and the pencil of its base state (x, p), class, problem and grid: the last
+// one per thread is kept, keyed by all of these by value (the pencil's address alone could be
+// reused after an eviction), so a hit returns exactly what a new evaluation would.
+struct EvaluationMemo {
+  const PdeProblem* problem = nullptr;
+  const ClassPencil* pencil = nullptr;
+  Symmetry s = Symmetry::Symmetric;
+  Method method = Method::Chebyshev;
+  int fd_order = 0;
+  Eigen::VectorXd y, x;
+  std::vector<double> p;
+  Eigen::Vector3d z;
+  Eigen::VectorXcd b, c;
+  NeutralEvaluation e;
+  bool valid = false;
+};
+thread_local EvaluationMemo memo;
+
+template <class V> bool same(const V& a, const V& b) { return a.size() == b.size() && a == b; }
+}  // namespace
+
+NeutralEvaluation NeutralSystem::evaluate(const Eigen::Vector3d& z) {
+  const std::vector<double> p = parameters_at(z(2));
+  const BaseState& state = cache_->at(p).state;
+  const ClassPencil& P = cache_->class_pencil(p, s_);
+  const Grid& g = cache_->system().grid();
+  EvaluationMemo& m = memo;
+  if (m.valid && m.problem == &problem_ && m.pencil == &P && m.s == s_ && m.method == g.method && m.fd_order == g.fd_order &&
+      same(m.y, g.y) && same(m.x, state.x) && m.p == state.p && m.z == z && same(m.b, b_) && same(m.c, c_))
+    return m.e;
+  m.valid = false;
+  m.e = evaluate_at(P.pencil, z(0), z(1));
+  m.problem = &problem_, m.pencil = &P, m.s = s_, m.method = g.method, m.fd_order = g.fd_order;
+  m.y = g.y, m.x = state.x, m.p = state.p, m.z = z, m.b = b_, m.c = c_;
+  m.valid = true;
+  return m.e;
+}
 
 NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, double K) const {
   BorderedSolve b = bordered_solve(P, cd(0, omega), K, b_, c_);
@@ -85,7 +125,7 @@ class Substitution {
     rhs.head(m) = Ms_phi;
     const Eigen::VectorXcd x_s = at_.lu->solve(rhs);
     rhs.head(m) = MsH_psi;
-    const Eigen::VectorXcd y_s = at_.lu->adjoint().solve(rhs);  // evaluated whole: Eigen has no block of it
+    const Eigen::VectorXcd y_s = adjoint_solve(*at_.lu, rhs);
     const Eigen::VectorXcd phi_s = -x_s.head(m), psi_s = -y_s.head(m);
     ChangeResult r;
     r.g = -at_.psi.dot(Ms_phi);
@@ -106,8 +146,7 @@ class Substitution {
 
 // Row 2, columns 0-1, exact (M_omega = -i B, M_K = L_K, (L_K)_K = 2 L2), instead of an LU
 // per difference.
-void exact_third_row(const Pencil& P, double K, const NeutralEvaluation& at, Eigen::Matrix3d& J) {
-  const Substitution sub(P, K, at);
+void exact_third_row(const Pencil& P, const NeutralEvaluation& at, const Substitution& sub, Eigen::Matrix3d& J) {
   const cd i_unit(0, 1);
   const Eigen::VectorXcd LKH_psi = sub.LK().adjoint() * at.psi, BH_psi = P.B.transpose() * at.psi;
   J(2, 0) = sub.along(-i_unit * sub.B_phi(), i_unit * BH_psi, nullptr, nullptr).omega_K.real();
@@ -128,20 +167,25 @@ struct PencilProducts {
     LK_v = L1_v + (2.0 * K) * L2_v;
   }
 };
-}  // namespace
 
-Eigen::Vector3d NeutralSystem::parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
-  // The pencil's change along the tangent, one-sided with parameter_column's h; F's derivative
-  // along it by back-substitution with `at`'s LU instead of the moved pencil's own LU.
-  const std::vector<double> p = parameters_at(z(2));
+// The pencil's change along the tangent, one-sided with parameter_column's h (p: the
+// parameters at z); F's derivative along it by back-substitution with `at`'s LU (in sub)
+// instead of the moved pencil's own LU.
+Eigen::Vector3d substituted_column(PencilCache& cache, const std::vector<double>& p, Symmetry s, const Pencil& P,
+                                   const Eigen::Vector3d& z, const NeutralEvaluation& at, int k, const Substitution& sub) {
   const double h = 1e-7 * std::max(1.0, std::abs(p[k])), K = z(1);
-  const ClassPencil moved = cache_->moved_class_pencil(p, s_, k, h);
-  const Pencil& P = pencil_at(z(2));
+  const ClassPencil moved = cache.moved_class_pencil(p, s, k, h);
   const cd Omega(0, z(0));
   const PencilProducts a(moved.pencil, K, Omega, at.phi, at.psi), b(P, K, Omega, at.phi, at.psi);
   const Eigen::VectorXcd LKs_phi = (a.LK_v - b.LK_v) / h, Bs_phi = (a.B_v - b.B_v) / h;
-  const ChangeResult r = Substitution(P, K, at).along((a.M_v - b.M_v) / h, (a.MH_w - b.MH_w) / h, &LKs_phi, &Bs_phi);
+  const ChangeResult r = sub.along((a.M_v - b.M_v) / h, (a.MH_w - b.MH_w) / h, &LKs_phi, &Bs_phi);
   return Eigen::Vector3d(r.g.real(), r.g.imag(), r.omega_K.real());
+}
+}  // namespace
+
+Eigen::Vector3d NeutralSystem::parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
+  const Pencil& P = pencil_at(z(2));
+  return substituted_column(*cache_, parameters_at(z(2)), s_, P, z, at, k, Substitution(P, z(1), at));
 }
 
 Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {
@@ -187,10 +231,13 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
     if (it == max_iterations) break;
     // Exact omega and K columns, and the parameter column along the base tangent, all by
     // back-substitution: no LU besides the evaluation's.
+    // One Substitution (L_K, L_K phi, B phi) serves the third row and the parameter column.
+    const Pencil& P = pencil_at(z(2));
+    const Substitution sub(P, z(1), e);
     Eigen::Matrix3d J;
-    g_columns(pencil_at(z(2)), z(1), e, J);
-    exact_third_row(pencil_at(z(2)), z(1), e, J);
-    J.col(2) = parameter_column_substituted(z, e, mu_);
+    g_columns(P, z(1), e, J);
+    exact_third_row(P, e, sub, J);
+    J.col(2) = substituted_column(*cache_, parameters_at(z(2)), s_, P, z, e, mu_, sub);
     const Eigen::Vector3d dz = J.partialPivLu().solve(-e.F);
     // Keep K and mu positive, and mu within a factor 1.5 a step: halve a step that would not.
     // (Unbounded, Newton from point A's guess at e_p = 1, where there is no boundary, walked to
@@ -243,7 +290,7 @@ std::pair<Eigen::VectorXcd, Eigen::VectorXcd> eigenvectors_near(const Pencil& P,
   Eigen::VectorXcd right = Eigen::VectorXcd::Ones(P.size()), left = right;
   for (int step = 0; step < 2; ++step) {
     right = lu.solve(B * right);
-    left = lu.adjoint().solve(B.adjoint() * left);
+    left = adjoint_solve(lu, B.adjoint() * left);
     right /= right.norm();
     left /= left.norm();
   }

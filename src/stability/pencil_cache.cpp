@@ -74,15 +74,26 @@ PencilCache::Entry& PencilCache::store(const std::vector<double>& kp, BaseState 
   return e;
 }
 
-std::shared_ptr<PencilCache::Derivatives> PencilCache::factor(const BaseState& state) {
+// The LU is left to factored(), on first use: a state no tangent or warm start needs (a single
+// critical point's last iterate) needs no Jacobian.
+std::shared_ptr<PencilCache::Derivatives> PencilCache::factor(const BaseState&) {
   auto d = std::make_shared<Derivatives>();
-  Eigen::MatrixXd J;
-  system_.jacobian(state.x, state.p, J);
-  d->lu.compute(J);
   d->dfdp.setZero(system_.size(), problem_.n_params());
   d->have.assign(problem_.n_params(), 0);
   return d;
 }
+
+namespace {
+// d with its LU of the base Jacobian at `state`, computed now if not yet (an empty LU).
+PencilCache::Derivatives& factored(const BaseSystem& system, const BaseState& state, PencilCache::Derivatives& d) {
+  if (d.lu.rows() == 0) {
+    Eigen::MatrixXd J;
+    system.jacobian(state.x, state.p, J);
+    d.lu.compute(J);
+  }
+  return d;
+}
+}  // namespace
 
 void PencilCache::fill_columns(const BaseState& state, Derivatives& d, const std::vector<int>& ks) const {
   std::vector<int> missing;
@@ -108,7 +119,7 @@ BaseState PencilCache::warm_solve(const std::vector<double>& p) {
   for (int k : system_.given_parameters())
     if (p[k] != warm_.p[k]) dp(k) = p[k] - warm_.p[k], moved.push_back(k);
   // The columns of parameters that did not move would multiply zeros: not computed.
-  Derivatives& d = *warm_derivatives_;
+  Derivatives& d = factored(system_, warm_, *warm_derivatives_);
   fill_columns(warm_, d, moved);
   Eigen::VectorXd x = warm_.x + d.lu.solve(-(d.dfdp * dp));
   Eigen::VectorXd f;
@@ -158,8 +169,9 @@ const ClassPencil& PencilCache::class_pencil(const std::vector<double>& p, Symme
 
 Eigen::VectorXd PencilCache::tangent(const std::vector<double>& p, int k) {
   Entry& e = at(p);
-  fill_columns(e.state, *e.derivatives, {k});
-  return e.derivatives->lu.solve(-e.derivatives->dfdp.col(k));
+  Derivatives& d = factored(system_, e.state, *e.derivatives);
+  fill_columns(e.state, d, {k});
+  return d.lu.solve(-d.dfdp.col(k));
 }
 
 ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h) {
