@@ -184,20 +184,19 @@ BENCHMARK(Figure6Boundary)->Iterations(1)->Unit(benchmark::kSecond);
 // The cost of the error estimates of that boundary (every row and switch re-converged on the
 // check grid N = 96, neutral_errors.hpp) against the trace itself: wall and CPU seconds of
 // each (CPU: the process's, both audit threads included) and their ratios (target <= 0.3).
-void Figure6BoundaryErrors(benchmark::State& state) {
-  const Grid g = make_chebyshev_grid(64);
+void boundary_errors(benchmark::State& state, const Grid& g, const TraceOptions& o) {
   const auto p = nc::testing::granular_params(0.05, 33.3, 0.5);
   for (auto _ : state) {
     const auto w0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
-    const NeutralCurve c = trace_neutral_curve(problem, g, p, figure6_options());
+    const NeutralCurve c = trace_neutral_curve(problem, g, p, o);
     const auto w1 = std::chrono::steady_clock::now();
     const std::clock_t c1 = std::clock();
     if (!c.complete) {
       state.SkipWithError(c.message.c_str());
       break;
     }
-    const CurveErrors e = estimate_curve_errors(problem, g, p, figure6_options(), c);
+    const CurveErrors e = estimate_curve_errors(problem, g, p, o, c);
     const auto w2 = std::chrono::steady_clock::now();
     const std::clock_t c2 = std::clock();
     const double trace_wall = std::chrono::duration<double>(w1 - w0).count(), err_wall = std::chrono::duration<double>(w2 - w1).count();
@@ -212,7 +211,16 @@ void Figure6BoundaryErrors(benchmark::State& state) {
     state.counters["largest_error"] = e.largest;
   }
 }
+void Figure6BoundaryErrors(benchmark::State& state) { boundary_errors(state, make_chebyshev_grid(64), figure6_options()); }
 BENCHMARK(Figure6BoundaryErrors)->Iterations(1)->Unit(benchmark::kSecond);
+// The same on finite differences (order 4, N = range(0), check grid 1.5 N), over the part of
+// figure 6 the tracer completes on fd grids: nubar 0.05 to 0.24, the S branch up to the S -> A
+// switch (beyond it fd stops at the A -> long-wave switch, docs/validation.md).
+void Figure6BoundaryErrorsFd(benchmark::State& state) {
+  boundary_errors(state, make_fd_grid(static_cast<int>(state.range(0)), 4),
+                  nc::testing::nubar_trace(0.05, 0.24, 8, 60, 0.1, 0.02, 40));
+}
+BENCHMARK(Figure6BoundaryErrorsFd)->Arg(96)->Iterations(1)->Unit(benchmark::kSecond);
 // The same trace, then the boundary's gradient at every row in the five material and wall
 // parameters and in nubar (curve_gradients, the neutral_curve scene's post-pass), timed apart
 // in the same run: the counter `ratio` is gradient / trace (issue 13: at most 0.2).

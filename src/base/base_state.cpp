@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/UmfPackSupport>
+
 #include "neutral/continuation/arclength.hpp"
 
 namespace nc {
@@ -108,7 +110,15 @@ BaseState solve_base_state_from(const BaseSystem& system, const std::vector<doub
     const double t1 = std::min(1.0, t + dt);
     Eigen::MatrixXd J, dfdp;
     Eigen::VectorXd trial = x;
-    if (system.derivatives(x, params_at(t), &J, moved, &dfdp)) {
+    if (system.prefers_sparse()) {
+      Eigen::SparseMatrix<double> Js;
+      if (system.sparse_derivatives(x, params_at(t), &Js, moved, &dfdp)) {
+        const Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu(Js);
+        const Eigen::VectorXd rhs = -(dfdp * dp);  // Eigen's UMFPACK solve takes a plain vector only
+        const Eigen::VectorXd tangent = lu.solve(rhs);
+        if (lu.info() == Eigen::Success && tangent.allFinite()) trial += (t1 - t) * tangent;
+      }
+    } else if (system.derivatives(x, params_at(t), &J, moved, &dfdp)) {
       const Eigen::VectorXd tangent = J.partialPivLu().solve(-(dfdp * dp));
       if (tangent.allFinite()) trial += (t1 - t) * tangent;
     }

@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+
+#include <Eigen/UmfPackSupport>
 
 namespace nc {
 
@@ -15,6 +18,7 @@ BaseSystem::BaseSystem(const PdeProblem& problem, Grid grid)
       wall_row_(problem.n_fields(), false),
       constraints_(problem.base_constraints()) {
   for (int r : problem.wall_rows()) wall_row_[r] = true;
+  if (uses_sparse(grid_)) stencils_ = stencils(grid_);
 }
 
 std::vector<std::string> BaseSystem::parameter_names() const {
@@ -86,7 +90,27 @@ std::vector<int> BaseSystem::given_parameters() const {
 
 bool BaseSystem::derivatives(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd* J,
                              const std::vector<int>& columns, Eigen::MatrixXd* dfdp) const {
-  if (J) ++work_counters().base_jacobians;
+  return derivatives_into(x, p0, J, nullptr, columns, dfdp);
+}
+
+bool BaseSystem::sparse_derivatives(const Eigen::VectorXd& x, const std::vector<double>& p0,
+                                    Eigen::SparseMatrix<double>* J, const std::vector<int>& columns,
+                                    Eigen::MatrixXd* dfdp) const {
+  if (!J) return derivatives_into(x, p0, nullptr, nullptr, columns, dfdp);
+  if (stencils_.empty()) throw std::logic_error("sparse_derivatives: the grid " + grid_.describe() + " is not sparse");
+  std::vector<Eigen::Triplet<double>> t;
+  const bool ok = derivatives_into(x, p0, nullptr, &t, columns, dfdp);
+  J->resize(size(), size());
+  J->setFromTriplets(t.begin(), t.end());
+  J->makeCompressed();
+  return ok && Eigen::Map<const Eigen::VectorXd>(J->valuePtr(), J->nonZeros()).allFinite();
+}
+
+bool BaseSystem::derivatives_into(const Eigen::VectorXd& x, const std::vector<double>& p0, Eigen::MatrixXd* J,
+                                  std::vector<Eigen::Triplet<double>>* triplets, const std::vector<int>& columns,
+                                  Eigen::MatrixXd* dfdp) const {
+  if (J || triplets) ++work_counters().base_jacobians;
+  const bool jac = J || triplets;
   const int n = grid_.n_nodes();
   const int np = problem_.n_params();
   // Per node the AD directions are (value, d/dY, d2/dY2) of each base field and the base
@@ -97,7 +121,7 @@ bool BaseSystem::derivatives(const Eigen::VectorXd& x, const std::vector<double>
   // / c^2), so that J and each column equal, bit for bit, those of a pass seeding everything.
   std::vector<int> dir(np, -1);
   int nd = 0;
-  if (J) {
+  if (jac) {
     nd = 3 * n_base_;
     for (const auto& c : constraints_) dir[c.unknown_param] = nd++;
   }
@@ -117,6 +141,17 @@ bool BaseSystem::derivatives(const Eigen::VectorXd& x, const std::vector<double>
   std::vector<Jet<Fad>> b(n_base_), q(problem_.n_fields());
   std::vector<Fad> out(n_base_);
   auto scatter = [&](int row, int i, const Fad& r) {
+    if (triplets) {
+      for (int k = 0; k < n_base_; ++k) {
+        const double cv = r.dx(3 * k), cy = r.dx(3 * k + 1), cyy = r.dx(3 * k + 2);
+        for (int j : stencils_[i]) {
+          const double v = cy * grid_.D1(i, j) + cyy * grid_.D2(i, j) + (j == i ? cv : 0.0);
+          if (v != 0.0) triplets->emplace_back(row, k * n + j, v);
+        }
+      }
+      for (int j = 0; j < n_scalar_; ++j)
+        triplets->emplace_back(row, scalar_offset() + j, r.dx(dir[constraints_[j].unknown_param]));
+    }
     if (J) {
       for (int k = 0; k < n_base_; ++k) {
         const double cv = r.dx(3 * k), cy = r.dx(3 * k + 1), cyy = r.dx(3 * k + 2);
@@ -128,7 +163,7 @@ bool BaseSystem::derivatives(const Eigen::VectorXd& x, const std::vector<double>
     if (dfdp)
       for (int m : columns) (*dfdp)(row, m) += r.dx(dir[m]);
   };
-  auto seeded = [&](int direction, double v) { return J ? Fad(nd, direction, v) : Fad(nd, v); };
+  auto seeded = [&](int direction, double v) { return jac ? Fad(nd, direction, v) : Fad(nd, v); };
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < n_base_; ++k)
       b[k] = Jet<Fad>(seeded(3 * k, x(k * n + i)), Fad(0.0), seeded(3 * k + 1, d1[k](i)), Fad(0.0), Fad(0.0),
@@ -144,7 +179,8 @@ bool BaseSystem::derivatives(const Eigen::VectorXd& x, const std::vector<double>
   if (dfdp)
     for (int j = 0; j < n_scalar_; ++j)
       if (dir[constraints_[j].target_param] >= 0) (*dfdp)(scalar_offset() + j, constraints_[j].target_param) -= 1.0;
-  return J ? J->allFinite() : (!dfdp || dfdp->allFinite());
+  if (J) return J->allFinite();
+  return !dfdp || dfdp->allFinite();
 }
 
 Eigen::VectorXd BaseSystem::guess(std::vector<double>& p) const {
@@ -196,6 +232,8 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
   NewtonResult res;
   Eigen::VectorXd f, trial_f;
   Eigen::MatrixXd J, absJ;
+  Eigen::SparseMatrix<double> Js, absJs;
+  const bool sparse = system.prefers_sparse();
   if (!system.residual(x, p, f)) {
     res.message = "residual not finite at the starting point";
     res.residual = HUGE_VAL;
@@ -206,20 +244,43 @@ NewtonResult solve_newton(const ParametrizedSystem& system, Eigen::VectorXd& x, 
   // Converged: F below the absolute tolerance, or Newton stalled at the round-off floor, which
   // on a fine grid lies above any absolute tolerance (rows of D2 grow like N^4): the floor is
   // recognised by the backward error, which stays near 1e-16 whatever N.
-  auto relative = [&] { return absJ.size() ? backward_error(f, absJ * x.cwiseAbs()) : HUGE_VAL; };
+  bool have_jacobian = false;
+  auto relative = [&] {
+    if (!have_jacobian) return HUGE_VAL;
+    return backward_error(f, sparse ? Eigen::VectorXd(absJs * x.cwiseAbs()) : Eigen::VectorXd(absJ * x.cwiseAbs()));
+  };
   for (int it = 0; it < options.max_iterations; ++it) {
     if (norm < options.tolerance) {
       res.converged = true;
       break;
     }
-    if (!system.jacobian(x, p, J)) {
-      res.message = "Jacobian not finite";
-      break;
+    Eigen::VectorXd dx;
+    if (sparse) {
+      if (!system.sparse_jacobian(x, p, Js)) {
+        res.message = "Jacobian not finite";
+        break;
+      }
+      absJs = Js.cwiseAbs();
+      have_jacobian = true;
+      res.relative_residual = relative();
+      const Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu(Js);
+      if (lu.info() != Eigen::Success) {
+        res.message = "singular Jacobian (the sparse LU failed)";
+        break;
+      }
+      const Eigen::VectorXd rhs = -f;  // Eigen's UMFPACK solve takes a plain vector only
+      dx = lu.solve(rhs);
+    } else {
+      if (!system.jacobian(x, p, J)) {
+        res.message = "Jacobian not finite";
+        break;
+      }
+      absJ = J.cwiseAbs();
+      have_jacobian = true;
+      res.relative_residual = relative();
+      Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+      dx = lu.solve(-f);
     }
-    absJ = J.cwiseAbs();
-    res.relative_residual = relative();
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
-    const Eigen::VectorXd dx = lu.solve(-f);
     // Backtrack until the residual decreases (or the step leaves the domain no longer).
     double t = 1.0;
     bool accepted = false;

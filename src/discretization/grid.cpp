@@ -11,6 +11,14 @@ std::string Grid::describe() const {
   return "fd order " + std::to_string(fd_order) + " N=" + std::to_string(N);
 }
 
+std::vector<std::vector<int>> stencils(const Grid& grid) {
+  std::vector<std::vector<int>> out(grid.n_nodes());
+  for (int i = 0; i < grid.n_nodes(); ++i)
+    for (int j = 0; j < grid.n_nodes(); ++j)
+      if (grid.D1(i, j) != 0.0 || grid.D2(i, j) != 0.0 || i == j) out[i].push_back(j);
+  return out;
+}
+
 Grid make_chebyshev_grid(int N) {
   if (N < 4) throw std::invalid_argument("chebyshev grid needs N >= 4");
   Grid g;

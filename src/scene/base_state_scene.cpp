@@ -78,7 +78,8 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
     double worst = 0;
     std::string worst_name;
     GridSpec spec = in.grid;
-    for (int N : tolerance_ladder(in.grid.N, 1000)) {
+    const std::vector<int> ladder = tolerance_ladder(in.grid.N, 1000, tolerance);
+    for (int N : ladder) {
       spec.N = N;
       system = std::make_unique<BaseSystem>(*in.problem, spec.make());
       st = solve_base_state(*system, c.p);
@@ -89,7 +90,7 @@ int run_base_state(const SceneInput& in, const OutputDir& out, std::ostream& log
       for (size_t k = 0; k < errors.size(); ++k)
         if (errors[k] > worst) worst = errors[k], worst_name = names[k].first;
       if (tolerance == 0 || worst <= tolerance) break;
-      if (N >= 1000)
+      if (N == ladder.back())
         throw SolveError(tolerance_not_met(in, c.varying.empty() ? std::string() : c.label(), worst, N, worst_name));
     }
     const auto q = nodal_fields(*system, st);

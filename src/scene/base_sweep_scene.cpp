@@ -204,11 +204,12 @@ double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const 
 int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const double tolerance = read_tolerance(in);
   GridSpec spec = in.grid;
-  for (int N : tolerance_ladder(in.grid.N, 1000)) {
+  const std::vector<int> ladder = tolerance_ladder(in.grid.N, 1000, tolerance);
+  for (int N : ladder) {
     spec.N = N;
     const double e = sweep_on(in, spec.make(), tolerance, out, log);
     if (tolerance == 0 || e <= tolerance) return 0;
-    if (N >= 1000) throw SolveError(tolerance_not_met(in, "", e, N, "the largest over the sweep's rows"));
+    if (N == ladder.back()) throw SolveError(tolerance_not_met(in, "", e, N, "the largest over the sweep's rows"));
     log << "discretization.tolerance = " << tolerance << ": N = " << N << " reaches " << std::setprecision(2) << e
         << ", raising N\n";
   }

@@ -29,9 +29,10 @@ std::vector<KeySpec> convergence_keys(const PdeProblem& problem) {
   KeySpec fd{"convergence.fd_N", KeyType::Integer};
   fd.list_only = true;
   fd.min = 8;
-  fd.max = 2000;
+  fd.max = kSparseFrom;  // the critical point's bordered Newton is dense (discretization.N)
   fd.default_text = "[]";
-  fd.help = "finite-difference resolutions, ascending";
+  fd.help = "finite-difference resolutions, ascending (to " + std::to_string(kSparseFrom) +
+            ": the bordered Newton factors the dense class pencil)";
   KeySpec orders{"convergence.fd_orders", KeyType::Integer};
   orders.list_only = true;
   orders.min = 2;

@@ -45,7 +45,7 @@ int run_critical_point(const SceneInput& in, const OutputDir& out, std::ostream&
   Grid grid;
   NeutralPoint np;
   PointErrors err;
-  const std::vector<int> ladder = tolerance_ladder(in.grid.N, 300);
+  const std::vector<int> ladder = tolerance_ladder(in.grid.N, 300, tolerance);
   for (int N : ladder) {
     spec.N = N;
     grid = spec.make();

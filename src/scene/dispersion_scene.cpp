@@ -162,7 +162,9 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
 int run_dispersion(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const double tolerance = read_tolerance(in);
   GridSpec spec = in.grid;
-  const std::vector<int> ladder = tolerance_ladder(in.grid.N, 300);
+  // fd takes N to 2000 through the sparse path (grid.hpp), Chebyshev's dense spectra to 300.
+  const int cap = in.grid.method == Method::FiniteDifference ? 2000 : 300;
+  const std::vector<int> ladder = tolerance_ladder(in.grid.N, std::max(in.grid.N, cap), tolerance);
   for (int N : ladder) {
     spec.N = N;
     const bool last = tolerance == 0 || N == ladder.back();

@@ -26,7 +26,9 @@ KeySpec tolerance_key();
 double read_tolerance(const SceneInput& in);
 // The scene's N, then 1.5 N (even, as the check grid) repeatedly, up to cap: 1000 for base
 // states (its check grid 1500: 12 s), 300 for spectra (dense QZ: about 4 s per K and class).
-std::vector<int> tolerance_ladder(int N, int cap);
+// N, then N raised by factors of 1.5 to cap; without the rungs whose round-off floor is already
+// above `tolerance` (such a grid cannot meet it).
+std::vector<int> tolerance_ladder(int N, int cap, double tolerance);
 // The exit-1 message when the ladder ends without meeting the tolerance.
 std::string tolerance_not_met(const SceneInput& in, const std::string& where, double reached, int N, const std::string& what);
 

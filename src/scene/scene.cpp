@@ -5,6 +5,7 @@
 
 #include "kinds.hpp"
 #include "neutral/stability/dispersion.hpp"
+#include "neutral/stability/sparse_dispersion.hpp"
 #include "neutral/core/registry.hpp"
 
 namespace nc {
@@ -20,7 +21,20 @@ Grid GridSpec::make() const {
 }
 
 const std::vector<SceneKind>& scene_kinds() {
-  static const std::vector<SceneKind> kinds = {base_state_scene(), base_sweep_scene(), dispersion_scene(), eigenfunction_scene(), neutral_curve_scene(), contour_map_scene(), critical_point_scene(), convergence_scene(), sensitivity_scene(), wavenumber_curve_scene()};
+  static const std::vector<SceneKind> kinds = [] {
+    std::vector<SceneKind> k = {base_state_scene(), base_sweep_scene(), dispersion_scene(), eigenfunction_scene(), neutral_curve_scene(), contour_map_scene(), critical_point_scene(), convergence_scene(), sensitivity_scene(), wavenumber_curve_scene()};
+    // Why a kind stays below the sparse fd grids: the dense system it still solves there.
+    const std::string bordered = "its bordered Newton factors the dense class pencil (O(N^3), 1 GB at N = 2000)";
+    for (SceneKind& kind : k) {
+      if (kind.name == "base_sweep") kind.dense_only = "LOCA's continuation factors dense base Jacobians (30 s a step at N = 2000)";
+      else if (kind.name == "contour_map") kind.dense_only = "its unresolved-mode check reads the full dense spectrum";
+      else if (kind.name == "critical_point" || kind.name == "convergence" || kind.name == "wavenumber_curve")
+        kind.dense_only = bordered;
+      else if (kind.name == "neutral_curve" || kind.name == "sensitivity")
+        kind.dense_only = bordered + " and its audits read full dense spectra";
+    }
+    return k;
+  }();
   return kinds;
 }
 
@@ -60,10 +74,15 @@ std::vector<KeySpec> common_keys(const PdeProblem& problem) {
   keys.push_back(integer_key("discretization.N", "48", 8, 2000,
                              "number of grid intervals across the channel (even; N+1 nodes). Base states converge over the "
                              "whole range, Chebyshev and fd (Newton stops on the backward error relative to each row's scale, "
-                             "since the round-off of D2 grows like N^4); what limits N is cost: dense Jacobians (30 s for a base "
-                             "state at N = 2000) and dense QZ spectra, O(N^3) (4 s per K and class at N = 300, with the check "
-                             "grid 1.5 N), for fd as for Chebyshev: the sparse shift-invert path (UMFPACK) needs shifts "
-                             "from a coarse dense solve and is not used by the scenes"));
+                             "since the round-off of D2 grows like N^4). Chebyshev matrices are dense: cost O(N^3) (a base "
+                             "state 30 s at N = 2000; a dense QZ spectrum 4 s per K and class at N = 300, with the check grid "
+                             "1.5 N), so the stability scenes are practical to N = 500. fd above N = " +
+                                 std::to_string(kSparseFrom) +
+                                 " goes through sparse matrices (UMFPACK: the base Newton, and spectra by shift-invert from "
+                                 "the modes of fd N = " + std::to_string(kShiftN) +
+                                 "), cost linear in N, for base_state, dispersion and eigenfunction; the other scenes "
+                                 "solve dense bordered or continuation systems and refuse fd N above " +
+                                 std::to_string(kSparseFrom)));
   keys.push_back(integer_key("discretization.fd_order", "4", 2, 8, "order of the finite differences (even), method fd only"));
   KeySpec limit = integer_key("limits.max_cases", "1000", 1, 1000000000,
                               "the most cases a scene may ask for (the product of the lengths of its parameter lists, "
@@ -121,6 +140,9 @@ SceneInput read_scene_checked(const std::string& path, const std::vector<std::st
   if (in.grid.fd_order % 2) f.fail("discretization.fd_order", "'discretization.fd_order' must be even");
   if (in.grid.method == Method::FiniteDifference && in.grid.N < in.grid.fd_order + 2)
     f.fail("discretization.N", "'discretization.N' must be at least fd_order + 2 for finite differences");
+  if (in.grid.method == Method::FiniteDifference && in.grid.N > kSparseFrom && !kind->dense_only.empty())
+    f.fail("discretization.N", "scene kind " + kind->name + " takes fd N up to " + std::to_string(kSparseFrom) + ": " +
+                                   kind->dense_only + " (base_state, dispersion and eigenfunction take fd N to 2000)");
   in.plot = f.boolean("output.plot", true);
 
   // The work bound, counted before any case is built.
@@ -240,18 +262,30 @@ KeySpec tolerance_key() {
   k.max = 1;
   k.default_text = "0";
   k.help = "relative accuracy asked of every reported number: N is raised from discretization.N by factors of 1.5 "
-           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion and critical_point, "
+           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion "
+           "(2000 for fd, the sparse path) and critical_point and wavenumber_curve (each curve traced again at the raised N), "
            "192 for the traced curves of neutral_curve and sensitivity (each traced again at the raised N) "
-           "(cost; exit 1 naming the N and error reached if that cannot); "
+           "(cost; exit 1 naming the N and error reached if that cannot, at once when the round-off floor of finer grids, "
+           "1e-15 N^2 or more, is above the tolerance); "
            "0: the scene's N, its error estimates reported";
   return k;
 }
 
 double read_tolerance(const SceneInput& in) { return in.file.number("discretization.tolerance", 0); }
 
-std::vector<int> tolerance_ladder(int N, int cap) {
+namespace {
+// Every estimate of every scene is at least the round-off floor of its grid, 1e-15 N^2 or more
+// (base_state_floor, eigenvalue_floor): no grid whose floor lies above the tolerance can meet it.
+bool floor_above(double tolerance, int N) { return tolerance > 0 && 1e-15 * N * static_cast<double>(N) > tolerance; }
+}  // namespace
+
+std::vector<int> tolerance_ladder(int N, int cap, double tolerance) {
   std::vector<int> out = {N};
-  while (out.back() < cap) out.push_back(std::min(cap, check_resolution(out.back())));
+  while (out.back() < cap) {
+    const int next = std::min(cap, check_resolution(out.back()));
+    if (floor_above(tolerance, next)) break;
+    out.push_back(next);
+  }
   return out;
 }
 
@@ -262,6 +296,8 @@ std::string tolerance_not_met(const SceneInput& in, const std::string& where, do
   o << "discretization.tolerance = " << read_tolerance(in) << " not met" << (where.empty() ? "" : " at " + where)
     << ": the largest error estimate (" << what << ") is " << reached << " at discretization.N = " << N
     << ", the largest N tried";
+  if (floor_above(read_tolerance(in), check_resolution(N)))
+    o << " (a finer grid's round-off floor, 1e-15 N^2 relative or more, is above the tolerance)";
   return o.str();
 }
 

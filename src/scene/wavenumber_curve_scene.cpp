@@ -34,7 +34,7 @@ std::vector<KeySpec> curve_keys(const PdeProblem& problem) {
           positive_key("curve.mu_max", "1e6", "tracing ends at the first point where solve_for exceeds this"),
           positive_key("curve.max_step", "0.05", "largest arclength step (in wavenumber and ln solve_for)"),
           integer_key("curve.max_steps", "400", 10, 100000, "most continuation steps in each direction"),
-          verify};
+          verify, tolerance_key()};
 }
 
 void check_curve(const SceneInput& in) {
@@ -68,15 +68,35 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   o.max_steps = f.integer("curve.max_steps", 400);
   o.progress = [&log](const std::string& line) { log << line << std::endl; };
   const bool verify = f.boolean("curve.verify", true);
-  const Grid grid = in.grid.make();
   const std::vector<double>& p = in.cases[0].p;
   const PdeProblem& problem = *in.problem;
-  const WavenumberCurve curve = trace_wavenumber_curve(problem, grid, p, o);
-  if (!curve.complete) throw SolveError("neutral curve in " + presentation_of(problem).wavenumber + ": " + curve.message);
+  // The scene's N, raised by factors of 1.5 until the rows' and the critical point's estimates
+  // meet discretization.tolerance (if set); the whole curve traced again at each N, as the
+  // neutral_curve scene does (traced_boundary.hpp).
+  const double tolerance = read_tolerance(in);
+  const std::vector<int> ladder = tolerance_ladder(in.grid.N, std::max(in.grid.N, 300), tolerance);
+  GridSpec spec = in.grid;
+  Grid grid;
+  WavenumberCurve curve;
+  std::vector<FixedKError> row_errors;
+  PointErrors err;
+  for (int N : ladder) {
+    spec.N = N;
+    grid = spec.make();
+    curve = trace_wavenumber_curve(problem, grid, p, o);
+    if (!curve.complete) throw SolveError("neutral curve in " + presentation_of(problem).wavenumber + ": " + curve.message);
+    // Every row re-converged on the check grid (issue 10; neutral_errors.hpp).
+    row_errors = estimate_wavenumber_curve_errors(problem, grid, p, o.mu, curve);
+    err = estimate_point_errors(problem, grid, curve.critical, o.mu);
+    double largest = err.largest();
+    for (const auto& r : row_errors) largest = std::max(largest, r.error);
+    if (tolerance == 0 || largest <= tolerance) break;
+    if (N == ladder.back()) throw SolveError(tolerance_not_met(in, "", largest, N, "the largest over the rows and the critical point"));
+    log << "discretization.tolerance = " << tolerance << ": N = " << N << " reaches " << std::setprecision(2) << largest
+        << ", tracing again at a finer N\n";
+  }
 
   const std::string kn = presentation_of(problem).wavenumber, mn = problem.parameters()[o.mu].name, cn = presentation_of(problem).speed;
-  // Every row re-converged on the check grid (issue 10; neutral_errors.hpp).
-  const std::vector<FixedKError> row_errors = estimate_wavenumber_curve_errors(problem, grid, p, o.mu, curve);
   double largest_row = 0;
   std::ostringstream csv;
   csv << kn << "," << mn << ",omega," << cn << ",branch" << (verify ? ",growth" : "") << ",error,error_of\n";
@@ -103,9 +123,7 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
 
   const WavenumberCurvePoint& lowest = curve.points[curve.minimum];
   nlohmann::json crit = critical_point_json(problem, grid, curve.critical, o.mu);
-  // The critical point re-converged on the check grid (issue 10).
-  const PointErrors err = estimate_point_errors(problem, grid, curve.critical, o.mu);
-  add_point_errors(crit, problem, err, o.mu);
+  add_point_errors(crit, problem, err, o.mu);  // the critical point re-converged on the check grid
   crit["traced_minimum"] = {{mn, lowest.mu}, {kn, lowest.K}};
   out.write_json("critical.json", crit);
 
@@ -122,6 +140,7 @@ int run_curve(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   s["error"] = std::max(err.largest(), largest_row);
   s["rows_error"] = largest_row;
   s["N_check"] = err.check_N;
+  if (tolerance > 0) s["tolerance"] = tolerance;
   out.write_json("summary.json", s);
 
   log << std::setprecision(9) << "neutral curve (" << problem.name() << ", " << grid.describe() << ", class "

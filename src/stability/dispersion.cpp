@@ -1,4 +1,6 @@
 #include "neutral/stability/dispersion.hpp"
+#include "neutral/stability/inverse_iteration.hpp"
+#include "neutral/stability/sparse_dispersion.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -22,6 +24,10 @@ int check_resolution(int N) {
 DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& state, const BaseSystem& check,
                                        const BaseState& check_state, double tol, bool keep_unconfirmed)
     : base_(base), state_(state), tol_(tol), keep_unconfirmed_(keep_unconfirmed) {
+  if (uses_sparse(base.grid())) {
+    sparse_ = std::make_shared<const SparseDispersion>(base, state, check, check_state, tol, keep_unconfirmed);
+    return;
+  }
   const PdeProblem& pr = base.problem();
   // The class pencils straight from the AD node coefficients of the half grid (equal entry by
   // entry to restricting the full pencil, at a fraction of its cost: no full matrices).
@@ -47,21 +53,7 @@ namespace {
 cd nearest_eigenvalue(const Pencil& P, double K, cd sigma, double tol, int iterations = 6) {
   const Eigen::MatrixXcd B = P.B.cast<cd>();
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(P.L(K) - sigma * B);
-  Eigen::VectorXcd x = Eigen::VectorXcd::Ones(B.rows());
-  cd lambda = sigma;
-  for (int it = 0; it < iterations; ++it) {
-    const Eigen::VectorXcd y = lu.solve(B * x);
-    const cd mu = x.dot(y) / x.squaredNorm();  // approximates 1/(lambda - sigma)
-    if (std::abs(mu) == 0.0 || !std::isfinite(std::abs(mu))) return cd(HUGE_VAL, 0);
-    const cd next = sigma + 1.0 / mu;
-    x = y / y.norm();
-    if (std::abs(next - lambda) <= 1e-3 * tol * std::abs(sigma) + 1e-13) {
-      lambda = next;
-      break;
-    }
-    lambda = next;
-  }
-  return lambda;
+  return inverse_iteration(lu, B, sigma, tol, iterations);
 }
 
 // The distance from sigma to the pencil's eigenvalue nearest it, relative to |sigma| (with an
@@ -73,28 +65,65 @@ double relative_distance_to_eigenvalue(const Pencil& P, double K, cd sigma, doub
 }
 }  // namespace
 
+const ClassPencil& DispersionRelation::pencil(Symmetry s) const {
+  if (sparse_)
+    throw std::logic_error("no dense class pencil on " + base_.grid().describe() + " (above fd N = " +
+                           std::to_string(kSparseFrom) + " the sparse path is used)");
+  return s == Symmetry::Symmetric ? sym_ : anti_;
+}
+
 cd DispersionRelation::check_eigenvalue(double K, Symmetry s, cd sigma) const {
+  if (sparse_) return sparse_->check_eigenvalue(K, s, sigma);
   // To round-off: these values are differenced for error estimates.
   return nearest_eigenvalue((s == Symmetry::Symmetric ? sym_checks_ : anti_checks_).front().pencil, K, sigma, 1e-11, 40);
 }
 
 cd DispersionRelation::eigenvalue_near(double K, Symmetry s, cd sigma) const {
+  if (sparse_) return sparse_->eigenvalue_near(K, s, sigma);
   return nearest_eigenvalue(pencil(s).pencil, K, sigma, 1e-11, 40);
 }
 
 std::vector<Eigenpair> DispersionRelation::raw(double K, Symmetry s, bool vectors) const {
+  if (sparse_)
+    throw std::runtime_error("no full spectrum on " + base_.grid().describe() + ": above fd N = " +
+                             std::to_string(kSparseFrom) + " only the modes near a coarse grid's are computed");
   const ClassPencil& c = pencil(s);
   return generalized_eigen(c.pencil.L(K), c.pencil.B.cast<cd>(), vectors, vectors);
 }
 
 cd DispersionRelation::d_omega_dK(double K, Symmetry s, const Eigenpair& e) const {
+  if (sparse_) return sparse_->d_omega_dK(K, s, e);
   const ClassPencil& c = pencil(s);
   const cd num = e.left.dot(c.pencil.dL(K) * e.right);  // dot() conjugates its left argument
   const cd den = e.left.dot(c.pencil.B.cast<cd>() * e.right);
   return num / den;
 }
 
+bool judge_mode(cd omega, Symmetry s, double K, double worst, double tol, bool keep_unconfirmed, const Grid& grid,
+                bool first, Mode* unresolved, Mode& m) {
+  const bool confirmed = worst <= tol;
+  if (!confirmed && (!keep_unconfirmed || worst > kSpuriousDistance)) {
+    // A growing mode above every accepted one that every other computation reproduces, but
+    // only to within 1e-2: a physical mode the grid does not resolve to the tolerance (the
+    // base state too coarse, e.g. a near-packed core), not a spurious one (those move at
+    // O(1) with the wall row). The caller decides whether it matters.
+    if (unresolved && first && omega.real() > 0 && worst <= 1e-2 && omega.real() > unresolved->growth()) {
+      unresolved->omega = omega;
+      unresolved->symmetry = s;
+      unresolved->K = K;
+    }
+    return false;
+  }
+  m.omega = omega;
+  m.symmetry = s;
+  m.K = K;
+  m.confirmed = confirmed;
+  m.error = std::max(error_factor(grid) * worst, eigenvalue_floor(grid));
+  return true;
+}
+
 std::vector<Mode> DispersionRelation::modes(double K, Symmetry s, int n, bool vectors, Mode* unresolved) const {
+  if (sparse_) return sparse_->modes(K, s, n, vectors, unresolved);
   const auto fine = raw(K, s, vectors);
   const auto& checks = s == Symmetry::Symmetric ? sym_checks_ : anti_checks_;
   std::vector<Mode> out;
@@ -104,25 +133,8 @@ std::vector<Mode> DispersionRelation::modes(double K, Symmetry s, int n, bool ve
       worst = std::max(worst, relative_distance_to_eigenvalue(cc.pencil, K, e.omega, tol_));
       if (worst > kSpuriousDistance) break;  // proved spurious: the other checks cannot save it
     }
-    const bool confirmed = worst <= tol_;
-    if (!confirmed && (!keep_unconfirmed_ || worst > kSpuriousDistance)) {
-      // A growing mode above every accepted one that every other computation reproduces, but
-      // only to within 1e-2: a physical mode the grid does not resolve to the tolerance (the
-      // base state too coarse, e.g. a near-packed core), not a spurious one (those move at
-      // O(1) with the wall row). The caller decides whether it matters.
-      if (unresolved && out.empty() && e.omega.real() > 0 && worst <= 1e-2 && e.omega.real() > unresolved->growth()) {
-        unresolved->omega = e.omega;
-        unresolved->symmetry = s;
-        unresolved->K = K;
-      }
-      continue;
-    }
     Mode m;
-    m.omega = e.omega;
-    m.symmetry = s;
-    m.K = K;
-    m.confirmed = confirmed;
-    m.error = std::max(error_factor(base_.grid()) * worst, eigenvalue_floor(base_.grid()));
+    if (!judge_mode(e.omega, s, K, worst, tol_, keep_unconfirmed_, base_.grid(), out.empty(), unresolved, m)) continue;
     if (vectors) {
       m.q = pencil(s).expand.cast<cd>() * e.right;
       m.left = e.left;

@@ -85,14 +85,6 @@ Pencil linearize(const BaseSystem& system, const BaseState& state, int variant, 
   return P;
 }
 
-namespace {
-// The reduced unknowns (and rows) of class s on the half grid: (field, node) pairs, the sign of
-// each field's mirror image, and the expansion and selection matrices.
-struct ClassLayout {
-  std::vector<std::pair<int, int>> keep;
-  std::vector<double> sign;
-};
-
 ClassLayout class_layout(const PdeProblem& problem, int N, Symmetry s) {
   const int nf = problem.n_fields(), mid = N / 2;
   const auto fields = problem.fields();
@@ -107,6 +99,7 @@ ClassLayout class_layout(const PdeProblem& problem, int N, Symmetry s) {
   return c;
 }
 
+namespace {
 void set_maps(ClassPencil& c, const ClassLayout& layout, int nf, int N) {
   const int n = N + 1, mid = N / 2, m = static_cast<int>(layout.keep.size());
   c.expand.setZero(nf * n, m);

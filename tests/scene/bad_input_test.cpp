@@ -173,3 +173,25 @@ TEST(BadInput, SensitivityBandParameterIsAMaterialOrWallParameter) {
     EXPECT_NE(std::string(e.what()).find("'plot.sensitivity.delta' needs 'plot.sensitivity.parameter'"), std::string::npos) << e.what();
   }
 }
+
+// fd above N = 400 is the sparse path (grid.hpp): base_state, dispersion and eigenfunction take
+// it to 2000; a kind that still solves dense systems refuses it at discretization.N (line 6 of
+// the file below), saying why, before anything is computed.
+TEST(BadInput, DenseOnlyKindsRefuseSparseFdGrids) {
+  const std::string head = "scene: critical_point\nproblem: granular_channel\nwall: {e_w: 0.5}\n"
+                           "state: {nubar: 0.15, width: 28.7}\ncritical: {solve_for: width, K: 0.62, symmetry: S}\n";
+  const std::string fd = "discretization: {method: fd, fd_order: 4, N: 1000}\n";
+  try {
+    read_scene(write_scene("sparse_critical", head + fd), {});
+    FAIL() << "critical_point at fd N = 1000: no error";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const std::string s : {"sparse_critical.yaml:6:", "critical_point takes fd N up to 400", "bordered Newton"})
+      EXPECT_NE(msg.find(s), std::string::npos) << "'" << s << "' not in: " << msg;
+  }
+  // At the limit it reads; a kind of the sparse path reads at 2000.
+  EXPECT_NO_THROW(read_scene(write_scene("dense_critical", head + "discretization: {method: fd, fd_order: 4, N: 400}\n"), {}));
+  std::string base = kGood;
+  base.replace(base.find("{N: 24}"), 7, "{method: fd, N: 2000}");
+  EXPECT_NO_THROW(read_scene(write_scene("sparse_base", base), {}));
+}

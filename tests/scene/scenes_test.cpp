@@ -622,7 +622,9 @@ TEST(Scenes, ToleranceChoosesNForSweepDispersionAndCriticalPoint) {
   std::ifstream in(log);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("discretization.tolerance = 1e-15 not met"), std::string::npos) << text;
-  EXPECT_NE(text.find("discretization.N = 300"), std::string::npos) << text;
+  // 1e-15 is below the round-off floor of every grid from N = 216 (1e-15 N^2): refused there,
+  // without tracing up to the cap 300 (tolerance_test.cpp has each scene).
+  EXPECT_NE(text.find("discretization.N = 216"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(bad / "critical.json"));
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 
 #include "neutral/core/problem.hpp"
 #include "neutral/discretization/grid.hpp"
@@ -24,6 +25,13 @@ class ParametrizedSystem {
   // p holds every parameter; returns false if F cannot be evaluated there (out of domain).
   virtual bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const = 0;
   virtual bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const = 0;
+  // The same Jacobian in sparse storage, for systems whose Jacobian is sparse enough that a
+  // dense one would dominate the cost (false: not offered; Newton then forms the dense one).
+  virtual bool sparse_jacobian(const Eigen::VectorXd& /*x*/, const std::vector<double>& /*p*/,
+                               Eigen::SparseMatrix<double>& /*J*/) const {
+    return false;
+  }
+  virtual bool prefers_sparse() const { return false; }
   // dF/dp_k at (x, p), where the system has it cheaper or more exactly than a difference of
   // residuals (false: the continuation differences F itself).
   virtual bool parameter_derivative(const Eigen::VectorXd& /*x*/, const std::vector<double>& /*p*/, int /*k*/,
@@ -47,6 +55,13 @@ class BaseSystem : public ParametrizedSystem {
   // entry to what jacobian() computes with every direction seeded.
   bool derivatives(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd* J,
                    const std::vector<int>& columns, Eigen::MatrixXd* dfdp) const;
+  // The same with J sparse (only the stencils' entries; uses_sparse grids).
+  bool sparse_derivatives(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::SparseMatrix<double>* J,
+                          const std::vector<int>& columns, Eigen::MatrixXd* dfdp) const;
+  bool sparse_jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::SparseMatrix<double>& J) const override {
+    return sparse_derivatives(x, p, &J, {}, nullptr);
+  }
+  bool prefers_sparse() const override { return uses_sparse(grid_); }
   // The parameters that are not base unknowns: the columns dF/dp can have.
   std::vector<int> given_parameters() const;
 
@@ -66,6 +81,10 @@ class BaseSystem : public ParametrizedSystem {
  private:
   template <class S>
   void node_residual(int i, const S* p, const Jet<S>* b, S* out) const;
+  // Both derivatives(): the entries of J go to J or, if J is null, to triplets.
+  bool derivatives_into(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd* J,
+                        std::vector<Eigen::Triplet<double>>* triplets, const std::vector<int>& columns,
+                        Eigen::MatrixXd* dfdp) const;
 
   const PdeProblem& problem_;
   Grid grid_;
@@ -73,6 +92,7 @@ class BaseSystem : public ParametrizedSystem {
   std::vector<int> rows_;
   std::vector<bool> wall_row_;
   std::vector<BaseConstraint> constraints_;
+  std::vector<std::vector<int>> stencils_;  // uses_sparse grids only
 };
 
 struct NewtonOptions {

@@ -11,6 +11,7 @@ struct WorkCounters {
   std::atomic<long> linearizations{0};   // AD assemblies of the pencil L0, L1, L2, B
   std::atomic<long> bordered_lus{0};     // LU factorisations of a bordered class pencil
   std::atomic<long> dense_spectra{0};    // QZ (zggev) spectra
+  std::atomic<long> sparse_lus{0};       // UMFPACK factorisations of a sparse class pencil A - sigma B
 };
 
 WorkCounters& work_counters();

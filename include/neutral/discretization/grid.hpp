@@ -9,6 +9,7 @@
 // Nodes are in increasing Y; node 0 is the wall Y = -1/2, node N the wall Y = +1/2. The node
 // set is symmetric: Y_{N-j} = -Y_j.
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -27,6 +28,16 @@ struct Grid {
   int n_nodes() const { return N + 1; }
   std::string describe() const;
 };
+
+// Finite-difference grids above this N are solved through sparse matrices: the base Newton by
+// a sparse LU (UMFPACK), spectra by shift-invert Arnoldi from a coarse dense solve
+// (sparse_dispersion.hpp). Dense ones cost O((n_fields N)^3) time and (n_fields N)^2 memory:
+// a base Jacobian at N = 2000 took 30 s, a class pencil 250 MB. Below it the dense path stays,
+// with the numbers the tests pin. Chebyshev matrices are dense whatever the storage.
+constexpr int kSparseFrom = 400;
+inline bool uses_sparse(const Grid& g) { return g.method == Method::FiniteDifference && g.N > kSparseFrom; }
+// Per node i, the columns j where D1(i, j) or D2(i, j) is not zero (the stencil of node i).
+std::vector<std::vector<int>> stencils(const Grid& grid);
 
 Grid make_chebyshev_grid(int N);
 Grid make_fd_grid(int N, int order);

@@ -58,6 +58,9 @@ struct SceneKind {
   // True if run() computes its cases through run_cases (parallel_cases.hpp): under mpirun the
   // other ranks then run it too, to serve them; otherwise they leave at once.
   bool spreads_cases = false;
+  // Empty: the kind runs on fd grids above kSparseFrom (grid.hpp) through the sparse path.
+  // Otherwise why it does not (a dense system it still solves), and read_scene refuses such N.
+  std::string dense_only;
 };
 
 const std::vector<SceneKind>& scene_kinds();

@@ -13,6 +13,7 @@
 // By default unconfirmed modes are dropped, as before; with keep_unconfirmed they are kept,
 // flagged (Mode::confirmed = false) and carry the distance as their error, so that a coarse
 // grid can no longer lose the dominant mode without a word.
+#include <memory>
 #include <vector>
 
 #include "neutral/base/base_state.hpp"
@@ -20,6 +21,8 @@
 #include "neutral/stability/spectrum.hpp"
 
 namespace nc {
+
+class SparseDispersion;
 
 struct Mode {
   cd omega;
@@ -61,16 +64,28 @@ class DispersionRelation {
 
   const BaseSystem& base() const { return base_; }
   const BaseState& state() const { return state_; }
-  const ClassPencil& pencil(Symmetry s) const { return s == Symmetry::Symmetric ? sym_ : anti_; }
+  // The dense class pencil; on a uses_sparse grid there is none (std::logic_error), nor a full
+  // spectrum (raw throws std::runtime_error): modes, eigenvalue_near, check_eigenvalue and
+  // d_omega_dK are what the sparse path offers (sparse_dispersion.hpp).
+  const ClassPencil& pencil(Symmetry s) const;
+  bool is_sparse() const { return sparse_ != nullptr; }
 
  private:
   const BaseSystem& base_;
   BaseState state_;
+  std::shared_ptr<const SparseDispersion> sparse_;
   ClassPencil sym_, anti_;
   std::vector<ClassPencil> sym_checks_, anti_checks_;
   double tol_;
   bool keep_unconfirmed_ = false;
 };
+
+// The verdict on an eigenvalue omega of class s at K from its largest relative distance `worst`
+// to the checks (the three verdicts above): true and the mode in *out if it is kept; a rejected
+// growing mode that the checks reproduce to 1e-2 goes to *unresolved as modes() describes
+// (first: no mode kept yet at this K).
+bool judge_mode(cd omega, Symmetry s, double K, double worst, double match_tolerance, bool keep_unconfirmed,
+                const Grid& grid, bool first, Mode* unresolved, Mode& out);
 
 // The eigenpair of `pairs` whose eigenvalue is nearest `target`; throws if there is none.
 const Eigenpair& nearest_eigenpair(const std::vector<Eigenpair>& pairs, cd target);

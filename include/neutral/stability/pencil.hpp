@@ -68,6 +68,14 @@ struct ClassPencil {
   Eigen::MatrixXd restrict_rows;  // reduced rows x full rows (a selection)
 };
 
+// The reduced unknowns (and rows) of class s on the half grid: (field, node) pairs in field-major
+// order, and the sign of each field's mirror image.
+struct ClassLayout {
+  std::vector<std::pair<int, int>> keep;
+  std::vector<double> sign;
+};
+ClassLayout class_layout(const PdeProblem& problem, int N, Symmetry s);
+
 ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int N, Symmetry s);
 
 // The same class pencil from the node coefficients (first_node <= N/2), equal entry by entry

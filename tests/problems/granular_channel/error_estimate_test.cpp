@@ -72,3 +72,34 @@ TEST(ErrorEstimates, EigenvalueBoundsTheTrueErrorWithinFactor100) {
       }
     }
 }
+
+// The same at the corners of the extreme-case suite (extreme_cases_test.cpp; one parameter at
+// its extreme, the rest at point A, e_w 0.5): summary_errors at Chebyshev N = 48 (128 for
+// e_p = 0.5, whose dense core needs it) against N = 160 (256), each value bounded and within a
+// factor 100. Printed as docs/accuracy.md tabulates it.
+TEST(ErrorEstimates, BaseStateAtTheCornersBoundsTheTrueErrorWithinFactor100) {
+  struct Corner { const char* name; int param; double value; int N; };
+  for (const Corner& c : {Corner{"nubar 0.01", kNubar, 0.01, 48}, Corner{"nubar 0.6", kNubar, 0.6, 48},
+                          Corner{"e_p 0.5", kEp, 0.5, 128}, Corner{"e_p 0.999", kEp, 0.999, 48}, Corner{"e_p 1", kEp, 1.0, 48},
+                          Corner{"e_w 0", kEw, 0.0, 48}, Corner{"e_w 1", kEw, 1.0, 48}, Corner{"phi' 0.001", kPhi, 0.001, 48},
+                          Corner{"phi' 1", kPhi, 1.0, 48}, Corner{"width 5", kWidth, 5.0, 48}}) {
+    auto p = granular_params(0.15, 33.3, 0.5);
+    p[c.param] = c.value;
+    const Grid g = make_chebyshev_grid(c.N);
+    const BaseSystem s(problem, g), check(problem, check_grid(g)), ref(problem, make_chebyshev_grid(c.N == 48 ? 160 : 256));
+    const BaseState st = solve_base_state(s, p), truth = solve_base_state(ref, p);
+    const auto est = summary_errors(s, st, check);
+    const auto a = summarize(s, st), b = summarize(ref, truth);
+    double worst_ratio = 0, best_ratio = HUGE_VAL, worst_est = 0, worst_true = 0;
+    for (size_t k = 0; k < a.size(); ++k) {
+      const double t = std::max(std::abs(a[k].second - b[k].second) / std::abs(b[k].second), base_state_floor(g));
+      EXPECT_GE(est[k], t) << c.name << " " << a[k].first;
+      EXPECT_LE(est[k], 100 * t) << c.name << " " << a[k].first;
+      worst_ratio = std::max(worst_ratio, est[k] / t);
+      best_ratio = std::min(best_ratio, est[k] / t);
+      if (est[k] > worst_est) worst_est = est[k], worst_true = t;
+    }
+    std::printf("| %s | chebyshev N = %d | %.2g (%.2g) | %.2g .. %.2g |\n", c.name, c.N, worst_est, worst_true, best_ratio,
+                worst_ratio);
+  }
+}
