@@ -52,6 +52,25 @@ void PhysicalModesWithCheck(benchmark::State& state) {
 }
 BENCHMARK(PhysicalModesWithCheck)->Unit(benchmark::kMillisecond);
 
+// Finite differences (order 4) above kSparseFrom through the sparse path: the base states at N
+// and 1.5 N by the sparse Newton (BaseStateSparseFd), then the three least stable symmetric
+// modes at K = 0.68, refined from the shift grid fd N = 200 by sparse LUs (SparseFdModes, the
+// StabilityPoint built once outside the loop). Cost should grow about linearly in N.
+void BaseStateSparseFd(benchmark::State& state) {
+  const BaseSystem s(problem, make_fd_grid(static_cast<int>(state.range(0)), 4));
+  for (auto _ : state) benchmark::DoNotOptimize(solve_base_state(s, kPointA));
+}
+BENCHMARK(BaseStateSparseFd)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+void SparseFdModes(benchmark::State& state) {
+  const StabilityPoint pt(problem, make_fd_grid(static_cast<int>(state.range(0)), 4), kPointA);
+  const long lus = work_counters().sparse_lus, dense = work_counters().dense_spectra;
+  for (auto _ : state) benchmark::DoNotOptimize(pt.dispersion().modes(0.68, Symmetry::Symmetric, 3));
+  state.counters["sparse_lus"] = (work_counters().sparse_lus - lus) / static_cast<double>(state.iterations());
+  state.counters["dense_spectra"] = (work_counters().dense_spectra - dense) / static_cast<double>(state.iterations());
+}
+BENCHMARK(SparseFdModes)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+
 // The work of one benchmark iteration, from the process's work counters.
 struct WorkSnapshot {
   long base_solves, base_jacobians, linearizations, bordered_lus, dense_spectra;

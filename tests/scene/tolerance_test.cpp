@@ -20,14 +20,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct ToolResult {
   int status = -1;
   std::string log;
   fs::path out;
 };
 
-Run run(const std::string& stem, const std::string& args) {
-  Run r;
+ToolResult run(const std::string& stem, const std::string& args) {
+  ToolResult r;
   r.out = fs::temp_directory_path() / ("neutral_tolerance_" + stem);
   fs::remove_all(r.out);
   const std::string log = r.out.string() + ".log";
@@ -43,7 +43,7 @@ Run run(const std::string& stem, const std::string& args) {
 // the scene's own N, and why no finer N was tried; no result file.
 void expect_refused(const std::string& stem, const std::string& args, int N) {
   SCOPED_TRACE(stem);
-  const Run r = run(stem, args + " --set discretization.tolerance=1e-20");
+  const ToolResult r = run(stem, args + " --set discretization.tolerance=1e-20");
   EXPECT_EQ(r.status, 1) << r.log;
   EXPECT_NE(r.log.find("discretization.tolerance = 1e-20 not met"), std::string::npos) << r.log;
   std::smatch m;
@@ -79,7 +79,7 @@ TEST(Tolerance, UnreachableIsRefusedByEveryScene) {
 // (docs/accuracy.md), to the N whose estimates are below 1e-7; the critical Ra then within its
 // own estimate (and 1e-7) of Reid & Harris's 1707.762 (the scene file's N = 32: 1707.76178).
 TEST(Tolerance, WavenumberCurveRaisesN) {
-  const Run r = run("rayleigh_benard_curve",
+  const ToolResult r = run("rayleigh_benard_curve",
                     "--set curve.K_min=2 --set curve.K_max=4.5 --set discretization.N=12 --set discretization.tolerance=1e-7");
   ASSERT_EQ(r.status, 0) << r.log;
   const auto s = nc::result_files::read_json(r.out / "summary.json");

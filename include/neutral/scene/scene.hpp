@@ -60,7 +60,7 @@ struct SceneKind {
   bool spreads_cases = false;
   // Empty: the kind runs on fd grids above kSparseFrom (grid.hpp) through the sparse path.
   // Otherwise why it does not (a dense system it still solves), and read_scene refuses such N.
-  std::string dense_only;
+  std::string dense_only = {};
 };
 
 const std::vector<SceneKind>& scene_kinds();
