@@ -75,19 +75,20 @@ TEST(Tolerance, UnreachableIsRefusedByEveryScene) {
 }
 
 // The wavenumber_curve scene raises N until its rows and its critical point meet the
-// tolerance: Rayleigh-Benard (rigid plates) from N = 12, whose rows carry up to 1e-4
-// (docs/accuracy.md), to the N whose estimates are below 1e-7; the critical Ra then within its
-// own estimate (and 1e-7) of Reid & Harris's 1707.762 (the scene file's N = 32: 1707.76178).
+// tolerance: Rayleigh-Benard (rigid plates) from N = 10, whose largest estimate is 1.1e-5, to
+// N = 16 (measured: 5.7e-7, the critical point's); the critical Ra then within its own estimate
+// of the scene file's N = 32 value 1707.76178 (Reid & Harris: 1707.762). Not lower: the largest
+// estimate of this curve does not fall steadily with N (2.5e-6 at N = 12, 2.6e-5 at 18, 1.6e-5
+// at 28, 1e-6 at 96; docs/accuracy.md), so 1e-7 from N = 12 climbs the ladder towards 300.
 TEST(Tolerance, WavenumberCurveRaisesN) {
   const ToolResult r = run("rayleigh_benard_curve",
-                    "--set curve.K_min=2 --set curve.K_max=4.5 --set discretization.N=12 --set discretization.tolerance=1e-7");
+                           "--set curve.K_min=2 --set curve.K_max=4.5 --set discretization.N=10 --set discretization.tolerance=1e-5");
   ASSERT_EQ(r.status, 0) << r.log;
   const auto s = nc::result_files::read_json(r.out / "summary.json");
-  EXPECT_GT(s["N"].get<int>(), 12);
-  EXPECT_LE(s["error"].get<double>(), 1e-7);
-  EXPECT_EQ(s["tolerance"].get<double>(), 1e-7);
+  EXPECT_EQ(s["N"].get<int>(), 16);
+  EXPECT_LE(s["error"].get<double>(), 1e-5);
+  EXPECT_EQ(s["tolerance"].get<double>(), 1e-5);
   const auto c = nc::result_files::read_json(r.out / "critical.json");
-  const double Ra = c["Ra"].get<double>();
-  EXPECT_NEAR(Ra, 1707.76178, 1707.76178 * std::max(c["error"].get<double>(), 1e-9) + 1e-5);
-  EXPECT_NE(r.log.find("discretization.tolerance = 1e-07: N = 12 reaches"), std::string::npos) << r.log;
+  EXPECT_NEAR(c["Ra"].get<double>(), 1707.76178, 1707.76178 * c["error"].get<double>() + 5e-6);
+  EXPECT_NE(r.log.find("discretization.tolerance = 1e-05: N = 10 reaches"), std::string::npos) << r.log;
 }
