@@ -12,6 +12,7 @@ struct WorkCounters {
   std::atomic<long> bordered_lus{0};     // LU factorisations of a bordered class pencil
   std::atomic<long> dense_spectra{0};    // QZ (zggev) spectra
   std::atomic<long> shift_inverts{0};    // LU factorisations of A - sigma B for one eigenpair near sigma
+  std::atomic<long> sparse_lus{0};       // UMFPACK factorisations of a sparse class pencil A - sigma B
 };
 
 WorkCounters& work_counters();

@@ -75,6 +75,17 @@ struct ClassPencil {
   Eigen::MatrixXd restrict_rows;  // reduced rows x full rows (a selection)
 };
 
+// The reduced unknowns (and rows) of class s on the half grid: (field, node) pairs in field-major
+// order, and the sign of each field's mirror image.
+struct ClassLayout {
+  std::vector<std::pair<int, int>> keep;
+  std::vector<double> sign;
+  bool mirrored = true;  // false: the whole grid, no mirror images
+  // Whether column (field, node j) adds its mirror image's column.
+  bool adds_mirror(int j, int mid) const { return mirrored && j != mid; }
+};
+ClassLayout class_layout(const PdeProblem& problem, int N, Symmetry s);
+
 ClassPencil restrict_to_class(const Pencil& full, const PdeProblem& problem, int N, Symmetry s);
 
 // The same class pencil from the node coefficients (first_node <= N/2), equal entry by entry
