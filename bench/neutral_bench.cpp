@@ -215,7 +215,9 @@ void Figure6BoundaryErrors(benchmark::State& state) {
 BENCHMARK(Figure6BoundaryErrors)->Iterations(1)->Unit(benchmark::kSecond);
 // The same trace, then the boundary's gradient at every row in the five material and wall
 // parameters and in nubar (curve_gradients, the neutral_curve scene's post-pass), timed apart
-// in the same run: the counter `ratio` is gradient / trace (issue 13: at most 0.2).
+// in the same run: the counter `ratio` is gradient / trace (issue 13: at most 0.2) in wall
+// time, `ratio_cpu` in process CPU time (both audit threads counted; the fairer one on a
+// shared machine).
 void Figure6BoundaryGradient(benchmark::State& state) {
   const Grid g = make_chebyshev_grid(64);
   const auto p = nc::testing::granular_params(0.05, 33.3, 0.5);
@@ -224,12 +226,18 @@ void Figure6BoundaryGradient(benchmark::State& state) {
   for (auto _ : state) {
     const WorkCounters& w = work_counters();
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     const NeutralCurve c = trace_neutral_curve(problem, g, p, figure6_options());
     const auto t1 = std::chrono::steady_clock::now();
+    const std::clock_t c1 = std::clock();
     if (!c.complete) state.SkipWithError(c.message.c_str());
     const long l0 = w.linearizations, b0 = w.bordered_lus, d0 = w.dense_spectra, s0 = w.base_solves;
     const auto grads = curve_gradients(problem, g, p, kNubar, kWidth, c, params);
     const auto t2 = std::chrono::steady_clock::now();
+    const std::clock_t c2 = std::clock();
+    state.counters["trace_cpu_s"] = double(c1 - c0) / CLOCKS_PER_SEC;
+    state.counters["gradient_cpu_s"] = double(c2 - c1) / CLOCKS_PER_SEC;
+    state.counters["ratio_cpu"] = double(c2 - c1) / double(c1 - c0);
     const double trace = std::chrono::duration<double>(t1 - t0).count(), grad = std::chrono::duration<double>(t2 - t1).count();
     int long_wave = 0;
     for (const auto& pt : c.points) long_wave += pt.long_wave;

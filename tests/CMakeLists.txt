@@ -13,3 +13,11 @@ if(MPIEXEC_EXECUTABLE)
   target_compile_definitions(neutral_tests PRIVATE NEUTRAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 gtest_discover_tests(neutral_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# A stand-in for neutral_curve's handling of ranks that fail outside a case, run under mpirun
+# by the MPI tests (a real scene fails on every rank alike, so cannot fail on one alone).
+if(MPIEXEC_EXECUTABLE)
+  add_executable(case_ranks_probe core/case_ranks_probe.cpp)
+  target_link_libraries(case_ranks_probe PRIVATE neutral_engine)
+  add_dependencies(neutral_tests case_ranks_probe)
+  target_compile_definitions(neutral_tests PRIVATE NEUTRAL_CASE_RANKS_PROBE="$<TARGET_FILE:case_ranks_probe>")
+endif()

@@ -79,8 +79,9 @@ int main(int argc, char** argv) {
   app.add_flag("--keys", show_schema, "print every scene key with its default, range and help, and exit");
   app.add_option("--problem", keys_problem, "with --keys: the registered problem whose keys to print (default granular_channel)");
   app.add_option("--threads", threads,
-                 "threads computing independent cases (a family's curves, a map's points), default: the machine's "
-                 "cores, 1 per rank under mpirun; results do not depend on it")
+                 "threads computing independent cases (a family's curves, a map's points) and a trace's audit "
+                 "(its two symmetry classes), default: the machine's cores, 1 per rank under mpirun; results do "
+                 "not depend on it")
       ->check(CLI::Range(1, 4096));
   app.add_flag("--check", check_only, "check the scene, the overrides and --out, print the number of cases, compute nothing");
   app.add_flag("--verbose", verbose, "let LOCA's and NOX's own warnings through to stderr");
@@ -150,13 +151,22 @@ int main(int argc, char** argv) {
       kind->run(input, out, std::cout);
     } catch (const nc::CasesServed&) {
       return 0;
-    } catch (const std::exception&) {
-      return 1;  // rank 0 computes the same and reports it
+    } catch (const std::exception& e) {
+      // Before its first case (a case's failure goes to rank 0 with its result): rank 0 must
+      // not wait for this rank, and says why the run failed.
+      nc::report_rank_failure(one_line(e.what()));
+      return 1;
     }
+    nc::report_rank_failure("its scene ended without a case to compute");  // rank 0's did too
     return 0;
   }
+  // Every other rank runs this scene too and waits for a case: it must hear from rank 0.
+  auto release = [kind] {
+    if (kind->spreads_cases) nc::release_case_ranks();
+  };
   try {
     const int status = kind->run(input, out, std::cout);
+    release();  // a scene whose run ended without handing out its cases
     out.commit();
     std::cerr.rdbuf(stderr_buf);
     std::cout << "wrote";
@@ -172,6 +182,7 @@ int main(int argc, char** argv) {
             : out.published() ? " (the partial results are in " + out_dir + ": summary.json says where it stopped)"
                               : " (nothing written to " + out_dir + ")")
         << "\n";
+    release();  // failed before its cases
     return 1;
   }
 }

@@ -17,11 +17,14 @@ namespace {
 bool mpi_started = false;
 bool workers_released = false;  // the first run_cases under MPI stops every other rank
 int rank_ = 0, ranks_ = 1;
-int threads_ = 1;
+// Until set_case_threads (neutral_curve's --threads): the machine's cores, as the tracer's audits
+// had before they asked (benchmarks and tests call the engine directly).
+int threads_ = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
-// A rank's message to rank 0: the case index (-1: ready for a first case), 1 if it succeeded,
-// then the case's bytes (its error message if it failed).
+// A rank's message to rank 0: the case index (-1: ready for a first case; -2: failed before
+// it, leaving), 1 if it succeeded, then the case's bytes (its error message if it failed).
 constexpr int kTagResult = 1, kTagTask = 2;
+constexpr std::int64_t kReady = -1, kLeaving = -2;
 
 std::string pack(std::int64_t index, bool ok, const std::string& bytes) {
   std::string m(sizeof index + 1, '\0');
@@ -44,7 +47,7 @@ bool compute_one(const std::function<std::string(std::size_t)>& compute, std::si
 }
 
 [[noreturn]] void serve_rank_zero(const std::function<std::string(std::size_t)>& compute) {
-  std::int64_t index = -1;
+  std::int64_t index = kReady;
   bool ok = true;
   std::string bytes;
   for (;;) {
@@ -56,7 +59,52 @@ bool compute_one(const std::function<std::string(std::size_t)>& compute, std::si
   }
 }
 
+// One message from any rank to rank 0 (polled, not a blocking receive: Open MPI's blocking
+// wait spins a core that rank 0's own cases need). Returns false if none is waiting.
+bool receive_result(int& source, std::int64_t& index, bool& ok, std::string& bytes) {
+  int flag = 0;
+  MPI_Status st;
+  MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
+  if (!flag) return false;
+  int count = 0;
+  MPI_Get_count(&st, MPI_BYTE, &count);
+  std::string msg(static_cast<std::size_t>(count), '\0');
+  MPI_Recv(&msg[0], count, MPI_BYTE, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  source = st.MPI_SOURCE;
+  std::memcpy(&index, msg.data(), sizeof index);
+  ok = msg[sizeof index] != 0;
+  bytes = msg.substr(sizeof index + 1);
+  return true;
+}
+
 }  // namespace
+
+void report_rank_failure(const std::string& message) {
+  if (!mpi_started || ranks_ < 2 || rank_ == 0 || workers_released) return;
+  workers_released = true;
+  const std::string m = pack(kLeaving, false, message);
+  // No answer is awaited: rank 0 sends nothing to a rank that left.
+  MPI_Send(m.data(), static_cast<int>(m.size()), MPI_BYTE, 0, kTagResult, MPI_COMM_WORLD);
+}
+
+void release_case_ranks() {
+  if (!mpi_started || ranks_ < 2 || rank_ != 0 || workers_released) return;
+  workers_released = true;
+  for (int waiting = ranks_ - 1; waiting > 0;) {
+    int source = 0;
+    std::int64_t index = 0;
+    bool ok = false;
+    std::string bytes;
+    if (!receive_result(source, index, ok, bytes)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    --waiting;
+    if (index == kLeaving) continue;
+    const std::int64_t none = -1;
+    MPI_Send(&none, 1, MPI_INT64_T, source, kTagTask, MPI_COMM_WORLD);
+  }
+}
 
 void init_case_ranks(int* argc, char*** argv) {
   const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
@@ -140,26 +188,31 @@ std::vector<std::string> run_cases(std::size_t n, const std::function<std::strin
   } else {
     workers_released = true;
     int active = ranks_ - 1;
+    std::string rank_failure;  // the first rank that left before its first case, and why
     while (active > 0) {
-      int flag = 0;
-      MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
-      if (!flag) {
-        // Polled, not a blocking receive: Open MPI's blocking wait spins a core that rank 0's
-        // own cases need.
+      int source = 0;
+      std::int64_t index = 0;
+      bool ok = false;
+      std::string bytes;
+      if (!receive_result(source, index, ok, bytes)) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
-      int count = 0;
-      MPI_Get_count(&st, MPI_BYTE, &count);
-      std::string msg(static_cast<std::size_t>(count), '\0');
-      MPI_Recv(&msg[0], count, MPI_BYTE, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      std::int64_t index = -1;
-      std::memcpy(&index, msg.data(), sizeof index);
-      if (index >= 0) finish(static_cast<std::size_t>(index), msg[sizeof index] != 0, msg.substr(sizeof index + 1));
-      std::int64_t task = take();
-      MPI_Send(&task, 1, MPI_INT64_T, st.MPI_SOURCE, kTagTask, MPI_COMM_WORLD);
+      if (index == kLeaving) {
+        --active;
+        if (rank_failure.empty()) rank_failure = "rank " + std::to_string(source) + ": " + bytes;
+        std::lock_guard<std::mutex> lock(m);
+        next = order.size();  // no case starts after this, here or elsewhere
+        continue;
+      }
+      if (index >= 0) finish(static_cast<std::size_t>(index), ok, std::move(bytes));
+      const std::int64_t task = take();
+      MPI_Send(&task, 1, MPI_INT64_T, source, kTagTask, MPI_COMM_WORLD);
       if (task < 0) --active;
+    }
+    if (!rank_failure.empty()) {
+      for (auto& t : pool) t.join();
+      throw std::runtime_error(rank_failure);
     }
   }
   for (auto& t : pool) t.join();

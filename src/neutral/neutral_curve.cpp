@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "neutral/continuation/arclength.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/stability/long_wave.hpp"
 #include "neutral/stability/mode_follower.hpp"
@@ -386,9 +387,15 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
       if (!m.empty()) sc.best[k] = m[0], sc.gr[k] = m[0].growth();
     }
   };
-  std::thread other(scan, 1);
-  scan(0);
-  other.join();
+  // --threads 1 (case_threads): one thread, e.g. one rank per core under mpirun.
+  if (case_threads() > 1) {
+    std::thread other(scan, 1);
+    scan(0);
+    other.join();
+  } else {
+    scan(0);
+    scan(1);
+  }
   std::vector<std::pair<Symmetry, Mode>> found;
   Mode unresolved;
   unresolved.omega = cd(-HUGE_VAL, 0);

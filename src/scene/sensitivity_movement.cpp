@@ -23,8 +23,7 @@ NeutralCurve rows_of(const NeutralCurve& c, const std::vector<int>& rows) {
 }  // namespace
 
 nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<double>& p, TraceOptions o, double delta,
-                                    const std::map<std::string, std::vector<double>>& values,
-                                    const OutputDir& out, std::ostream& log) {
+                                    const std::map<std::string, std::vector<double>>& values, std::ostream& log) {
   const PdeProblem& problem = *in.problem;
   const auto params = problem.parameters();
   const std::string a = params[o.along].name, m = params[o.mu].name;
@@ -64,9 +63,7 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
   if (c.points.empty()) {
     j["reference"]["note"] = c.note;
     log << "  no boundary in the window: " << c.note << "\n";
-    out.write("movement.csv", mv.str());
-    out.write("prediction.csv", pr.str());
-    out.write("reference.csv", ref.str());
+    j["files"] = {{"movement.csv", mv.str()}, {"prediction.csv", pr.str()}, {"reference.csv", ref.str()}};
     return j;
   }
   const auto t1 = std::chrono::steady_clock::now();
@@ -155,9 +152,7 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
   j["error"] = largest;
   log << "  reference curve: " << c.points.size() << " rows on " << traced.grid.describe() << " in " << std::setprecision(3)
       << trace_s << " s (with its error estimates), gradients and their check in " << grad_s << " s\n";
-  out.write("movement.csv", mv.str());
-  out.write("prediction.csv", pr.str());
-  out.write("reference.csv", ref.str());
+  j["files"] = {{"movement.csv", mv.str()}, {"prediction.csv", pr.str()}, {"reference.csv", ref.str()}};
   return j;
 }
 

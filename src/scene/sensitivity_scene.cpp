@@ -17,21 +17,29 @@
 //    neighbours.
 // A value at which no boundary lies below neutral.mu_max is reported as stable there, with the
 // largest dominant growth found at mu_max (full spectra), never as a failure or a number.
+// The reference curve, each family and each continuation are independent cases
+// (parallel_cases.hpp): on the process's threads and, under mpirun, over its ranks, costliest
+// first; rank 0 writes, the files those of a serial run byte for byte.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <ostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "boundary_movement.hpp"
+#include "case_log.hpp"
 #include "kinds.hpp"
 #include "trace_output.hpp"
 #include "parabola.hpp"
 #include "sensitivity_movement.hpp"
 #include "traced_boundary.hpp"
 #include "neutral/base/base_state.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/brute_force.hpp"
 
@@ -129,71 +137,99 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     return g;
   };
 
-  // 0. The answer from one curve: the reference boundary's gradient.
+  // The cases (parallel_cases.hpp), in the order a serial run writes them: the reference curve
+  // with its gradient; then for each listed parameter a family per value, and the continuation
+  // of its most stable point (one case: each step starts from the last step's point).
   const bool gradient = f.boolean("sensitivity.gradient", true);
-  if (gradient) {
+  struct Task {
+    enum Kind { Reference, Family, Continuation } kind;
+    int ci = -1;  // the parameter varied
+    double value = 0;
+  };
+  std::vector<Task> tasks;
+  std::vector<std::string> listed;  // the parameters with values, for the plot
+  if (gradient) tasks.push_back({Task::Reference});
+  for (const int ci : varied_parameters(*in.problem)) {
+    const std::vector<double> values = f.numbers("sensitivity." + params[ci].name);
+    if (values.empty()) continue;
+    listed.push_back(params[ci].name);
+    for (double v : values) tasks.push_back({Task::Family, ci, v});
+    if (steps > 0) tasks.push_back({Task::Continuation, ci});
+  }
+  // Estimated cost, for the queue's order only: the length traced in `along` plus 0.05 a trace
+  // for its start; the reference a fifth more for its gradients and their check (the gradient
+  // post-pass costs 11-19% of the trace, docs/performance.md).
+  std::vector<double> cost;
+  const double curve_cost = base_options.to - base_options.from + 0.05;
+  for (const Task& t : tasks)
+    cost.push_back(t.kind == Task::Reference ? 1.2 * curve_cost
+                   : t.kind == Task::Family  ? curve_cost
+                                             : steps * (2 * window + 0.05));
+
+  // 0. The answer from one curve: the reference boundary's gradient.
+  auto reference = [&](std::ostream& log) {
     std::map<std::string, std::vector<double>> lists;
     for (const int ci : varied_parameters(*in.problem)) lists[params[ci].name] = f.numbers("sensitivity." + params[ci].name);
-    const nlohmann::json mv = sensitivity_movement(in, p0, base_options, f.number("sensitivity.delta", 0.01), lists, out, log);
-    summary["reference"] = mv["reference"];
-    summary["movement"] = mv["movement"];
-    largest_error = std::max(largest_error, mv["error"].get<double>());
-  }
-
-  std::vector<std::string> listed;  // the parameters with values, for the plot
-  for (const int ci : varied_parameters(*in.problem)) {
+    return sensitivity_movement(in, p0, base_options, f.number("sensitivity.delta", 0.01), lists, log);
+  };
+  // 1. A family: its rows of families.csv ("csv") and its summary entry ("entries").
+  auto family = [&](int ci, double v, std::ostream& log) {
+    const std::string coef = params[ci].name;
+    nlohmann::json r{{"csv", ""}, {"entries", nlohmann::json::array()}, {"error", 0.0}};
+    std::vector<double> p = p0;
+    p[ci] = v;
+    log << "family " << coef << " = " << v << ":" << std::endl;
+    TraceOptions o = base_options;
+    o.progress = [&log](const std::string& line) { log << line << std::endl; };
+    o.on_update = trace_progress(in, o, log);
+    // At the N that meets discretization.tolerance, if one is set (traced_boundary.hpp).
+    const TracedBoundary traced = trace_to_tolerance(in, p, o, coef + " = " + num(v), log, true);
+    const NeutralCurve& c = traced.curve;
+    nlohmann::json j{{"parameter", coef}, {"value", v}, {"N", traced.grid.N}};
+    if (c.points.empty()) {
+      const double g = growth_at_top(p, o);
+      if (g < 0) {
+        j["stable_below_mu_max"] = true;
+        j["largest_growth_at_mu_max"] = g;
+        log << "  no boundary below " << m << " = " << o.mu_max << ": stable (largest dominant growth there " << g << ")\n";
+        r["entries"].push_back(j);
+        return r;
+      }
+      throw SolveError("sensitivity, " + coef + " = " + num(v) + ": " + c.message);
+    }
+    // A curve that stops part-way (a branch the tracer cannot follow) is kept as far as it
+    // was traced, and the reason is reported with it.
+    if (!c.complete) {
+      j["stopped"] = c.message;
+      log << "  stopped: " << c.message << "\n";
+    }
+    // Every row re-converged on the check grid (issue 10): relative error of mu.
+    const CurveErrors& err = traced.errors;
+    std::ostringstream rows;
+    for (size_t k = 0; k < c.points.size(); ++k) {
+      const CurvePoint& pt = c.points[k];
+      rows << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << "," << derived(p, pt.along, pt.mu)
+           << num(pt.K) << "," << num(pt.omega) << "," << num(pt.speed) << "," << symmetry_code(pt.symmetry) << ","
+           << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[k]) << "\n";
+    }
+    r["csv"] = rows.str();
+    j["error"] = err.largest;
+    r["error"] = err.largest;
+    const Extreme e = most_stable(c);
+    j["points"] = c.points.size();
+    j["switches"] = c.switches.size();
+    j["most_stable"] = {{a, e.along}, {m, e.mu}, {"kind", e.kind}};
+    r["entries"].push_back(j);
+    return r;
+  };
+  // 2. The most stable point continued in the parameter: its rows of sensitivity.csv and its
+  // entries of summary.json's most_stable.
+  auto continuation = [&](int ci, std::ostream& log) {
     const std::string coef = params[ci].name;
     const std::vector<double> values = f.numbers("sensitivity." + coef);
-    if (values.empty()) continue;
-    listed.push_back(coef);
-    // 1. Families.
-    for (double v : values) {
-      std::vector<double> p = p0;
-      p[ci] = v;
-      log << "family " << coef << " = " << v << ":" << std::endl;
-      TraceOptions o = base_options;
-      o.progress = [&log](const std::string& line) { log << line << std::endl; };
-      o.on_update = trace_progress(in, o, log);
-      // At the N that meets discretization.tolerance, if one is set (traced_boundary.hpp).
-      const TracedBoundary traced = trace_to_tolerance(in, p, o, coef + " = " + num(v), log, true);
-      const NeutralCurve& c = traced.curve;
-      nlohmann::json j{{"parameter", coef}, {"value", v}, {"N", traced.grid.N}};
-      if (c.points.empty()) {
-        const double g = growth_at_top(p, o);
-        if (g < 0) {
-          j["stable_below_mu_max"] = true;
-          j["largest_growth_at_mu_max"] = g;
-          log << "  no boundary below " << m << " = " << o.mu_max << ": stable (largest dominant growth there " << g << ")\n";
-          summary["families"].push_back(j);
-          continue;
-        }
-        throw SolveError("sensitivity, " + coef + " = " + num(v) + ": " + c.message);
-      }
-      // A curve that stops part-way (a branch the tracer cannot follow) is kept as far as it
-      // was traced, and the reason is reported with it.
-      if (!c.complete) {
-        j["stopped"] = c.message;
-        log << "  stopped: " << c.message << "\n";
-      }
-      // Every row re-converged on the check grid (issue 10): relative error of mu.
-      const CurveErrors& err = traced.errors;
-      for (size_t r = 0; r < c.points.size(); ++r) {
-        const CurvePoint& pt = c.points[r];
-        families << coef << "," << num(v) << "," << num(pt.along) << "," << num(pt.mu) << ","
-                 << derived(p, pt.along, pt.mu) << num(pt.K) << "," << num(pt.omega) << ","
-                 << num(pt.speed) << "," << symmetry_code(pt.symmetry) << "," << pt.branch << ","
-                 << (pt.long_wave ? "long-wave" : "finite-K") << "," << num(err.rows[r]) << "\n";
-      }
-      j["error"] = err.largest;
-      largest_error = std::max(largest_error, err.largest);
-      const Extreme e = most_stable(c);
-      j["points"] = c.points.size();
-      j["switches"] = c.switches.size();
-      j["most_stable"] = {{a, e.along}, {m, e.mu}, {"kind", e.kind}};
-      summary["families"].push_back(j);
-    }
-    // 2. The most stable point continued in the coefficient.
-    if (steps == 0) continue;
+    nlohmann::json r{{"entries", nlohmann::json::array()}};
+    std::ostringstream sens;
+    double largest = 0;
     const double lo = *std::min_element(values.begin(), values.end()), hi = *std::max_element(values.begin(), values.end());
     double centre = near;
     const int n_values = hi > lo ? steps : 1;  // one listed value: one point
@@ -228,7 +264,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       if (!e.found && j.contains("stopped")) {
         log << "most stable point at " << coef << " = " << v << ": not found, the trace stopped: " << j["stopped"].get<std::string>() << "\n";
         sens << coef << "," << num(v) << ",,," << no_derived << ",,stopped,\n";
-        summary["most_stable"].push_back(j);
+        r["entries"].push_back(j);
         continue;
       }
       if (!e.found) {
@@ -241,7 +277,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
         sens << coef << "," << num(v) << ",,," << no_derived << ",,stable,\n";
         j["stable_below_mu_max"] = true;
         j["largest_growth_at_mu_max"] = g;
-        summary["most_stable"].push_back(j);
+        r["entries"].push_back(j);
         continue;
       }
       log << "most stable point at " << coef << " = " << v << ": " << a << " = " << e.along << ", " << m << " = " << e.mu
@@ -249,12 +285,50 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
       sens << coef << "," << num(v) << "," << num(e.along) << "," << num(e.mu) << "," << derived(p, e.along, e.mu)
            << num(e.K) << "," << symmetry_code(e.symmetry) << "," << e.kind << "," << num(e_error) << "\n";
       j["error"] = e_error;
-      largest_error = std::max(largest_error, e_error);
+      largest = std::max(largest, e_error);
       j[a] = e.along;
       j[m] = e.mu;
       j["kind"] = e.kind;
-      summary["most_stable"].push_back(j);
+      r["entries"].push_back(j);
     }
+    r["csv"] = sens.str();
+    r["error"] = largest;
+    return r;
+  };
+
+  // Every case's result travels as CBOR (doubles bit for bit) with its log, which is printed
+  // in case order (live for the first unfinished case).
+  CaseLog case_log(log, tasks.size());
+  CaseOptions co;
+  co.cost = cost;
+  co.in_order = true;
+  co.done = [&case_log](size_t i, const std::string& bytes) {
+    case_log.done(i, nlohmann::json::from_cbor(bytes)["log"].get<std::string>());
+  };
+  const std::vector<std::string> results = run_cases(
+      tasks.size(),
+      [&](size_t i) {
+        std::ostream& log = case_log.stream(i);
+        const Task& t = tasks[i];
+        nlohmann::json r = t.kind == Task::Reference ? reference(log)
+                           : t.kind == Task::Family  ? family(t.ci, t.value, log)
+                                                     : continuation(t.ci, log);
+        r["log"] = case_log.text(i);
+        const std::vector<std::uint8_t> b = nlohmann::json::to_cbor(r);
+        return std::string(b.begin(), b.end());
+      },
+      co);
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    const nlohmann::json r = nlohmann::json::from_cbor(results[i]);
+    largest_error = std::max(largest_error, r["error"].get<double>());
+    if (tasks[i].kind == Task::Reference) {
+      summary["reference"] = r["reference"];
+      summary["movement"] = r["movement"];
+      for (const char* name : {"movement.csv", "prediction.csv", "reference.csv"}) out.write(name, r["files"][name].get<std::string>());
+      continue;
+    }
+    (tasks[i].kind == Task::Family ? families : sens) << r["csv"].get<std::string>();
+    for (const auto& j : r["entries"]) summary[tasks[i].kind == Task::Family ? "families" : "most_stable"].push_back(j);
   }
   summary["error"] = largest_error;
   out.write("families.csv", families.str());
@@ -305,7 +379,7 @@ SceneKind sensitivity_scene() {
           "the gradient of one reference curve (movement.csv, reference.csv, prediction.csv), neutral curves for lists "
           "of e_p and e_w, and the most stable point continued in each (families.csv, sensitivity.csv, summary.json, "
           "families.png, sensitivity.png with sensitivity.steps > 0); section 5",
-          sensitivity_keys, check_sensitivity, run_sensitivity, nullptr, sensitivity_not_applicable};
+          sensitivity_keys, check_sensitivity, run_sensitivity, nullptr, sensitivity_not_applicable, true};
 }
 
 }  // namespace nc

@@ -31,12 +31,25 @@ int case_ranks();  // 1 without MPI
 // Rank 0's verdict (an int, e.g. an exit status) given to every rank: collective, call on all.
 int share_from_root(int value);
 
-// Threads computing cases in this process (--threads); at least 1.
+// Threads computing cases in this process (--threads); at least 1; the machine's cores until
+// set. With 1, a trace's audit scans its two symmetry classes one after the other too.
 void set_case_threads(int n);
 int case_threads();
 
 // Thrown on ranks other than 0 once the queue is empty: the rank's part of the run is done.
 struct CasesServed {};
+
+// A failure outside any case must not leave another rank waiting for a message that never
+// comes (a job that hangs instead of failing). On a rank other than 0, a failure before its
+// first case (it never reached run_cases): report_rank_failure tells rank 0, whose run_cases
+// hands out no further case, lets the cases already running finish and throws
+// std::runtime_error "rank R: message" (rank 0 exits 1, writing nothing). On rank 0, a failure
+// before its first run_cases: release_case_ranks answers every other rank's request for a case
+// with "none", so each leaves its scene by CasesServed; it waits for each rank to reach its
+// cases (or to report its own failure), which the ranks do after the same scene code rank 0
+// ran. Both do nothing without MPI, or once run_cases has let the ranks go.
+void report_rank_failure(const std::string& message);
+void release_case_ranks();
 
 struct CaseOptions {
   // Estimated cost of each case (any unit; empty: equal), for the order of the queue.
