@@ -23,7 +23,7 @@ int threads_ = std::max(1, static_cast<int>(std::thread::hardware_concurrency())
 
 // A rank's message to rank 0: the case index (-1: ready for a first case; -2: failed before
 // it, leaving), 1 if it succeeded, then the case's bytes (its error message if it failed).
-constexpr int kTagResult = 1, kTagTask = 2;
+constexpr int kTagResult = 1, kTagTask = 2, kTagFinal = 3;
 constexpr std::int64_t kReady = -1, kLeaving = -2;
 
 std::string pack(std::int64_t index, bool ok, const std::string& bytes) {
@@ -46,6 +46,17 @@ bool compute_one(const std::function<std::string(std::size_t)>& compute, std::si
   return false;
 }
 
+// Until rank 0's message with `tag` is there, asleep between polls: a blocking MPI call waits
+// by spinning a core (Open MPI's MPI_Recv, and the fence in MPI_Finalize), which rank 0's own
+// cases need on a machine with as many cores as ranks.
+void wait_for(int tag, int poll_ms = 1) {
+  for (int flag = 0;;) {
+    MPI_Iprobe(0, tag, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+    if (flag) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(poll_ms));
+  }
+}
+
 [[noreturn]] void serve_rank_zero(const std::function<std::string(std::size_t)>& compute) {
   std::int64_t index = kReady;
   bool ok = true;
@@ -53,6 +64,7 @@ bool compute_one(const std::function<std::string(std::size_t)>& compute, std::si
   for (;;) {
     std::string m = pack(index, ok, bytes);
     MPI_Send(m.data(), static_cast<int>(m.size()), MPI_BYTE, 0, kTagResult, MPI_COMM_WORLD);
+    wait_for(kTagTask);
     MPI_Recv(&index, 1, MPI_INT64_T, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (index < 0) throw CasesServed{};
     ok = compute_one(compute, static_cast<std::size_t>(index), bytes);
@@ -119,6 +131,14 @@ void init_case_ranks(int* argc, char*** argv) {
 
 void finalize_case_ranks() {
   if (!mpi_started) return;
+  // A rank done before rank 0 (its cases served, or a scene it has no part in) waits here, not
+  // in MPI_Finalize, until rank 0 ends too.
+  if (ranks_ > 1 && rank_ == 0) {
+    for (int r = 1; r < ranks_; ++r) MPI_Send(nullptr, 0, MPI_BYTE, r, kTagFinal, MPI_COMM_WORLD);
+  } else if (ranks_ > 1) {
+    wait_for(kTagFinal, 10);
+    MPI_Recv(nullptr, 0, MPI_BYTE, 0, kTagFinal, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  }
   MPI_Finalize();
   mpi_started = false;
 }

@@ -102,6 +102,28 @@ TEST(Mpi, SensitivityFamilySameFilesOnTwoRanksAndTwoThreads) {
   expect_same_files(serial, run(kMpirun, "sensitivity", "ranks", reduce));
 }
 
+// One family failing on whichever rank takes it (e_p = 0.95: unstable at both ends of widths
+// 35-40 at nubar 0.08, so no starting point; e_p = 1 is stable there, a result): exit status
+// 1, rank 0 names the family and the reason, and nothing is written (--out not even created).
+TEST(Mpi, AFailingFamilyFailsTheJobAndWritesNothing) {
+  const fs::path out = fs::temp_directory_path() / "neutral_mpi_sensitivity_failing";
+  fs::remove_all(out);
+  const std::string cmd = "timeout 300 " + kMpirun + NEUTRAL_BINARY + " " + NEUTRAL_SOURCE_DIR +
+                          "/yaml/sensitivity.yaml --out " + out.string() +
+                          " --set neutral.from=0.08 --set neutral.to=0.1 --set neutral.mu_min=35 --set neutral.mu_max=40 "
+                          "--set discretization.N=32 --set neutral.n_K=16 --set 'sensitivity.e_p=[0.95, 1.0]' "
+                          "--set sensitivity.steps=0 --set sensitivity.gradient=false > " +
+                          out.string() + ".log 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string log = bytes_of(out.string() + ".log");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << log;
+  EXPECT_NE(log.find("failed: sensitivity, e_p = 0.95: no starting point: still unstable at width = 40"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("(nothing written to " + out.string() + ")"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // A 2 x 2 contour map: four points, over two ranks.
 TEST(Mpi, ContourMapSameFilesOnTwoRanks) {
   const std::string reduce =
