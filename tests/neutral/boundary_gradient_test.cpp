@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <random>
+#include <set>
 
 #include "base_fixture.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
@@ -355,6 +356,55 @@ TEST(BoundaryGradient, EveryRowAcrossTheLongWaveSwitchMatchesDifferences) {
             << " long-wave rows, " << curve.switches.size() << " switches\n";
   EXPECT_GE(finite, 2);
   EXPECT_GE(long_wave, 2);
+}
+
+// Every row of a test trace through a branch switch, both switch rows included (one per
+// branch): nubar 0.27 -> 0.30 at N = 32, where the A hump at K = 5.0 meets the one at K = 2.0
+// at nubar 0.2910, width 57.95 (measured; figure 6 at N = 64 has its A -> long-wave switch at
+// 0.3044, which N = 32 puts at 0.3039). curve_gradients against differences of each row's
+// critical point re-solved at p +- h, in nubar and each material and wall parameter, as above.
+// Measured: 7 rows, worst 7.7e-8 relative. (The long-wave rows just past 0.3039 disagree with
+// their a2 = 0 differences by up to 0.4 relative: docs/validation.md, not yet fixed.)
+TEST(BoundaryGradient, EveryRowThroughASwitchMatchesDifferences) {
+  const Grid g = make_chebyshev_grid(32);
+  const TraceOptions o = nc::testing::nubar_trace(0.27, 0.30, 30, 60, 0.04, 0.02, 20);
+  const auto p = granular_params(0.27, 45, 0.5);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
+  ASSERT_TRUE(curve.complete) << curve.message;
+  ASSERT_EQ(curve.switches.size(), 1u);
+  std::vector<int> params = {kNubar};
+  for (int k : gradient_parameters(problem)) params.push_back(k);
+  const std::vector<BoundaryGradient> grads = curve_gradients(problem, g, p, kNubar, kWidth, curve, params);
+  ASSERT_EQ(grads.size(), curve.points.size());
+  auto cache = std::make_shared<PencilCache>(problem, g);
+  double worst = 0;
+  std::set<int> branches;
+  for (size_t i = 0; i < curve.points.size(); ++i) {
+    const CurvePoint& row = curve.points[i];
+    ASSERT_FALSE(row.long_wave) << "row " << i;
+    branches.insert(row.branch);
+    auto q = p;
+    q[kNubar] = row.along;
+    q[kWidth] = row.mu;
+    NeutralSystem ns(cache, q, kWidth, row.symmetry);
+    const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
+    const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
+    const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
+    ns.set_borders(e.right, e.left);
+    const Eigen::Vector3d z(row.omega, row.K, row.mu);
+    for (size_t j = 0; j < params.size(); ++j) {
+      const int k = params[j];
+      const double h = 1e-3 * std::abs(q[k]);
+      const double fd = fd_derivative([&](double v) { return critical_mu(ns, z, k, v); }, q[k], h);
+      const double rel = std::abs(grads[i].dmu_dp[j] - fd) / std::abs(fd);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 1e-5) << "row " << i << " nubar " << row.along << ", " << problem.parameters()[k].name << ": "
+                           << grads[i].dmu_dp[j] << " against " << fd;
+    }
+  }
+  EXPECT_EQ(branches.size(), 2u);
+  std::cout << curve.points.size() << " rows on " << branches.size() << " branches x " << params.size()
+            << " parameters: worst relative difference " << worst << "\n";
 }
 
 // The switch's movement from both branches' gradients: for two planes m1 = 50 + 300 (a - 0.25)
