@@ -209,15 +209,21 @@ std::vector<std::string> run_cases(std::size_t n, const std::function<std::strin
     workers_released = true;
     int active = ranks_ - 1;
     std::string rank_failure;  // the first rank that left before its first case, and why
+    // Polls 1 ms apart after a message, up to 8 ms apart while none comes: a free rank waits at
+    // most that for its next case, and a long case costs rank 0 about 125 polls a second (at
+    // 1 ms throughout, they took about 0.9% of rank 0's wall time in CPU, docs/performance.md).
+    int poll_ms = 1;
     while (active > 0) {
       int source = 0;
       std::int64_t index = 0;
       bool ok = false;
       std::string bytes;
       if (!receive_result(source, index, ok, bytes)) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        std::this_thread::sleep_for(std::chrono::milliseconds(poll_ms));
+        poll_ms = std::min(8, 2 * poll_ms);
         continue;
       }
+      poll_ms = 1;
       if (index == kLeaving) {
         --active;
         if (rank_failure.empty()) rank_failure = "rank " + std::to_string(source) + ": " + bytes;

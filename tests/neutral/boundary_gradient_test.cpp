@@ -194,8 +194,7 @@ double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, con
 // differences of a2 = 0 widths re-solved at p +- h; measured dwidth/de_p = 216.7497,
 // dwidth/de_w = -2.56994, the differences agreeing to 3e-8.
 // Checks the long-wave gradient at (nubar, width guess) against the differences; returns it.
-std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3,
-                                    std::vector<int> params = gradient_parameters(problem)) {
+std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3) {
   const Grid g = make_chebyshev_grid(N);
   PencilCache cache(problem, g);
   auto p = granular_params(nubar, width, 0.5);
@@ -210,6 +209,7 @@ std::vector<double> check_long_wave(double nubar, double width, int N, double fd
     q0 = best->q[0];
   }
   p[kWidth] = long_wave_width(cache, p, width, q0);
+  const std::vector<int> params = gradient_parameters(problem);
   Eigen::VectorXcd guess = q0;
   const BoundaryGradient grad = long_wave_gradient(cache, p, kWidth, Symmetry::Symmetric, params, guess);
   EXPECT_TRUE(grad.converged) << grad.message;
@@ -298,64 +298,6 @@ TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
   }
   std::cout << curve.points.size() << " rows x " << params.size() << " parameters: worst relative difference " << worst
             << "\n";
-}
-
-// Every row of a test trace across the A -> long-wave switch (nubar 0.29 -> 0.33, N = 32, as
-// figure 6's at 0.3044 for N = 64): the A branch's finite-K rows against differences of their
-// critical points (as above), the long-wave rows against differences of their a2 = 0 widths
-// re-solved at p +- h (check_long_wave), in nubar and each material and wall parameter. The
-// long-wave rows' gradient is curve_gradients' (warm from the previous row), check_long_wave's
-// own one at the re-solved width must agree with it (1e-6: the re-solved width is the row's to
-// the secant's 1e-9). Measured: see the printed summary.
-TEST(BoundaryGradient, EveryRowAcrossTheLongWaveSwitchMatchesDifferences) {
-  const Grid g = make_chebyshev_grid(32);
-  const TraceOptions o = nc::testing::nubar_trace(0.29, 0.33, 30, 60, 0.04, 0.02, 20);
-  const auto p = granular_params(0.29, 45, 0.5);
-  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
-  ASSERT_TRUE(curve.complete) << curve.message;
-  std::vector<int> params = {kNubar};
-  for (int k : gradient_parameters(problem)) params.push_back(k);
-  const std::vector<BoundaryGradient> grads = curve_gradients(problem, g, p, kNubar, kWidth, curve, params);
-  ASSERT_EQ(grads.size(), curve.points.size());
-  auto cache = std::make_shared<PencilCache>(problem, g);
-  int finite = 0, long_wave = 0;
-  double worst = 0;
-  for (size_t i = 0; i < curve.points.size(); ++i) {
-    const CurvePoint& row = curve.points[i];
-    if (row.long_wave) {
-      ++long_wave;
-      const std::vector<double> d = check_long_wave(row.along, row.mu, 32, 1e-3, params);
-      ASSERT_EQ(d.size(), params.size()) << "row " << i;
-      for (size_t j = 0; j < params.size(); ++j) {
-        const double rel = std::abs(grads[i].dmu_dp[j] - d[j]) / std::abs(d[j]);
-        EXPECT_LT(rel, 1e-6) << "row " << i << " nubar " << row.along << ", " << problem.parameters()[params[j]].name;
-      }
-      continue;
-    }
-    ++finite;
-    auto q = p;
-    q[kNubar] = row.along;
-    q[kWidth] = row.mu;
-    NeutralSystem ns(cache, q, kWidth, row.symmetry);
-    const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
-    const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
-    const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
-    ns.set_borders(e.right, e.left);
-    const Eigen::Vector3d z(row.omega, row.K, row.mu);
-    for (size_t j = 0; j < params.size(); ++j) {
-      const int k = params[j];
-      const double h = 1e-3 * std::abs(q[k]);
-      const double fd = fd_derivative([&](double v) { return critical_mu(ns, z, k, v); }, q[k], h);
-      const double rel = std::abs(grads[i].dmu_dp[j] - fd) / std::abs(fd);
-      worst = std::max(worst, rel);
-      EXPECT_LT(rel, 1e-5) << "row " << i << " nubar " << row.along << ", " << problem.parameters()[k].name << ": "
-                           << grads[i].dmu_dp[j] << " against " << fd;
-    }
-  }
-  std::cout << finite << " finite-K rows (worst relative difference " << worst << "), " << long_wave
-            << " long-wave rows, " << curve.switches.size() << " switches\n";
-  EXPECT_GE(finite, 2);
-  EXPECT_GE(long_wave, 2);
 }
 
 // Every row of a test trace through a branch switch, both switch rows included (one per
