@@ -255,28 +255,26 @@ TEST(BoundaryGradient, WideLongWavePointMatchesDifferences) {
   EXPECT_NEAR(d[0], 401.75, 1e-5 * 401.75);  // e_p
 }
 
-// Every row of a test trace (nubar 0.09 -> 0.11, S finite K, N = 32): curve_gradients (each row
-// re-solved warm, the post-pass of the neutral_curve scene) against differences of the row's
-// critical point re-solved at p +- h, for each parameter; and its slope d width / d nubar
-// against the differences in nubar likewise. Measured: 9 rows, worst 1.3e-6 relative, at the
-// row nearest the width minimum (nubar 0.1027, slope 0.00999: the relative measure is hardest
-// there). The difference step is 1e-3 of the value: with 1e-3 absolute (1% of nubar) the
-// differences' own O(h^4) remainder was 2.7e-5 of that small slope.
-TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
+namespace {
+// Traces (from, to) at N = 32 from p, takes curve_gradients in nubar and every material and
+// wall parameter, and checks each finite-K row against differences of the row's critical
+// point re-solved at p +- h (h = 1e-3 of the value), to 1e-5 relative. Returns the curve and
+// prints the worst difference.
+NeutralCurve check_trace_rows(const TraceOptions& o, const std::vector<double>& p) {
   const Grid g = make_chebyshev_grid(32);
-  const TraceOptions o = nc::testing::nubar_trace(0.09, 0.11, 15, 45, 0.02, 0.02, 20);
-  const auto p = granular_params(0.1, 30, 0.5);
   const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
-  ASSERT_TRUE(curve.complete) << curve.message;
-  ASSERT_GE(curve.points.size(), 3u);
+  EXPECT_TRUE(curve.complete) << curve.message;
   std::vector<int> params = {kNubar};
   for (int k : gradient_parameters(problem)) params.push_back(k);
   const std::vector<BoundaryGradient> grads = curve_gradients(problem, g, p, kNubar, kWidth, curve, params);
-  ASSERT_EQ(grads.size(), curve.points.size());
+  EXPECT_EQ(grads.size(), curve.points.size());
+  if (grads.size() != curve.points.size()) return curve;
   auto cache = std::make_shared<PencilCache>(problem, g);
   double worst = 0;
   for (size_t i = 0; i < curve.points.size(); ++i) {
     const CurvePoint& row = curve.points[i];
+    EXPECT_FALSE(row.long_wave) << "row " << i << ": a long-wave row, which these differences do not check";
+    if (row.long_wave) continue;
     auto q = p;
     q[kNubar] = row.along;
     q[kWidth] = row.mu;
@@ -298,55 +296,37 @@ TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
   }
   std::cout << curve.points.size() << " rows x " << params.size() << " parameters: worst relative difference " << worst
             << "\n";
+  return curve;
+}
+}  // namespace
+
+// Every row of a test trace (nubar 0.09 -> 0.11, S finite K, N = 32): curve_gradients (each row
+// re-solved warm, the post-pass of the neutral_curve scene) against differences of the row's
+// critical point re-solved at p +- h, for each parameter; and its slope d width / d nubar
+// against the differences in nubar likewise. Measured: 9 rows, worst 1.3e-6 relative, at the
+// row nearest the width minimum (nubar 0.1027, slope 0.00999: the relative measure is hardest
+// there). The difference step is 1e-3 of the value: with 1e-3 absolute (1% of nubar) the
+// differences' own O(h^4) remainder was 2.7e-5 of that small slope.
+TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
+  const NeutralCurve curve =
+      check_trace_rows(nc::testing::nubar_trace(0.09, 0.11, 15, 45, 0.02, 0.02, 20), granular_params(0.1, 30, 0.5));
+  EXPECT_GE(curve.points.size(), 3u);
 }
 
 // Every row of a test trace through a branch switch, both switch rows included (one per
 // branch): nubar 0.27 -> 0.30 at N = 32, where the A hump at K = 5.0 meets the one at K = 2.0
 // at nubar 0.2910, width 57.95 (measured; figure 6 at N = 64 has its A -> long-wave switch at
-// 0.3044, which N = 32 puts at 0.3039). curve_gradients against differences of each row's
-// critical point re-solved at p +- h, in nubar and each material and wall parameter, as above.
-// Measured: 7 rows, worst 7.7e-8 relative. (The long-wave rows just past 0.3039 disagree with
-// their a2 = 0 differences by up to 0.4 relative: docs/validation.md, not yet fixed.)
+// 0.3044, which N = 32 puts at 0.3039), as above. Measured: 7 rows on 2 branches, worst 7.7e-8
+// relative. (The long-wave rows just past 0.3039 disagree with their a2 = 0 differences by up
+// to 0.4 relative: docs/validation.md, not yet resolved.)
 TEST(BoundaryGradient, EveryRowThroughASwitchMatchesDifferences) {
-  const Grid g = make_chebyshev_grid(32);
-  const TraceOptions o = nc::testing::nubar_trace(0.27, 0.30, 30, 60, 0.04, 0.02, 20);
-  const auto p = granular_params(0.27, 45, 0.5);
-  const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
-  ASSERT_TRUE(curve.complete) << curve.message;
-  ASSERT_EQ(curve.switches.size(), 1u);
-  std::vector<int> params = {kNubar};
-  for (int k : gradient_parameters(problem)) params.push_back(k);
-  const std::vector<BoundaryGradient> grads = curve_gradients(problem, g, p, kNubar, kWidth, curve, params);
-  ASSERT_EQ(grads.size(), curve.points.size());
-  auto cache = std::make_shared<PencilCache>(problem, g);
-  double worst = 0;
+  const NeutralCurve curve =
+      check_trace_rows(nc::testing::nubar_trace(0.27, 0.30, 30, 60, 0.04, 0.02, 20), granular_params(0.27, 45, 0.5));
+  EXPECT_EQ(curve.switches.size(), 1u);
   std::set<int> branches;
-  for (size_t i = 0; i < curve.points.size(); ++i) {
-    const CurvePoint& row = curve.points[i];
-    ASSERT_FALSE(row.long_wave) << "row " << i;
-    branches.insert(row.branch);
-    auto q = p;
-    q[kNubar] = row.along;
-    q[kWidth] = row.mu;
-    NeutralSystem ns(cache, q, kWidth, row.symmetry);
-    const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
-    const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
-    const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
-    ns.set_borders(e.right, e.left);
-    const Eigen::Vector3d z(row.omega, row.K, row.mu);
-    for (size_t j = 0; j < params.size(); ++j) {
-      const int k = params[j];
-      const double h = 1e-3 * std::abs(q[k]);
-      const double fd = fd_derivative([&](double v) { return critical_mu(ns, z, k, v); }, q[k], h);
-      const double rel = std::abs(grads[i].dmu_dp[j] - fd) / std::abs(fd);
-      worst = std::max(worst, rel);
-      EXPECT_LT(rel, 1e-5) << "row " << i << " nubar " << row.along << ", " << problem.parameters()[k].name << ": "
-                           << grads[i].dmu_dp[j] << " against " << fd;
-    }
-  }
+  for (const auto& row : curve.points) branches.insert(row.branch);
   EXPECT_EQ(branches.size(), 2u);
-  std::cout << curve.points.size() << " rows on " << branches.size() << " branches x " << params.size()
-            << " parameters: worst relative difference " << worst << "\n";
+  EXPECT_EQ(curve.points.size(), 7u);
 }
 
 // The switch's movement from both branches' gradients: for two planes m1 = 50 + 300 (a - 0.25)
