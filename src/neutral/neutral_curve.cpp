@@ -376,6 +376,7 @@ class Tracer {
   // c, whose warm state from its last evaluation was too far for the follow to the point p,
   // followed over the rows that skipped it, then to p; false (c unchanged) if that fails too.
   bool follow_over_skipped_rows(Competitor& c, const std::vector<double>& p);
+  size_t first_row_after(double along) const;  // the index of the first row beyond `along` (rows.size() if none)
   // A follow over skipped rows that changed the growth far beyond its rate: it converged to
   // another mode (seen on figure 6: an A hump at growth -0.16 "followed" to one at -19.8).
   bool jumped(const Competitor& seen, const Competitor& now, double along) const;
@@ -894,11 +895,9 @@ bool Tracer::jumped(const Competitor& seen, const Competitor& now, double along)
 }
 
 bool Tracer::follow_over_skipped_rows(Competitor& c, const std::vector<double>& p) {
-  const double dir = o_.to > o_.from ? 1.0 : -1.0;
   if (!std::isfinite(c.seen_at)) return false;
   Competitor w = c;
-  size_t i = curve_.points.size();
-  while (i > 0 && dir * (curve_.points[i - 1].along - c.seen_at) > 1e-12) --i;
+  size_t i = first_row_after(c.seen_at);
   if (i == curve_.points.size()) return false;
   for (; i < curve_.points.size(); ++i)
     if (!evaluate(w, at(curve_.points[i].along, curve_.points[i].mu))) return false;
@@ -907,10 +906,15 @@ bool Tracer::follow_over_skipped_rows(Competitor& c, const std::vector<double>& 
   return true;
 }
 
-bool Tracer::crossed_while_skipped(size_t j, const Competitor& last_seen) {
+size_t Tracer::first_row_after(double along) const {
   const double dir = o_.to > o_.from ? 1.0 : -1.0;
   size_t i = curve_.points.size();
-  while (i > 0 && dir * (curve_.points[i - 1].along - last_seen.seen_at) > 1e-12) --i;
+  while (i > 0 && dir * (curve_.points[i - 1].along - along) > 1e-12) --i;
+  return i;
+}
+
+bool Tracer::crossed_while_skipped(size_t j, const Competitor& last_seen) {
+  const size_t i = first_row_after(last_seen.seen_at);
   if (i == curve_.points.size()) return false;  // no row skipped it
   // Rows i .. end skipped it: follow it along them to the first where it is unstable.
   Competitor w = last_seen;
