@@ -28,7 +28,10 @@ struct ToolResult {
 
 ToolResult run(const std::string& stem, const std::string& args) {
   ToolResult r;
-  r.out = fs::temp_directory_path() / ("neutral_tolerance_" + stem);
+  // The test's name in the directory: ctest runs this file's tests at once, and both run
+  // rayleigh_benard_curve (one's remove_all emptied the other's output; CI, session 6).
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  r.out = fs::temp_directory_path() / ("neutral_tolerance_" + test + "_" + stem);
   fs::remove_all(r.out);
   const std::string log = r.out.string() + ".log";
   const std::string cmd = std::string(NEUTRAL_BINARY) + " " + NEUTRAL_SOURCE_DIR + "/yaml/" + stem + ".yaml --out " +
