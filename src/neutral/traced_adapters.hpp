@@ -1,0 +1,208 @@
+// The systems the tracer hands to LOCA: a finite-K branch's bordered neutral system and the
+// long-wave branch's a2 = 0, with the trust region every traced system shares.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "neutral/continuation/arclength.hpp"
+#include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/long_wave.hpp"
+#include "neutral/stability/pencil_cache.hpp"
+
+namespace nc::tracing {
+
+// What LOCA traces, with the guards every traced system shares. LOCA scales the arclength so
+// that the parameter's share stays near one half, so a step can move `along` much further
+// than max_step, and a corrector iterate can wander onto another solution (seen: from nubar
+// 0.1 to 0.002). Iterates beyond `radius` in `along`, or changing mu by half, from the last
+// accepted point are refused: LOCA then cuts the step. Once halted every evaluation is
+// refused: LOCA cuts its step to the minimum and gives up at once (refusals cost nothing),
+// which ends a run at an accepted point without a status test of our own (one changes how the
+// Stepper lands on its bound).
+class TracedAdapter : public ParametrizedSystem {
+ public:
+  TracedAdapter(const PdeProblem& problem, int along) : problem_(problem), along_(along) {}
+  std::vector<std::string> parameter_names() const override {
+    std::vector<std::string> n;
+    for (const auto& i : problem_.parameters()) n.push_back(i.name);
+    return n;
+  }
+  virtual Eigen::Vector3d full(const Eigen::VectorXd& x) const = 0;  // (omega, K, mu)
+  virtual Eigen::VectorXd reduced(const Eigen::Vector3d& z) const = 0;
+  void set_trust(double along, double mu, double radius) { trust_along_ = along, trust_mu_ = mu, trust_radius_ = radius; }
+  void halt() { halted_ = true; }
+  // Why the last refused evaluation was refused (a parameter out of range, a failed base state).
+  const std::string& last_refusal() const { return last_refusal_; }
+
+ protected:
+  bool trusted(const Eigen::VectorXd& x, const std::vector<double>& p) const {
+    if (halted_) return false;
+    if (!std::isfinite(trust_radius_)) return true;  // no trust region set (a plain Newton solve)
+    const Eigen::Vector3d z = full(x);
+    // K -> -K maps a neutral point onto its mirror image (Omega(-K) = conj Omega(K)): a
+    // corrector that crosses K = 0 has left the branch (a finite-K branch reaching K = 0 is a
+    // switch to the long-wave branch, found between accepted rows).
+    return std::abs(p[along_] - trust_along_) <= trust_radius_ && std::abs(z(2) - trust_mu_) <= 0.5 * std::abs(trust_mu_) && z(1) >= 0;
+  }
+  const PdeProblem& problem_;
+  int along_;
+  mutable std::string last_refusal_;
+
+ private:
+  double trust_along_ = 0, trust_mu_ = 0, trust_radius_ = HUGE_VAL;
+  bool halted_ = false;
+};
+
+// The bordered neutral system of a finite-K branch: x = (omega, K, mu), parameter `along`.
+class NeutralAdapter : public TracedAdapter {
+ public:
+  NeutralAdapter(NeutralSystem& ns, int along) : TracedAdapter(ns.system().problem(), along), ns_(ns) {}
+  int size() const override { return 3; }
+  Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return x.head<3>(); }
+  Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return z; }
+  bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      ns_.set_parameter(along_, p[along_]);
+      f = ns_.evaluate(full(x)).F;
+      return f.allFinite();
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
+  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      ns_.set_parameter(along_, p[along_]);
+      const Eigen::Vector3d z = full(x);
+      J = ns_.jacobian(z, ns_.evaluate(z));
+      return J.allFinite();
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
+  bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      ns_.set_parameter(along_, p[along_]);
+      const Eigen::Vector3d z = full(x);
+      d = ns_.parameter_column(z, ns_.evaluate(z), k);
+      return d.allFinite();
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
+
+ private:
+  NeutralSystem& ns_;
+};
+
+// The mass mode's long-wave expansion along a curve: the last q0 chooses the branch when L0
+// has more than one null vector (long_wave.hpp), and the last null dimension saves an LU.
+struct LongWaveState {
+  Eigen::VectorXcd q0;
+  int null_dimension = 0;
+  double c1 = 0, a4 = 0;
+  LongWaveExpansion expand(const Pencil& P) {
+    const LongWaveExpansion e = long_wave_expansion(P, 4, q0.size() ? &q0 : nullptr, null_dimension);
+    q0 = e.q[0];
+    null_dimension = e.null_dimension;
+    c1 = e.c1;
+    a4 = e.a4;
+    return e;
+  }
+  // The expansion at P on the branch of `from` (its q0), into *this; false where that branch is
+  // not clearly one of L0's null vectors there. The granular pencils have two (the mass mode's
+  // and another, with w1 near it); the largest overlap with q0 between consecutive accepted
+  // long-wave points was 0.964-0.9996 (e_w = 1, N = 40, after the A -> long-wave switch),
+  // while a line-search iterate 40% away in width had 0.856 with the other branch, whose a2
+  // root the Newton then converged to (kinematic speed 3.87 for 8.2, a false boundary).
+  bool expand_from(const LongWaveState& from, const Pencil& P, LongWaveExpansion& e) {
+    LongWaveState s = from;
+    e = s.expand(P);
+    if (e.null_dimension > 1 && from.q0.size() && e.overlap < 0.9) return false;
+    *this = s;
+    return true;
+  }
+};
+
+// The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
+// mode's growth, by its regular expansion in K): x = (ln mu), solved by Newton at fixed `along`
+// (trace_long_wave_to); ln mu makes the steep stretch near a switch (65 -> 39 over 0.005 in
+// nubar) as long as the rest. da2/dmu moves the base state along its tangent (one assembly).
+// F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
+// F is then the relative error of mu, and a tolerance on it one on the width (a2 itself has a
+// round-off floor near 1e-8 at width 60, where da2/dmu = 0.33: 5e-10 in mu relative).
+class LongWaveAdapter : public TracedAdapter {
+ public:
+  LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state)
+      : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state), anchor_(state) {
+    Eigen::VectorXd d;
+    if (parameter_derivative(reduced(Eigen::Vector3d(0, 0, p_[mu_])), p_, mu_, d) && d(0) != 0)
+      scale_ = std::abs(d(0) * p_[mu_]) * scale_;
+  }
+  int size() const override { return 1; }
+  Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return Eigen::Vector3d(0, 0, std::exp(x(0))); }
+  Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return Eigen::VectorXd::Constant(1, std::log(z(2))); }
+  bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      f.resize(1);
+      LongWaveExpansion e;
+      if (!state_.expand_from(anchor_, cache_.class_pencil(at(p, full(x)(2)), Symmetry::Symmetric).pencil, e)) {
+        last_refusal_ = "the long-wave branch is not clearly the one of the solve's start there";
+        return false;
+      }
+      f(0) = e.a2 / scale_;
+      return std::isfinite(f(0));
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
+  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override {
+    Eigen::VectorXd d;
+    if (!parameter_derivative(x, p, mu_, d)) return false;
+    J = d * full(x)(2);  // dF/d(ln mu)
+    return true;
+  }
+  // da2/dp_k: the base state moved along its tangent in p_k (one assembly), one-sided.
+  bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override {
+    if (!trusted(x, p)) return false;
+    try {
+      const std::vector<double> q = at(p, full(x)(2));
+      LongWaveExpansion e;
+      if (!state_.expand_from(anchor_, cache_.class_pencil(q, Symmetry::Symmetric).pencil, e)) return false;
+      const double a2 = e.a2;
+      const double h = 1e-7 * std::max(1.0, std::abs(q[k]));
+      LongWaveState probe = state_;
+      const double a2h = probe.expand(cache_.moved_class_pencil(q, Symmetry::Symmetric, k, h).pencil).a2;
+      d = Eigen::VectorXd::Constant(1, (a2h - a2) / h / scale_);
+      return std::isfinite(d(0));
+    } catch (const std::exception& ex) {
+      last_refusal_ = ex.what();
+      return false;
+    }
+  }
+
+ private:
+  std::vector<double> at(const std::vector<double>& p, double mu) const {
+    std::vector<double> q = p_;
+    q[along_] = p[along_];
+    q[mu_] = mu;
+    return q;
+  }
+  PencilCache& cache_;
+  std::vector<double> p_;
+  int mu_;
+  LongWaveState& state_;
+  const LongWaveState anchor_;  // the state at the solve's start, whose null branch every iterate keeps
+  double scale_ = 1;
+};
+
+}  // namespace nc::tracing
