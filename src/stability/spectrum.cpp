@@ -2,17 +2,93 @@
 #include "neutral/core/work_counters.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
+extern "C" void zgeev_(const char* jobvl, const char* jobvr, const int* n, std::complex<double>* a, const int* lda,
+                       std::complex<double>* w, std::complex<double>* vl, const int* ldvl, std::complex<double>* vr,
+                       const int* ldvr, std::complex<double>* work, const int* lwork, double* rwork, int* info, size_t,
+                       size_t);
 extern "C" void zggev_(const char* jobvl, const char* jobvr, const int* n, std::complex<double>* a, const int* lda,
                        std::complex<double>* b, const int* ldb, std::complex<double>* alpha, std::complex<double>* beta,
                        std::complex<double>* vl, const int* ldvl, std::complex<double>* vr, const int* ldvr,
                        std::complex<double>* work, const int* lwork, double* rwork, int* info, size_t, size_t);
 
 namespace nc {
+namespace {
+
+void sort_by_growth(std::vector<Eigenpair>& v) {
+  std::sort(v.begin(), v.end(), [](const Eigenpair& a, const Eigenpair& b) { return a.omega.real() > b.omega.real(); });
+}
+
+// The finite eigenvalues of (A, B) for a diagonal B whose zero entries are algebraic rows
+// (wall conditions): those unknowns z eliminated through their own rows (A_zz x_z = -A_zd x_d),
+// the rest is the standard problem B_dd^-1 (A_dd - A_dz A_zz^-1 A_zd) x_d = Omega x_d, of the
+// same finite eigenvalues, by zgeev: about half the cost of zggev on the whole pencil (figure
+// 6's class pencils, N = 48 and 64, 80 spectra each: 0.77 -> 0.42 s and 1.56 -> 0.77 s CPU; the
+// top five eigenvalues the same to 3e-9 relative). False (nothing done) where B is not of that
+// form, or A_zz or B_dd is too ill-conditioned to eliminate through: QZ then.
+bool reduced_eigenvalues(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, std::vector<Eigenpair>& out) {
+  using cd = std::complex<double>;
+  const int n = static_cast<int>(A.rows());
+  std::vector<int> d, z;
+  double bmax = 0, bmin = HUGE_VAL;
+  for (int i = 0; i < n; ++i) {
+    const double b = std::abs(B(i, i));
+    if (b > 0) {
+      d.push_back(i);
+      bmax = std::max(bmax, b), bmin = std::min(bmin, b);
+    } else {
+      z.push_back(i);
+    }
+  }
+  if (d.empty() || z.empty() || bmin < 1e-8 * bmax) return false;
+  if (!(B - Eigen::MatrixXcd(B.diagonal().asDiagonal())).isZero(0)) return false;
+  const int nd = static_cast<int>(d.size()), nz = static_cast<int>(z.size());
+  Eigen::MatrixXcd Add(nd, nd), Adz(nd, nz), Azd(nz, nd), Azz(nz, nz);
+  for (int i = 0; i < nd; ++i) {
+    for (int j = 0; j < nd; ++j) Add(i, j) = A(d[i], d[j]);
+    for (int j = 0; j < nz; ++j) Adz(i, j) = A(d[i], z[j]);
+  }
+  for (int i = 0; i < nz; ++i) {
+    for (int j = 0; j < nd; ++j) Azd(i, j) = A(z[i], d[j]);
+    for (int j = 0; j < nz; ++j) Azz(i, j) = A(z[i], z[j]);
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Azz);
+  if (!(lu.rcond() > 1e-10)) return false;
+  Eigen::MatrixXcd M = Add - Adz * lu.solve(Azd);
+  for (int i = 0; i < nd; ++i) M.row(i) /= B(d[i], d[i]);
+  int info = 0, lwork = -1, one = 1;
+  Eigen::VectorXcd w(nd);
+  cd wq, none;
+  Eigen::VectorXd rwork(2 * nd);
+  zgeev_("N", "N", &nd, M.data(), &nd, w.data(), &none, &one, &none, &one, &wq, &lwork, rwork.data(), &info, 1, 1);
+  lwork = static_cast<int>(wq.real());
+  Eigen::VectorXcd work(lwork);
+  zgeev_("N", "N", &nd, M.data(), &nd, w.data(), &none, &one, &none, &one, work.data(), &lwork, rwork.data(), &info, 1, 1);
+  if (info != 0) return false;
+  out.clear();
+  for (int k = 0; k < nd; ++k) {
+    // The same cut as zggev's |alpha / beta| > 1e8 below: no rate of these problems is near it.
+    if (!(std::abs(w(k)) <= 1e8)) continue;
+    Eigenpair e;
+    e.omega = w(k);
+    out.push_back(std::move(e));
+  }
+  return true;
+}
+
+}  // namespace
 
 std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen::MatrixXcd& B0, bool right, bool left) {
   ++work_counters().dense_spectra;
+  if (!right && !left) {
+    std::vector<Eigenpair> out;
+    if (reduced_eigenvalues(A0, B0, out)) {
+      sort_by_growth(out);
+      return out;
+    }
+  }
   const int n = static_cast<int>(A0.rows());
   Eigen::MatrixXcd A = A0, B = B0;
   Eigen::VectorXcd alpha(n), beta(n);
@@ -42,7 +118,7 @@ std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen
     if (left) e.left = VL.col(k);
     out.push_back(std::move(e));
   }
-  std::sort(out.begin(), out.end(), [](const Eigenpair& a, const Eigenpair& b) { return a.omega.real() > b.omega.real(); });
+  sort_by_growth(out);
   return out;
 }
 

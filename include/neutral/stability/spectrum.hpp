@@ -15,7 +15,9 @@ struct Eigenpair {
   Eigen::VectorXcd left;   // empty unless asked for
 };
 
-// Finite eigenvalues sorted by decreasing real part.
+// Finite eigenvalues sorted by decreasing real part. Without vectors and for a diagonal B (the
+// problems here: zero entries at the wall rows), the wall rows' unknowns are eliminated and the
+// rest is a standard eigenproblem (zgeev), at about half zggev's cost.
 std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, bool right_vectors,
                                          bool left_vectors);
 
