@@ -9,9 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
-#include "parabola.hpp"
-#include "neutral/base/base_state.hpp"
-#include "neutral/continuation/arclength.hpp"
+#include "neutral/base/base_sweep.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 namespace nc {
@@ -27,130 +25,81 @@ std::vector<KeySpec> sweep_keys(const PdeProblem& problem) {
   return {par, from, to, step, tolerance_key()};
 }
 
-// Where along the sampled curve `col` peaks: the vertex of the parabola through the largest
-// sample and its neighbours (the curve is smooth; the steps are small).
-std::pair<double, double> peak(const std::vector<std::vector<double>>& rows, int xcol, int col) {
-  size_t m = 0;
-  for (size_t i = 1; i < rows.size(); ++i)
-    if (rows[i][col] > rows[m][col]) m = i;
-  if (m == 0 || m + 1 >= rows.size()) return {rows[m][xcol], rows[m][col]};
-  return parabola_vertex(rows[m - 1][xcol], rows[m][xcol], rows[m + 1][xcol], rows[m - 1][col], rows[m][col],
-                         rows[m + 1][col]);
-}
-
 // The sweep on `grid`; returns the largest error estimate, and writes the files only if it
 // meets `tolerance` (0: always).
 double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const OutputDir& out, std::ostream& log) {
   const BaseSystem system(*in.problem, grid);
+  const BaseSystem check(*in.problem, check_grid(system.grid()));
   const auto params = in.problem->parameters();
   const std::string par = in.file.string("sweep.parameter");
   const int ip = in.problem->param_index(par);
   const double from = in.file.number("sweep.from"), to = in.file.number("sweep.to");
   const double max_step = in.file.number("sweep.max_step", std::abs(to - from) / 40);
+  std::vector<std::vector<SweepPoint>> sweeps;
+  for (const auto& c : in.cases) {
+    try {
+      sweeps.push_back(base_sweep(system, check, c.p, ip, from, to, max_step));
+    } catch (const SolveError& e) {
+      throw SolveError("base_sweep" + (c.varying.empty() ? std::string() : " at " + c.label()) + ": " + e.what());
+    }
+  }
 
-  // Columns: the problem's sweep columns, then the continued and varying parameters not among them.
+  // Columns: the problem's sweep columns, then the continued and varying parameters not among
+  // them; then an error column (relative, issue 10 item 1) per summary value among them, and
+  // their largest.
   std::vector<std::string> cols = presentation_of(*in.problem).sweep_columns;
   for (const auto& n : in.varying_names)
     if (std::find(cols.begin(), cols.end(), n) == cols.end()) cols.push_back(n);
   if (std::find(cols.begin(), cols.end(), par) == cols.end()) cols.push_back(par);
-
-  // Error columns (relative, issue 10 item 1) at the end: one per summary value among the
-  // columns, then their largest.
-  const BaseSystem check(*in.problem, check_grid(system.grid()));
   std::vector<std::string> summary_names;
-  {
-    // The names only: from the problem's guess, no solve (a failure belongs to the sweep).
-    BaseState guess;
-    guess.p = in.cases.front().p;
-    guess.x = system.guess(guess.p);
-    for (const auto& [name, value] : summarize(system, guess)) summary_names.push_back(name);
-  }
+  for (const auto& [name, value] : sweeps.front().front().summary) summary_names.push_back(name);
   std::vector<int> error_cols;  // index into the summary of each error column
   for (const auto& col : cols)
     for (size_t k = 0; k < summary_names.size(); ++k)
       if (summary_names[k] == col) error_cols.push_back(static_cast<int>(k));
+  // The maxima of the columns the problem draws (figure 5: ubar and flux); by default every
+  // summary column that is not a parameter.
+  std::vector<std::string> drawn = presentation_of(*in.problem).sweep_plot;
+  if (drawn.empty())
+    for (const auto& name : summary_names)
+      if (std::none_of(params.begin(), params.end(), [&](const ParamInfo& i) { return i.name == name; })) drawn.push_back(name);
+  std::vector<int> ycols;
+  for (const std::string& name : drawn) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    if (it != cols.end()) ycols.push_back(static_cast<int>(it - cols.begin()));
+  }
+
   std::ostringstream csv;
   for (size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
   for (int k : error_cols) csv << "," << summary_names[k] << "_error";
   csv << ",error\n";
   double largest_error = 0;
   nlohmann::json cases = nlohmann::json::array();
-  std::vector<std::vector<std::vector<double>>> all_rows;
-  for (const auto& c : in.cases) {
-    std::vector<double> p = c.p;
-    p[ip] = from;
-    const BaseState start = solve_base_state(system, p);
-    ArclengthOptions o;
-    o.parameter = par;
-    o.start = from;
-    o.stop = to;
-    o.initial_step = max_step / 4;
-    o.max_step = max_step;
-    o.min_step = 1e-6 * max_step;
-    o.tolerance = 1e-8;
-    const ArclengthResult r = continue_arclength(system, start.x, start.p, o);
-    if (!r.finished)
-      throw SolveError("base_sweep" + (c.varying.empty() ? std::string() : " at " + c.label()) + ": " + r.message);
-    std::vector<std::vector<double>> rows, row_errors;
-    for (const auto& pt : r.points) {
-      BaseState st;
-      st.x = pt.x;
-      st.p = p;
-      st.p[ip] = pt.value;
-      st.p = system.with_unknowns(st.x, st.p);
-      const auto s = summarize(system, st);
-      std::vector<double> row;
-      for (const auto& col : cols) {
-        double v = 0;
-        bool found = false;
-        for (const auto& [name, value] : s)
-          if (name == col) v = value, found = true;
-        if (!found) v = st.p[in.problem->param_index(col)];
-        row.push_back(v);
-      }
-      rows.push_back(row);
-      const std::vector<double> e = summary_errors(system, st, check);
-      std::vector<double> re;
+  for (size_t ci = 0; ci < in.cases.size(); ++ci) {
+    const Case& c = in.cases[ci];
+    const std::vector<SweepPoint>& pts = sweeps[ci];
+    for (const SweepPoint& pt : pts) {
+      for (size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << num(sweep_value(*in.problem, pt, cols[i]));
       double worst = 0;
-      for (int k : error_cols) re.push_back(e[k]), worst = std::max(worst, e[k]);
-      re.push_back(worst);
+      for (int k : error_cols) csv << "," << num(pt.errors[k]), worst = std::max(worst, pt.errors[k]);
+      csv << "," << num(worst) << "\n";
       largest_error = std::max(largest_error, worst);
-      row_errors.push_back(re);
-    }
-    for (size_t r = 0; r < rows.size(); ++r) {
-      for (size_t i = 0; i < rows[r].size(); ++i) csv << (i ? "," : "") << num(rows[r][i]);
-      for (double e : row_errors[r]) csv << "," << num(e);
-      csv << "\n";
     }
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
-    j["points"] = rows.size();
-    const int xcol = static_cast<int>(std::find(cols.begin(), cols.end(), par) - cols.begin());
-    log << (c.varying.empty() ? std::string("sweep") : c.label()) << ": " << rows.size() << " continuation steps in "
+    j["points"] = pts.size();
+    log << (c.varying.empty() ? std::string("sweep") : c.label()) << ": " << pts.size() << " continuation steps in "
         << par << " from " << from << " to " << to;
-    for (const std::string name : {"ubar", "flux"}) {
-      const auto it = std::find(cols.begin(), cols.end(), name);
-      if (it == cols.end()) continue;
-      const int col = static_cast<int>(it - cols.begin());
-      const auto [xm, ym] = peak(rows, xcol, col);
-      j[name + "_max"] = ym;
-      // The estimate of the samples the vertex is drawn through (the vertex adds the step's
-      // interpolation error, not a discretisation error).
-      size_t m = 0;
-      for (size_t i = 1; i < rows.size(); ++i)
-        if (rows[i][col] > rows[m][col]) m = i;
-      const size_t ec = std::find(error_cols.begin(), error_cols.end(),
-                                  static_cast<int>(std::find(summary_names.begin(), summary_names.end(), name) - summary_names.begin())) -
-                        error_cols.begin();
-      double e = 0;
-      for (size_t i = m == 0 ? 0 : m - 1; i <= std::min(rows.size() - 1, m + 1); ++i) e = std::max(e, row_errors[i][ec]);
-      j[name + "_max_error"] = e;
-      j[name + "_argmax_" + par] = xm;
-      log << "; max " << name << " = " << std::setprecision(5) << ym << " at " << par << " = " << xm;
+    for (int yc : ycols) {
+      const std::string& name = cols[yc];
+      const SweepPeak pk = sweep_peak(*in.problem, pts, par, name);
+      j[name + "_max"] = pk.value;
+      j[name + "_max_error"] = pk.error;
+      j[name + "_argmax_" + par] = pk.at;
+      log << "; max " << name << " = " << std::setprecision(5) << pk.value << " at " << par << " = " << pk.at;
     }
     log << "\n";
     cases.push_back(j);
-    all_rows.push_back(rows);
   }
   if (tolerance > 0 && largest_error > tolerance) return largest_error;
   out.write("sweep.csv", csv.str());
@@ -164,17 +113,7 @@ double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const 
   if (tolerance > 0) summary["tolerance"] = tolerance;
   out.write_json("summary.json", summary);
 
-  // One panel per column the problem draws (figure 5: ubar and flux); by default every summary
-  // column that is not a parameter.
-  std::vector<int> ycols;
-  std::vector<std::string> drawn = presentation_of(*in.problem).sweep_plot;
-  if (drawn.empty())
-    for (const auto& name : summary_names)
-      if (std::none_of(params.begin(), params.end(), [&](const ParamInfo& i) { return i.name == name; })) drawn.push_back(name);
-  for (const std::string& name : drawn) {
-    const auto it = std::find(cols.begin(), cols.end(), name);
-    if (it != cols.end()) ycols.push_back(static_cast<int>(it - cols.begin()));
-  }
+  // One panel per drawn column.
   if (in.plot && ycols.empty()) log << "no plot: no summary value among the sweep's columns\n";
   if (in.plot && !ycols.empty()) {
     const int xcol = static_cast<int>(std::find(cols.begin(), cols.end(), par) - cols.begin());
@@ -186,10 +125,10 @@ double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const 
       g << "set xlabel '" << par << "'\nset ylabel '" << cols[yc] << "'\nplot ";
       size_t offset = 1;
       for (size_t c = 0; c < in.cases.size(); ++c) {
-        g << (c ? ", " : "") << "'sweep.csv' every ::" << offset << "::" << offset + all_rows[c].size() - 1
+        g << (c ? ", " : "") << "'sweep.csv' every ::" << offset << "::" << offset + sweeps[c].size() - 1
           << " using " << xcol + 1 << ":" << yc + 1 << " with lines lw 2 title '"
           << (in.cases[c].varying.empty() ? cols[yc] : in.cases[c].label()) << "'";
-        offset += all_rows[c].size();
+        offset += sweeps[c].size();
       }
       g << "\n";
     }

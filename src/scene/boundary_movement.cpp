@@ -2,32 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
-
-#include "parabola.hpp"
 
 namespace nc {
-
-Extreme most_stable(const NeutralCurve& c) {
-  Extreme e;
-  if (c.points.empty()) return e;
-  size_t k = 0;
-  for (size_t i = 1; i < c.points.size(); ++i)
-    if (c.points[i].mu > c.points[k].mu) k = i;
-  const CurvePoint& top = c.points[k];
-  e = {true, top.along, top.mu, top.K, top.symmetry, "smooth", static_cast<int>(k), -1};
-  for (size_t s = 0; s < c.switches.size(); ++s)
-    if (std::abs(c.switches[s].along - top.along) < 1e-9) e.kind = "switch", e.switch_index = static_cast<int>(s);
-  if (e.kind == "switch") return e;  // s.mu is the new branch's width there
-  if (k == 0 || k + 1 == c.points.size()) {
-    e.kind = "edge";
-    return e;
-  }
-  const CurvePoint &a = c.points[k - 1], &b = c.points[k + 1];
-  if (a.branch != top.branch || b.branch != top.branch) return e;  // a kink the switch list missed: keep the point
-  std::tie(e.along, e.mu) = parabola_vertex(a.along, top.along, b.along, a.mu, top.mu, b.mu);
-  return e;
-}
 
 int switch_row(const NeutralCurve& c, const BranchSwitch& s, int branch) {
   for (size_t i = 0; i < c.points.size(); ++i)

@@ -13,21 +13,10 @@
 #include <vector>
 
 #include "neutral/neutral/boundary_gradient.hpp"
+#include "neutral/neutral/most_stable.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 
 namespace nc {
-
-// The largest critical mu of a traced curve: at a switch (exact), smooth (parabola), or at an
-// end of the traced range ("edge").
-struct Extreme {
-  bool found = false;
-  double along = 0, mu = 0, K = 0;
-  Symmetry symmetry = Symmetry::Symmetric;
-  std::string kind;  // switch, smooth, edge
-  int row = -1;      // the largest row
-  int switch_index = -1;
-};
-Extreme most_stable(const NeutralCurve& c);
 
 struct PointMovement {
   std::string point;  // "most_stable" or "switch <k>"

@@ -130,13 +130,13 @@ int run_contour_map(const SceneInput& in, const OutputDir& out, std::ostream& lo
   auto point = [&](const MapCell& c, double& K) { return map_point(in.cases[0].p, x, y, c, K); };
 
   // Columns: what each axis sets (a parameter, or the wavenumber), the problem's derived
-  // columns, then the mode; K only where it is not an axis.
+  // columns, then the mode; its wavenumber only where it is not an axis.
   std::ostringstream csv, dat;
   double K_unused = 0;
   const auto derived_names = derived_values(*in.problem, point(cells[0], K_unused).data());
   csv << x.column << "," << y.column;
   for (const auto& d : derived_names) csv << "," << d.first;
-  csv << ",growth" << (at_K ? "" : ",K") << ",symmetry,error,growth_error\n";
+  csv << ",growth" << (at_K ? "" : "," + presentation_of(*in.problem).wavenumber) << ",symmetry,error,growth_error\n";
   double largest_error = 0;
   int unstable = 0;
   for (int j = 0; j < y.n; ++j) {

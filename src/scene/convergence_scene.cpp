@@ -66,7 +66,7 @@ int run_convergence(const SceneInput& in, const OutputDir& out, std::ostream& lo
     if (r.method == "chebyshev") reference = r.mu;  // the finest Chebyshev value
   reference = f.number("convergence.reference", reference);
   std::ostringstream csv;
-  csv << "method,N,seconds,K,mu,frequency,error\n";
+  csv << "method,N,seconds," << presentation_of(*in.problem).wavenumber << ",mu,frequency,error\n";
   for (const auto& r : rows)
     csv << r.method << "," << r.N << "," << num(r.seconds) << "," << num(r.K) << "," << num(r.mu) << "," << num(r.omega)
         << "," << num(std::abs(r.mu - reference) / std::abs(reference)) << "\n";

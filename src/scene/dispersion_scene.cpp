@@ -1,6 +1,8 @@
 // Scene dispersion: growth rate and phase speed of the least stable modes of each symmetry
 // class against the wavenumber K, and the dominant mode refined in K (figures 7, 9 and 11 of
 // Wang, Jackson & Sundaresan 1997).
+#include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -8,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds.hpp"
-#include "neutral/stability/stability_point.hpp"
+#include "neutral/stability/dispersion_scan.hpp"
 
 namespace nc {
 namespace {
@@ -32,44 +34,41 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
                      std::ostream& log) {
   const double kmin = in.file.number("dispersion.K_min"), kmax = in.file.number("dispersion.K_max");
   const int nk = in.file.integer("dispersion.n_K"), nmodes = in.file.integer("dispersion.modes");
+  // The wavenumber and the speed under the problem's names (granular flow: K, speed).
+  const std::string kn = presentation_of(*in.problem).wavenumber, cn = presentation_of(*in.problem).speed;
   std::ostringstream csv;
   for (const auto& n : in.varying_names) csv << n << ",";
-  csv << "K,symmetry,rank,growth,frequency,speed,error,confirmed\n";
+  csv << kn << ",symmetry,rank,growth,frequency," << cn << ",error,confirmed\n";
   nlohmann::json dominant = nlohmann::json::array();
   double largest_error = 0, largest_row_error = 0, gmin = HUGE_VAL, gmax = -HUGE_VAL;
   for (const auto& c : in.cases) {
     // Modes the checks reproduce only roughly are kept and flagged, not dropped: a coarse grid
     // must not lose the dominant mode without a word (issue 10, item 3).
     const StabilityPoint point(*in.problem, grid, c.p, true);
-    const DispersionRelation& d = point.dispersion();
-    std::vector<double> Ks(nk);
-    std::vector<std::pair<double, Symmetry>> best(nk, {-HUGE_VAL, Symmetry::Symmetric});
-    for (int k = 0; k < nk; ++k) {
-      Ks[k] = kmin + (kmax - kmin) * k / (nk - 1);
-      for (Symmetry s : symmetry_classes(*in.problem)) {
-        const auto modes = d.modes(Ks[k], s, nmodes);
-        for (size_t r = 0; r < modes.size(); ++r) {
-          for (const auto& v : c.varying) csv << num(v.second) << ",";
-          csv << num(Ks[k]) << "," << symmetry_code(s) << "," << r << "," << num(modes[r].growth()) << ","
-              << num(modes[r].frequency()) << "," << num(modes[r].speed()) << "," << num(modes[r].error) << ","
-              << (modes[r].confirmed ? 1 : 0) << "\n";
-          if (r == 0) {
-            largest_row_error = std::max(largest_row_error, modes[r].error);
-            gmin = std::min(gmin, modes[r].growth()), gmax = std::max(gmax, modes[r].growth());
-          }
-        }
-        if (!modes.empty() && modes[0].growth() > best[k].first) best[k] = {modes[0].growth(), s};
+    const std::string where = c.varying.empty() ? std::string("this point") : c.label();
+    DispersionScan scan;
+    try {
+      scan = scan_dispersion(*in.problem, point.dispersion(), kmin, kmax, nk, nmodes);
+    } catch (const SolveError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw SolveError("dispersion at " + where + ": " + e.what() + " (dispersion.K_min, dispersion.K_max)");
+    }
+    for (const ScanSample& sample : scan.samples) {
+      const auto& modes = sample.modes;
+      for (size_t r = 0; r < modes.size(); ++r) {
+        for (const auto& v : c.varying) csv << num(v.second) << ",";
+        csv << num(sample.K) << "," << symmetry_code(sample.symmetry) << "," << r << "," << num(modes[r].growth()) << ","
+            << num(modes[r].frequency()) << "," << num(modes[r].speed()) << "," << num(modes[r].error) << ","
+            << (modes[r].confirmed ? 1 : 0) << "\n";
+      }
+      if (!modes.empty()) {
+        largest_row_error = std::max(largest_row_error, modes[0].error);
+        gmin = std::min(gmin, modes[0].growth()), gmax = std::max(gmax, modes[0].growth());
       }
     }
-    Maximum m;
-    try {
-      m = refine_dominant(d, Ks, best);
-    } catch (const std::runtime_error& e) {
-      throw SolveError("dispersion at " + (c.varying.empty() ? std::string("this point") : c.label()) + ": " + e.what() +
-                       " (dispersion.K_min, dispersion.K_max)");
-    }
-    const std::string where = c.varying.empty() ? std::string("this point") : c.label();
-    const MaximumErrors err = maximum_errors(d, m.mode);
+    const Maximum& m = scan.dominant;
+    const MaximumErrors& err = scan.errors;
     // A verdict never rests on a mode the grid cannot resolve: if the dominant mode's growth is
     // not known to its sign, refuse, naming the grid.
     if (err.growth_absolute >= std::abs(m.mode.growth())) {
@@ -84,26 +83,26 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
           << std::setprecision(2) << m.mode.error << " of |Omega|): increase discretization.N\n";
     nlohmann::json j;
     for (const auto& v : c.varying) j[v.first] = v.second;
-    j["K"] = m.mode.K;
+    j[kn] = m.mode.K;
     j["growth"] = m.mode.growth();
     j["frequency"] = m.mode.frequency();
-    j["speed"] = m.mode.speed();
+    j[cn] = m.mode.speed();
     j["symmetry"] = std::string(1, symmetry_code(m.mode.symmetry));
     j["N"] = grid.N;
     j["N_check"] = check_resolution(grid.N);
     j["confirmed"] = m.mode.confirmed;
-    j["K_error"] = err.K;
+    j[kn + "_error"] = err.K;
     j["growth_error"] = err.growth;
     j["growth_error_absolute"] = err.growth_absolute;
     j["frequency_error"] = err.frequency;
-    j["speed_error"] = err.speed;
+    j[cn + "_error"] = err.speed;
     j["error"] = err.largest();
     largest_error = std::max(largest_error, err.largest());
     dominant.push_back(j);
-    log << (c.varying.empty() ? std::string("dominant mode") : c.label()) << ": K = " << std::setprecision(5) << m.mode.K
-        << ", growth = " << m.mode.growth() << ", speed = " << m.mode.speed() << ", class "
-        << symmetry_code(m.mode.symmetry) << " (relative errors: K " << std::setprecision(2) << err.K << ", growth "
-        << err.growth << ", speed " << err.speed << ")\n";
+    log << (c.varying.empty() ? std::string("dominant mode") : c.label()) << ": " << kn << " = " << std::setprecision(5) << m.mode.K
+        << ", growth = " << m.mode.growth() << ", " << cn << " = " << m.mode.speed() << ", class "
+        << symmetry_code(m.mode.symmetry) << " (relative errors: " << kn << " " << std::setprecision(2) << err.K << ", growth "
+        << err.growth << ", " << cn << " " << err.speed << ")\n";
   }
   nlohmann::json summary = dominant.size() == 1 ? dominant[0] : nlohmann::json::object();
   summary["cases"] = dominant;
@@ -118,19 +117,19 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
     const int lead = static_cast<int>(in.varying_names.size());
     std::ostringstream g;
     g << "set terminal pngcairo noenhanced size 1000,420 font 'Sans,10'\nset output OUT\nset datafile separator ','\n"
-      << "set key outside bottom center horizontal\nset grid\nset xlabel 'K'\n"
+      << "set key outside bottom center horizontal\nset grid\nset xlabel '" << kn << "'\n"
       << "set multiplot layout 1,2 title 'least stable mode of each class (S: symmetric, A: antisymmetric density waves)'\n";
     const char* dash[] = {"1", "3", "2", "4"};
     for (int panel = 0; panel < 2; ++panel) {
       // Speeds of strongly damped modes diverge like 1/K as K -> 0; keep the scale of the dominant mode.
       double top = 0;
-      for (const auto& j : dominant) top = std::max(top, std::abs(j["speed"].get<double>()));
+      for (const auto& j : dominant) top = std::max(top, std::abs(j[cn].get<double>()));
       if (panel) g << "set yrange [" << -top << ":" << 2.5 * top << "]\n";
       // With error bars the growth keeps the points' scale (a bar of an unconfirmed mode can be
       // longer than the whole curve); bars beyond it are clipped.
       const bool bars = !panel && largest_row_error > 1e-3 && gmax > gmin;
       if (bars) g << "set yrange [" << gmin - 0.1 * (gmax - gmin) << ":" << gmax + 0.1 * (gmax - gmin) << "]\n";
-      g << "set ylabel '" << (panel ? "speed -Im(Omega)/K" : "growth Re(Omega)") << "'\n"
+      g << "set ylabel '" << (panel ? cn + " -Im(Omega)/" + kn : std::string("growth Re(Omega)")) << "'\n"
         << (panel ? "" : "set arrow from graph 0, first 0 to graph 1, first 0 nohead dt 2\n") << "plot ";
       int n = 0;
       for (size_t ci = 0; ci < in.cases.size(); ++ci)

@@ -121,6 +121,7 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
   csv << (many ? "panel," : "") << "X,Y," << field << "\n";
   nlohmann::json modes = nlohmann::json::array();
   double largest_error = 0;
+  const std::string kn = presentation_of(*in.problem).wavenumber, cn = presentation_of(*in.problem).speed;
   for (size_t pi = 0; pi < panels.size(); ++pi) {
     const Panel& panel = panels[pi];
     const StabilityPoint point(*in.problem, in.grid.make(), panel.p, true);  // unconfirmed modes kept, flagged
@@ -145,16 +146,16 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
     nlohmann::json j;
     j["panel"] = pi;
     j["title"] = panel.title;
-    j["K"] = panel.K;
+    j[kn] = panel.K;
     j["growth"] = m.growth();
-    j["speed"] = m.speed();
+    j[cn] = m.speed();
     j["symmetry"] = std::string(1, symmetry_code(m.symmetry));
     // Relative errors from the check grid's eigenvalue (K is given, so exact): growth and
     // speed to m.error |Omega| absolute.
     const double abs_err = m.error * std::abs(m.omega);
     j["growth_error"] = abs_err / std::max(std::abs(m.growth()), 1e-300);
-    j["speed_error"] = abs_err / panel.K / std::max(std::abs(m.speed()), 1e-300);
-    j["error"] = std::max(j["growth_error"].get<double>(), j["speed_error"].get<double>());
+    j[cn + "_error"] = abs_err / panel.K / std::max(std::abs(m.speed()), 1e-300);
+    j["error"] = std::max(j["growth_error"].get<double>(), j[cn + "_error"].get<double>());
     j["confirmed"] = m.confirmed;
     largest_error = std::max(largest_error, j["error"].get<double>());
     if (!m.confirmed)
@@ -162,7 +163,7 @@ int run_eigenfunction(const SceneInput& in, const OutputDir& out, std::ostream& 
           << m.error << " of |Omega|): increase discretization.N\n";
     modes.push_back(j);
     log << "panel " << pi << " (" << panel.title << "): class " << symmetry_code(m.symmetry) << ", growth "
-        << std::setprecision(5) << m.growth() << ", speed " << m.speed() << "\n";
+        << std::setprecision(5) << m.growth() << ", " << cn << " " << m.speed() << "\n";
   }
   out.write("eigenfunction.csv", csv.str());
   nlohmann::json summary;

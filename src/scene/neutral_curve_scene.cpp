@@ -24,14 +24,15 @@ namespace {
 // The rows at the values of neutral.at: the trace lands on each (TraceOptions::at), so each is
 // a row of its own, solved there. Listed in summary.json; a value the trace did not reach (the
 // boundary enters the window later, or the trace stopped before it) is listed with no row.
-nlohmann::json at_rows(const TraceOptions& o, const std::string& a, const std::string& m, const NeutralCurve& curve) {
+nlohmann::json at_rows(const TraceOptions& o, const std::string& a, const std::string& m, const std::string& kn,
+                       const NeutralCurve& curve) {
   nlohmann::json out = nlohmann::json::array();
   for (double v : o.at) {
     const CurvePoint* hit = nullptr;
     for (const auto& pt : curve.points)
       if (std::abs(pt.along - v) <= 1e-12 * std::max(1.0, std::abs(v))) hit = &pt;
     if (hit)
-      out.push_back({{a, hit->along}, {m, hit->mu}, {"K", hit->K}, {"symmetry", std::string(1, symmetry_code(hit->symmetry))},
+      out.push_back({{a, hit->along}, {m, hit->mu}, {kn, hit->K}, {"symmetry", std::string(1, symmetry_code(hit->symmetry))},
                      {"onset", hit->long_wave ? "long-wave" : "finite-K"}, {"row", hit - curve.points.data()}});
     else
       out.push_back({{a, v}, {m, nullptr}, {"why", "not reached by the trace"}});
@@ -152,7 +153,7 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     j["N"] = grid.N;
     if (read_tolerance(in) > 0) j["tolerance"] = read_tolerance(in);
     j["safety_checks"] = curve.safety_checks;
-    if (!o.at.empty()) j["at"] = at_rows(o, a, m, curve);
+    if (!o.at.empty()) j["at"] = at_rows(o, a, m, presentation_of(*in.problem).wavenumber, curve);
     if (!curve.note.empty()) j["note"] = curve.note;
     const std::string name = c.varying.empty() ? std::string("neutral curve") : c.label();
     if (curve.points.empty()) {
@@ -167,7 +168,7 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     const CurvePoint* top = &curve.points.front();
     for (const auto& pt : curve.points)
       if (pt.mu > top->mu) top = &pt;
-    j["most_stable"] = {{a, top->along}, {m, top->mu}, {"K", top->K}, {"error", err.rows[top - &curve.points.front()]}};
+    j["most_stable"] = {{a, top->along}, {m, top->mu}, {presentation_of(*in.problem).wavenumber, top->K}, {"error", err.rows[top - &curve.points.front()]}};
     j["error"] = err.largest;
     j["N_check"] = err.check_N;
     j["error_seconds"] = err.seconds;

@@ -42,18 +42,19 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
     return derived_values(problem, q.data());
   };
   const std::string dname = derived(p, o.from, 1.0).empty() ? "" : derived(p, o.from, 1.0)[0].first;
-  auto d_over_delta = [&](const std::vector<double>& q, double along, double mu) {
-    const auto d = derived(q, along, mu);
-    return d.empty() ? mu : d[0].second;
+  // The problem's first derived column (granular flow: d_over_delta), where it has one.
+  auto derived_cell = [&](const std::vector<double>& q, double along, double mu) {
+    return dname.empty() ? std::string() : "," + num(derived(q, along, mu)[0].second);
   };
+  const std::string dcol = dname.empty() ? "" : "," + dname, kn = presentation_of(problem).wavenumber;
 
   std::ostringstream mv, pr;
   mv << "point,kind," << a << "," << m << (dname.empty() ? "" : "," + dname) << ",error,along_error,parameter,d" << a
      << "_dp,d" << m << "_dp,gradient_error,delta," << a << "_shift," << m << "_shift," << m << "_shift_relative\n";
-  // As families.csv: d_over_delta is the problem's derived column, or mu itself.
-  pr << "parameter,value," << a << "," << m << ",d_over_delta\n";
+  // As families.csv: the problem's derived column after the two parameters.
+  pr << "parameter,value," << a << "," << m << dcol << "\n";
   std::ostringstream ref;
-  ref << a << "," << m << ",d_over_delta,K,symmetry,branch,onset,error,K_error";
+  ref << a << "," << m << dcol << "," << kn << ",symmetry,branch,onset,error," << kn << "_error";
   for (size_t k = 1; k < gparams.size(); ++k) ref << ",d" << m << "_d" << params[gparams[k]].name;
   ref << "\n";
   nlohmann::json j;
@@ -71,7 +72,7 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
   const std::vector<BoundaryGradient> grads = curve_gradients(problem, traced.grid, p, plane.along, plane.mu, c, gparams);
   for (size_t r = 0; r < c.points.size(); ++r) {
     const CurvePoint& pt = c.points[r];
-    ref << num(pt.along) << "," << num(pt.mu) << "," << num(d_over_delta(p, pt.along, pt.mu)) << "," << num(pt.K) << ","
+    ref << num(pt.along) << "," << num(pt.mu) << derived_cell(p, pt.along, pt.mu) << "," << num(pt.K) << ","
         << symmetry_code(pt.symmetry) << "," << pt.branch << "," << (pt.long_wave ? "long-wave" : "finite-K") << ","
         << num(traced.errors.rows[r]) << "," << num(traced.errors.rows_K[r]);
     for (size_t k = 1; k < gparams.size(); ++k) ref << "," << num(grads[r].dmu_dp[k]);
@@ -142,8 +143,8 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
       q[gparams[g]] = v;
       for (size_t r = 0; r < c.points.size(); ++r) {
         const double mu = c.points[r].mu + (v - v0) * grads[r].dmu_dp[g];
-        pr << coef << "," << num(v) << "," << num(c.points[r].along) << "," << num(mu) << ","
-           << num(d_over_delta(q, c.points[r].along, mu)) << "\n";
+        pr << coef << "," << num(v) << "," << num(c.points[r].along) << "," << num(mu) << derived_cell(q, c.points[r].along, mu)
+           << "\n";
       }
     }
   }

@@ -14,14 +14,13 @@
 //    value the boundary is traced over a window of `along` around the previous point's, and its
 //    maximum taken. A maximum at a branch switch is the codimension-2 point the tracer locates
 //    by secant (exact); a smooth maximum is refined by the parabola through it and its two
-//    neighbours.
+//    neighbours (continue_most_stable, most_stable.hpp).
 // A value at which no boundary lies below neutral.mu_max is reported as stable there, with the
 // largest dominant growth found at mu_max (full spectra), never as a failure or a number.
 // The reference curve, each family and each continuation are independent cases
 // (parallel_cases.hpp): on the process's threads and, under mpirun, over its ranks, costliest
 // first; rank 0 writes, the files those of a serial run byte for byte.
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <map>
 #include <ostream>
@@ -35,13 +34,12 @@
 #include "case_log.hpp"
 #include "kinds.hpp"
 #include "trace_output.hpp"
-#include "parabola.hpp"
 #include "sensitivity_movement.hpp"
 #include "traced_boundary.hpp"
 #include "neutral/base/base_state.hpp"
 #include "neutral/core/parallel_cases.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
-#include "neutral/neutral/brute_force.hpp"
+#include "neutral/neutral/most_stable.hpp"
 
 namespace nc {
 namespace {
@@ -115,8 +113,10 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   // The problem's derived columns (granular flow: d_over_delta) after the two parameters.
   std::string derived_header;
   for (const auto& d : derived_values(*in.problem, p0.data())) derived_header += d.first + ",";
-  families << "parameter,value," << a << "," << m << "," << derived_header << "K,frequency,speed,symmetry,branch,onset,error\n";
-  sens << "parameter,value," << a << "," << m << "," << derived_header << "K,symmetry,kind,error\n";
+  const std::string kn = presentation_of(*in.problem).wavenumber;
+  families << "parameter,value," << a << "," << m << "," << derived_header << kn << ",frequency,"
+           << presentation_of(*in.problem).speed << ",symmetry,branch,onset,error\n";
+  sens << "parameter,value," << a << "," << m << "," << derived_header << kn << ",symmetry,kind,error\n";
   double largest_error = 0;
   auto derived = [&](std::vector<double> p, double along, double mu) {
     p[plane.along] = along;
@@ -126,18 +126,11 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     return cells;
   };
   const std::string no_derived(std::count(derived_header.begin(), derived_header.end(), ','), ',');
-  // The largest dominant growth at mu_max over a few values of `along`: the evidence for
-  // "stable throughout" when no boundary is found.
-  auto growth_at_top = [&](std::vector<double> p, const TraceOptions& o) {
-    double g = -HUGE_VAL;
-    for (double t : {0.0, 0.5, 1.0}) {
-      p[plane.along] = o.from + t * (o.to - o.from);
-      p[plane.mu] = o.mu_max;
-      g = std::max(g, dominant_growth(*in.problem, grid, p, o.K_grid).mode.growth());
-    }
-    return g;
+  auto p_at = [&](int ci, double v) {
+    std::vector<double> p = p0;
+    p[ci] = v;
+    return p;
   };
-
   // The cases (parallel_cases.hpp), in the order a serial run writes them: the reference curve
   // with its gradient; then for each listed parameter a family per value, and the continuation
   // of its most stable point (one case: each step starts from the last step's point).
@@ -188,7 +181,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     const NeutralCurve& c = traced.curve;
     nlohmann::json j{{"parameter", coef}, {"value", v}, {"N", traced.grid.N}};
     if (c.points.empty()) {
-      const double g = growth_at_top(p, o);
+      const double g = growth_at_mu_max(*in.problem, grid, p, o);
       if (g < 0) {
         j["stable_below_mu_max"] = true;
         j["largest_growth_at_mu_max"] = g;
@@ -232,64 +225,34 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     std::ostringstream sens;
     double largest = 0;
     const double lo = *std::min_element(values.begin(), values.end()), hi = *std::max_element(values.begin(), values.end());
-    double centre = near;
-    const int n_values = hi > lo ? steps : 1;  // one listed value: one point
-    for (int k = 0; k < n_values; ++k) {
-      const double v = n_values == 1 ? lo : lo + (hi - lo) * k / (n_values - 1);
-      std::vector<double> p = p0;
-      p[ci] = v;
-      TraceOptions o = base_options;
-      Extreme e;
-      double e_error = 0;  // the largest estimate of the window's rows and switches (a bound for its maximum)
+    for (const MostStableStep& st : continue_most_stable(*in.problem, grid, p0, ci, lo, hi, steps, near, window, base_options)) {
+      const double v = st.value;
+      const Extreme& e = st.point;
       nlohmann::json j{{"parameter", coef}, {"value", v}};
-      // Move the window until the maximum is inside it (at most four moves).
-      for (int move = 0; move < 5; ++move) {
-        o.from = std::max(centre - window, 1e-3);
-        o.to = centre + window;
-        o.chunk = window;
-        const NeutralCurve c = trace_neutral_curve(*in.problem, grid, p, o);
-        if (c.points.empty()) break;
-        e = most_stable(c);
-        e_error = estimate_curve_errors(*in.problem, grid, p, o, c).largest;
-        if (!c.complete) {
-          // Traced part-way: the maximum counts only if the curve went on past it.
-          j["stopped"] = c.message;
-          if (e.kind == "edge" || std::abs(e.along - c.points.back().along) < 1e-12) {
-            e.found = false;
-            break;
-          }
-        }
-        centre = e.along;
-        if (e.kind != "edge") break;
-      }
-      if (!e.found && j.contains("stopped")) {
-        log << "most stable point at " << coef << " = " << v << ": not found, the trace stopped: " << j["stopped"].get<std::string>() << "\n";
+      if (!st.stopped.empty()) j["stopped"] = st.stopped;
+      if (st.status == "stopped") {
+        log << "most stable point at " << coef << " = " << v << ": not found, the trace stopped: " << st.stopped << "\n";
         sens << coef << "," << num(v) << ",,," << no_derived << ",,stopped,\n";
-        r["entries"].push_back(j);
-        continue;
-      }
-      if (!e.found) {
-        const double g = growth_at_top(p, o);
-        if (g >= 0)
-          throw SolveError("sensitivity: no boundary traced at " + coef + " = " + num(v) +
-                           " although the flow is unstable at " + m + " = " + num(o.mu_max));
-        log << "most stable point at " << coef << " = " << v << ": none below " << m << " = " << o.mu_max
-            << " (stable, largest dominant growth there " << g << ")\n";
+      } else if (st.status == "unstable") {
+        throw SolveError("sensitivity: no boundary traced at " + coef + " = " + num(v) +
+                         " although the flow is unstable at " + m + " = " + num(base_options.mu_max));
+      } else if (st.status == "stable") {
+        log << "most stable point at " << coef << " = " << v << ": none below " << m << " = " << base_options.mu_max
+            << " (stable, largest dominant growth there " << st.growth_at_mu_max << ")\n";
         sens << coef << "," << num(v) << ",,," << no_derived << ",,stable,\n";
         j["stable_below_mu_max"] = true;
-        j["largest_growth_at_mu_max"] = g;
-        r["entries"].push_back(j);
-        continue;
+        j["largest_growth_at_mu_max"] = st.growth_at_mu_max;
+      } else {
+        log << "most stable point at " << coef << " = " << v << ": " << a << " = " << e.along << ", " << m << " = " << e.mu
+            << " (" << e.kind << ")\n";
+        sens << coef << "," << num(v) << "," << num(e.along) << "," << num(e.mu) << "," << derived(p_at(ci, v), e.along, e.mu)
+             << num(e.K) << "," << symmetry_code(e.symmetry) << "," << e.kind << "," << num(st.error) << "\n";
+        j["error"] = st.error;
+        largest = std::max(largest, st.error);
+        j[a] = e.along;
+        j[m] = e.mu;
+        j["kind"] = e.kind;
       }
-      log << "most stable point at " << coef << " = " << v << ": " << a << " = " << e.along << ", " << m << " = " << e.mu
-          << " (" << e.kind << ")\n";
-      sens << coef << "," << num(v) << "," << num(e.along) << "," << num(e.mu) << "," << derived(p, e.along, e.mu)
-           << num(e.K) << "," << symmetry_code(e.symmetry) << "," << e.kind << "," << num(e_error) << "\n";
-      j["error"] = e_error;
-      largest = std::max(largest, e_error);
-      j[a] = e.along;
-      j[m] = e.mu;
-      j["kind"] = e.kind;
       r["entries"].push_back(j);
     }
     r["csv"] = sens.str();
@@ -345,7 +308,7 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     // beside it, dashed in its colour, its first-order prediction from the reference curve.
     int drawn = 0;
     if (gradient && summary["reference"]["points"].get<size_t>() > 0)
-      g << "'reference.csv' every ::1 using 1:3 with lines lw 3 lc rgb 'black' title 'reference (scene values)'", ++drawn;
+      g << "'reference.csv' every ::1 using 1:" << (derived_header.empty() ? 2 : 3) << " with lines lw 3 lc rgb 'black' title 'reference (scene values)'", ++drawn;
     for (const auto& fam : summary["families"]) {
       if (!fam.contains("points") || fam["points"].get<size_t>() == 0) continue;
       const std::string c = fam["parameter"].get<std::string>(), v = num(fam["value"].get<double>());
@@ -376,10 +339,11 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
 
 SceneKind sensitivity_scene() {
   return {"sensitivity",
-          "how the boundary moves with e_p and e_w: its most stable point and switches moved per sensitivity.delta by "
-          "the gradient of one reference curve (movement.csv, reference.csv, prediction.csv), neutral curves for lists "
-          "of e_p and e_w, and the most stable point continued in each (families.csv, sensitivity.csv, summary.json, "
-          "families.png, sensitivity.png with sensitivity.steps > 0); section 5",
+          "how the boundary moves with the material and wall parameters (granular flow: e_p and e_w): its most stable "
+          "point and switches moved per sensitivity.delta by the gradient of one reference curve (movement.csv, "
+          "reference.csv, prediction.csv), neutral curves for lists of their values, and the most stable point continued "
+          "in each (families.csv, sensitivity.csv, summary.json, families.png, sensitivity.png with sensitivity.steps > 0); "
+          "section 5",
           sensitivity_keys, check_sensitivity, run_sensitivity, nullptr, sensitivity_not_applicable, true};
 }
 

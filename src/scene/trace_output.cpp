@@ -27,10 +27,12 @@ CurveTables::CurveTables(const SceneInput& in, const TraceOptions& o, std::vecto
   csv << a << "," << m;
   sw << a << "," << m;
   for (const auto& d : derived(in.cases.front(), o.from, 1.0)) csv << "," << d.first, sw << "," << d.first;
-  csv << ",K,frequency,speed,symmetry,branch,onset,error,K_error";
+  // The wavenumber and the speed under the problem's names (granular flow: K, speed).
+  const std::string kn = presentation_of(*in.problem).wavenumber;
+  csv << "," << kn << ",frequency," << presentation_of(*in.problem).speed << ",symmetry,branch,onset,error," << kn << "_error";
   for (size_t j = 1; j < gparams_.size(); ++j) csv << "," << dname(m, params[gparams_[j]].name);
   csv << "," << dname(m, a) << "\n";
-  sw << ",from_branch,to_branch,from_symmetry,to_symmetry,K_from,K_to,error,along_error";
+  sw << ",from_branch,to_branch,from_symmetry,to_symmetry," << kn << "_from," << kn << "_to,error,along_error";
   for (size_t j = 1; j < gparams_.size(); ++j)
     sw << "," << dname(a, params[gparams_[j]].name) << "," << dname(m, params[gparams_[j]].name);
   sw << "\n";
@@ -176,7 +178,7 @@ void TraceRecorder::render(const Case& c, const NeutralCurve& curve, const Curve
     summary["last_row"] = nullptr;
   } else {
     const CurvePoint& p = curve.points.back();
-    summary["last_row"] = {{a, p.along}, {m, p.mu}, {"K", p.K}, {"symmetry", std::string(1, symmetry_code(p.symmetry))},
+    summary["last_row"] = {{a, p.along}, {m, p.mu}, {presentation_of(*in_.problem).wavenumber, p.K}, {"symmetry", std::string(1, symmetry_code(p.symmetry))},
                            {"onset", p.long_wave ? "long-wave" : "finite-K"}};
   }
   if (std::isfinite(progress_.audited_to())) summary["audited_to"] = progress_.audited_to();

@@ -293,6 +293,20 @@ TEST(Scenes, SweepHeader) {
   // N = 32 over figure 5's sweeps: measured 1.1e-2 (A at width 66, nubar 0.53: the dense core);
   // N = 48 (the scene's own): 2.0e-5.
   EXPECT_LT(j["error"].get<double>(), 0.05);
+  // The maxima of figure 5 at width 20 and 66 (N = 32), stored from main at 8322e97 (before
+  // the sweep became an engine call, base_sweep.hpp): the vertex and its samples' estimate.
+  ASSERT_EQ(j["cases"].size(), 4u);
+  const nlohmann::json& w20 = j["cases"][0];
+  const nlohmann::json& w66 = j["cases"][3];
+  EXPECT_EQ(w20["points"], 19);
+  EXPECT_EQ(w66["points"], 35);
+  expect_digits(w20["ubar_max"].get<double>(), 2.86241504062919, "ubar_max at width 20");
+  expect_digits(w20["ubar_argmax_nubar"].get<double>(), 0.20121764171559092, "ubar_argmax_nubar at width 20");
+  expect_digits(w20["flux_max"].get<double>(), 0.8480693753786573, "flux_max at width 20");
+  expect_digits(w20["flux_argmax_nubar"].get<double>(), 0.39406421308961037, "flux_argmax_nubar at width 20");
+  expect_digits(w66["ubar_max"].get<double>(), 11.545690632851684, "ubar_max at width 66");
+  expect_digits(w66["flux_argmax_nubar"].get<double>(), 0.37873228790440044, "flux_argmax_nubar at width 66");
+  EXPECT_NEAR(w66["flux_max_error"].get<double>(), 0.0024305130982154987, 1e-6 * 0.0024305130982154987);
 }
 
 // figure7.yaml: the dispersion table's header and the dominant mode's keys; the refined K lies
@@ -581,6 +595,31 @@ TEST(Scenes, SensitivityFamilies) {
 // estimate 1.0e-4 against a true error 2.8e-5 from 28.665166, docs/accuracy.md); the
 // Orr-Sommerfeld point stalls near 2.4e-9 (round-off of the 4th-order operator), so 1e-15
 // fails at N = 300.
+// sensitivity.yaml reduced as above but with the most stable point continued (sensitivity.steps
+// = 2 over e_p = 0.95 and 1; e_w's one value 0.5 is one point; near nubar 0.3 in windows of
+// -+0.03, mu_max 60, no gradient): at e_p = 0.95 (and e_w = 0.5, the same curve) the maximum
+// is the switch at nubar 0.3039193804, width 59.74877306 (estimate 0.336 at N = 32); at
+// e_p = 1 no boundary below width 60 (stable, largest growth there -1.1215e-3). Stored from
+// main at 8322e97, before the continuation became an engine call (most_stable.hpp).
+TEST(Scenes, SensitivityContinuesTheMostStablePoint) {
+  const fs::path out = run_scene("sensitivity", "--set neutral.mu_max=60 --set sensitivity.steps=2 --set sensitivity.near=0.3 "
+                                                "--set sensitivity.window=0.03 --set sensitivity.gradient=false");
+  const auto rows = read_csv(out / "sensitivity.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].at("kind"), "switch");
+  EXPECT_EQ(rows[2].at("parameter") + rows[2].at("kind") + rows[2].at("width"), "e_wswitch" + rows[0].at("width"));
+  expect_digits(cell(rows[0], "nubar"), 0.3039193804, "most stable nubar at e_p = 0.95");
+  expect_digits(cell(rows[0], "width"), 59.74877306, "most stable width at e_p = 0.95");
+  expect_digits(cell(rows[0], "error"), 0.3357957978, "its estimate");
+  EXPECT_EQ(rows[1].at("kind"), "stable");
+  EXPECT_EQ(rows[1].at("width"), "");
+  const nlohmann::json j = read_json(out / "summary.json");
+  ASSERT_EQ(j["most_stable"].size(), 3u);
+  expect_digits(j["most_stable"][0]["width"].get<double>(), 59.748773059553876, "summary width at e_p = 0.95");
+  EXPECT_TRUE(j["most_stable"][1]["stable_below_mu_max"].get<bool>());
+  expect_digits(j["most_stable"][1]["largest_growth_at_mu_max"].get<double>(), -0.0011215436910999347, "growth at e_p = 1");
+}
+
 TEST(Scenes, ToleranceChoosesNForSweepDispersionAndCriticalPoint) {
   auto json = [](const fs::path& p) {
     std::ifstream in(p);
@@ -689,7 +728,7 @@ TEST(Scenes, EigenfunctionOfAFieldByName) {
     EXPECT_EQ(first_line(out / "eigenfunction.csv"), "X,Y," + (field.empty() ? std::string("u") : field));
     const nlohmann::json j = read_json(out / "modes.json");
     EXPECT_LT(std::abs(j["panels"][0]["growth"].get<double>()), 1e-5);
-    EXPECT_NEAR(j["panels"][0]["speed"].get<double>(), 0.264, 0.0005);
+    EXPECT_NEAR(j["panels"][0]["c"].get<double>(), 0.264, 0.0005);  // plane Poiseuille's name of the speed
     // max |f| = 1 over the nodes: the table, interpolated between them, stays near it (the
     // polynomial may rise above the largest node by its curvature over a node spacing).
     double largest = 0;

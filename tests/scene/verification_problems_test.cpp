@@ -38,13 +38,12 @@ std::vector<std::map<std::string, std::string>> sweep_rows(const std::string& ta
                                     std::to_string(step) + "}\ndiscretization: {N: 16}\n") /
                   "sweep.csv");
 }
-// The dominant mode of a dispersion scene of `problem` at `state`, K in [K_min, K_max], N.
-nlohmann::json dominant(const std::string& tag, const std::string& problem, const std::string& state, double K_min,
-                        double K_max, int N) {
-  return read_json(run_text(tag, "scene: dispersion\nproblem: " + problem + "\nstate: {" + state + "}\ndispersion: {K_min: " +
-                                     std::to_string(K_min) + ", K_max: " + std::to_string(K_max) +
-                                     ", n_K: 5, modes: 2}\ndiscretization: {N: " + std::to_string(N) + "}\n") /
-                   "dominant.json");
+// The output of a dispersion scene of `problem` at `state`, K in [K_min, K_max], N.
+fs::path dispersion(const std::string& tag, const std::string& problem, const std::string& state, double K_min,
+                    double K_max, int N) {
+  return run_text(tag, "scene: dispersion\nproblem: " + problem + "\nstate: {" + state + "}\ndispersion: {K_min: " +
+                           std::to_string(K_min) + ", K_max: " + std::to_string(K_max) +
+                           ", n_K: 5, modes: 2}\ndiscretization: {N: " + std::to_string(N) + "}\n");
 }
 }  // namespace
 
@@ -62,12 +61,16 @@ TEST(VerificationProblems, PlanePoiseuilleBaseStateAndSweep) {
 
 // At Orszag's critical point (Re 5772.22, alpha 1.02056) the dominant mode over alpha is the
 // symmetric Tollmien-Schlichting wave, neutral to 1e-5 (Re_c = 5772.2218 at N = 64) with
-// c = 0.264 at alpha = 1.0206. (dominant.json names them K and speed, not alpha and c.)
+// c = 0.264 at alpha = 1.0206, under those names (the problem's presentation; granular flow's
+// are K and speed).
 TEST(VerificationProblems, PlanePoiseuilleDispersion) {
-  const auto j = dominant("pp_dispersion", "plane_poiseuille", "Re: 5772.22", 0.9, 1.1, 64);
+  const fs::path out = dispersion("pp_dispersion", "plane_poiseuille", "Re: 5772.22", 0.9, 1.1, 64);
+  const auto j = read_json(out / "dominant.json");
   EXPECT_LT(std::abs(j["growth"].get<double>()), 1e-5);
-  EXPECT_NEAR(j["K"].get<double>(), 1.0206, 1e-3);
-  EXPECT_NEAR(j["speed"].get<double>(), 0.264, 5e-4);
+  EXPECT_NEAR(j["alpha"].get<double>(), 1.0206, 1e-3);
+  EXPECT_NEAR(j["c"].get<double>(), 0.264, 5e-4);
+  EXPECT_TRUE(j.contains("alpha_error") && j.contains("c_error") && !j.contains("K") && !j.contains("speed")) << j.dump();
+  EXPECT_EQ(first_line(out / "dispersion.csv"), "alpha,symmetry,rank,growth,frequency,c,error,confirmed");
   EXPECT_EQ(j["symmetry"], "S");
 }
 
@@ -84,9 +87,9 @@ TEST(VerificationProblems, RayleighBenardBaseStateAndSweep) {
 // At (Ra, k) = (1707.762, 3.1163) the onset is neutral and stationary (Reid & Harris 1958):
 // growth within 1e-5 of 0 (Ra_c = 1707.7618 at N = 32), frequency 0.
 TEST(VerificationProblems, RayleighBenardDispersionAndEigenfunction) {
-  const auto j = dominant("rb_dispersion", "rayleigh_benard", "Ra: 1707.762", 3.0, 3.2, 32);
+  const auto j = read_json(dispersion("rb_dispersion", "rayleigh_benard", "Ra: 1707.762", 3.0, 3.2, 32) / "dominant.json");
   EXPECT_LT(std::abs(j["growth"].get<double>()), 1e-5);
-  EXPECT_NEAR(j["K"].get<double>(), 3.1163, 1e-3);
+  EXPECT_NEAR(j["k"].get<double>(), 3.1163, 1e-3);
   EXPECT_LT(std::abs(j["frequency"].get<double>()), 1e-9);
   EXPECT_EQ(j["symmetry"], "S");
   // The temperature of that mode, by name: even about the mid-plane, largest there.
@@ -111,18 +114,20 @@ TEST(VerificationProblems, RayleighBenardContourMap) {
 
 // The boundary in (Pr, Ra): the stationary onset does not depend on Pr, so Ra = 1707.762 at
 // k = 3.1163 along the whole trace (Chandrasekhar 1961, ch. II): 1707.761777 at N = 24 (the
-// column is K in neutral_curve.csv, whatever the problem calls it).
+// columns named as the problem names them: k and c).
 TEST(VerificationProblems, RayleighBenardNeutralCurveInPr) {
   const std::string neutral =
       "neutral: {along: Pr, solve_for: Ra, from: 1, to: 2, mu_min: 1000, mu_max: 3000, K_min: 1, K_max: 8, n_K: 12}";
   const fs::path out = run_text("rb_neutral", "scene: neutral_curve\nproblem: rayleigh_benard\n" + neutral + "\ndiscretization: {N: 24}\n");
+  EXPECT_EQ(first_line(out / "neutral_curve.csv").rfind("Pr,Ra,k,frequency,c,symmetry,branch,onset,error,k_error,", 0), 0u)
+      << first_line(out / "neutral_curve.csv");
   const auto rows = read_csv(out / "neutral_curve.csv");
   ASSERT_GE(rows.size(), 2u);
   EXPECT_NEAR(cell(rows.front(), "Pr"), 1, 1e-12);
   EXPECT_NEAR(cell(rows.back(), "Pr"), 2, 1e-12);
   for (const auto& r : rows) {
     EXPECT_NEAR(cell(r, "Ra"), 1707.762, 0.01) << r.at("Pr");
-    EXPECT_NEAR(cell(r, "K"), 3.1163, 1e-3) << r.at("Pr");
+    EXPECT_NEAR(cell(r, "k"), 3.1163, 1e-3) << r.at("Pr");
     EXPECT_LT(std::abs(cell(r, "frequency")), 1e-6);
   }
 }
