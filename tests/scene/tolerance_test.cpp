@@ -78,17 +78,23 @@ TEST(Tolerance, UnreachableIsRefusedByEveryScene) {
 }
 
 // The wavenumber_curve scene raises N until its rows and its critical point meet the
-// tolerance: Rayleigh-Benard (rigid plates) from N = 10, whose largest estimate is 1.1e-5, to
-// N = 16 (measured: 5.7e-7, the critical point's); the critical Ra then within its own estimate
-// of the scene file's N = 32 value 1707.76178 (Reid & Harris: 1707.762). Not lower: the largest
-// estimate of this curve does not fall steadily with N (2.5e-6 at N = 12, 2.6e-5 at 18, 1.6e-5
-// at 28, 1e-6 at 96; docs/accuracy.md), so 1e-7 from N = 12 climbs the ladder towards 300.
+// tolerance: Rayleigh-Benard (rigid plates) from N = 10, whose largest estimate is above 1e-5,
+// to an N of the ladder 16, 24, 36; the critical Ra then within its own estimate of the scene
+// file's N = 32 value 1707.76178 (Reid & Harris: 1707.762). Which N is round-off: the largest
+// estimate is the critical point's frequency_error (and c_error), the relative change of a
+// stationary mode's omega = 1e-17 between grids against the floor 1e-10 (neutral_errors.cpp),
+// while Ra_error is 1.3e-7 at N = 10 and 3e-11 from N = 16 on. Measured: 1.1e-5, 5.7e-7 at
+// N = 10, 16 (main at 8322e97, N = 16 chosen); 3.1e-5, 3.8e-5, 1.5e-5 at N = 10, 16, 24 after
+// Rayleigh-Benard's field z went (round-off moved; N = 36 chosen). The same noise makes the
+// estimate not fall steadily with N (docs/accuracy.md), so 1e-7 from N = 12 climbs the ladder
+// towards 300.
 TEST(Tolerance, WavenumberCurveRaisesN) {
   const ToolResult r = run("rayleigh_benard_curve",
                            "--set curve.K_min=2 --set curve.K_max=4.5 --set discretization.N=10 --set discretization.tolerance=1e-5");
   ASSERT_EQ(r.status, 0) << r.log;
   const auto s = nc::result_files::read_json(r.out / "summary.json");
-  EXPECT_EQ(s["N"].get<int>(), 16);
+  const int N = s["N"].get<int>();
+  EXPECT_TRUE(N == 16 || N == 24 || N == 36) << N;
   EXPECT_LE(s["error"].get<double>(), 1e-5);
   EXPECT_EQ(s["tolerance"].get<double>(), 1e-5);
   const auto c = nc::result_files::read_json(r.out / "critical.json");
