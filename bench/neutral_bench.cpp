@@ -8,6 +8,7 @@
 
 #include "base_fixture.hpp"
 #include "neutral/core/memory.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/core/work_counters.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/brute_force.hpp"
@@ -237,21 +238,22 @@ void Figure6BoundaryErrorsFd(benchmark::State& state) {
                   nc::testing::nubar_trace(0.05, 0.24, 8, 60, 0.1, 0.02, 40));
 }
 BENCHMARK(Figure6BoundaryErrorsFd)->Arg(96)->Iterations(1)->Unit(benchmark::kSecond);
-// The same trace, then the boundary's gradient at every row in the five material and wall
-// parameters and in nubar (curve_gradients, the neutral_curve scene's post-pass), timed apart
-// in the same run: the counter `ratio` is gradient / trace (issue 13: at most 0.2) in wall
-// time, `ratio_cpu` in process CPU time (both audit threads counted; the fairer one on a
-// shared machine).
-void Figure6BoundaryGradient(benchmark::State& state) {
-  const Grid g = make_chebyshev_grid(64);
-  const auto p = nc::testing::granular_params(0.05, 33.3, 0.5);
+// A trace, then the boundary's gradient at every row in the five material and wall parameters
+// and in nubar (curve_gradients, the neutral_curve scene's post-pass) on `threads` threads,
+// timed apart in the same run: the counter `ratio` is gradient / trace (issue 13: at most 0.2)
+// in wall time, `ratio_cpu` in process CPU time (every thread counted; the fairer one on a
+// shared machine). The trace runs with the threads too (its audits' two symmetry classes).
+void gradient_cost(benchmark::State& state, const Grid& g, const std::vector<double>& p, const TraceOptions& o,
+                   int threads) {
   std::vector<int> params = {kNubar};
   for (int k : gradient_parameters(problem)) params.push_back(k);
+  const int threads_before = case_threads();
+  set_case_threads(threads);
   for (auto _ : state) {
     const WorkCounters& w = work_counters();
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
-    const NeutralCurve c = trace_neutral_curve(problem, g, p, figure6_options());
+    const NeutralCurve c = trace_neutral_curve(problem, g, p, o);
     const auto t1 = std::chrono::steady_clock::now();
     const std::clock_t c1 = std::clock();
     if (!c.complete) state.SkipWithError(c.message.c_str());
@@ -276,8 +278,21 @@ void Figure6BoundaryGradient(benchmark::State& state) {
     state.counters["gradient_base_solves"] = static_cast<double>(w.base_solves - s0);
     benchmark::DoNotOptimize(grads.data());
   }
+  set_case_threads(threads_before);
+}
+// The figure 6 trace (nubar 0.05 -> 0.6, N = 64) on the machine's threads.
+void Figure6BoundaryGradient(benchmark::State& state) {
+  gradient_cost(state, make_chebyshev_grid(64), nc::testing::granular_params(0.05, 33.3, 0.5), figure6_options(),
+                case_threads());
 }
 BENCHMARK(Figure6BoundaryGradient)->Iterations(1)->Unit(benchmark::kSecond);
+// A short trace with both kinds of row, on range(0) threads: nubar 0.27 -> 0.34 at N = 48, the
+// A branch (finite K) to its A -> long-wave switch near 0.304 and long-wave rows past it.
+void ShortTraceGradient(benchmark::State& state) {
+  gradient_cost(state, make_chebyshev_grid(48), nc::testing::granular_params(0.27, 45, 0.5),
+                nc::testing::nubar_trace(0.27, 0.34, 30, 70, 0.04, 0.02, 20), static_cast<int>(state.range(0)));
+}
+BENCHMARK(ShortTraceGradient)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 
 // The brute-force way to one boundary point at the traced curve's accuracy: bisection on the
 // dominant growth (40 K, both classes, N = 64) to 1e-4 in width at nubar = 0.15 (one run).

@@ -1,10 +1,14 @@
 #include "neutral/neutral/boundary_gradient.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <thread>
 
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/stability/dispersion.hpp"
 #include "neutral/stability/long_wave.hpp"
 #include "neutral/stability/spectrum.hpp"
@@ -112,13 +116,16 @@ cd derivative_along_tangent(PencilCache& cache, const std::vector<double>& p, in
   return (4.0 * d2 - d1) / 3.0;
 }
 
-// Borders of ns from the eigenpair nearest i omega of its class pencil at (K, mu): one QZ.
+// Borders of ns from the eigenpair of its class pencil at (K, mu) nearest i omega: at a neutral
+// point i omega is the eigenvalue itself, so shift-invert from one LU settles in a step or two
+// (a QZ with both eigenvectors cost as much as the rest of a finite-K row); the QZ only where it
+// does not (nearest_eigenpair). The borders need only be near the null vectors: the gradient
+// does not depend on their scale (g_omega and g_p share it).
 void set_borders_from_spectrum(NeutralSystem& ns, double omega, double K, double mu) {
   const Pencil& P = ns.cache().class_pencil(ns.parameters_at(mu), ns.symmetry()).pencil;
-  const auto raw = generalized_eigen(P.L(K), P.B.cast<cd>(), true, true);
-  if (raw.empty())
+  Eigenpair e;
+  if (!nearest_eigenpair(P, K, cd(0, omega), e))
     throw SolveError("boundary gradient: no finite eigenvalue at " + point_text(ns.cache().problem(), ns.parameters_at(mu)));
-  const Eigenpair& e = nearest_eigenpair(raw, cd(0, omega));
   ns.set_borders(e.right, e.left);
 }
 
@@ -223,32 +230,73 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
   return out;
 }
 
-std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
-                                              int along, int mu, const NeutralCurve& curve,
-                                              const std::vector<int>& parameters) {
+namespace {
+
+// The rows first, first + stride, ... of a curve, each warm from the last of them: one cache,
+// and per branch the borders (finite K) or the mass mode (long wave) of its last row. A row
+// that throws ends these rows (its exception is kept in `failed`, the rows after it left empty).
+void gradient_rows(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int along, int mu,
+                   const NeutralCurve& curve, const std::vector<int>& parameters, size_t first, size_t stride,
+                   std::vector<BoundaryGradient>& out, std::vector<std::exception_ptr>& failed) {
   auto cache = std::make_shared<PencilCache>(problem, grid);
   std::map<int, std::unique_ptr<NeutralSystem>> systems;  // finite-K branches: warm borders
   std::map<int, Eigen::VectorXcd> mass_modes;             // long-wave branches: the last q0
-  std::vector<BoundaryGradient> out;
-  for (const CurvePoint& row : curve.points) {
-    std::vector<double> q = p;
-    q[along] = row.along;
-    q[mu] = row.mu;
-    BoundaryGradient g;
-    if (row.long_wave) {
-      g = long_wave_gradient(*cache, q, mu, row.symmetry, parameters, mass_modes[row.branch]);
-    } else {
-      auto& ns = systems[row.branch];
-      if (!ns) {
-        // The branch's first row: borders from the eigenpair of its pencil at the row's Omega.
-        ns = std::make_unique<NeutralSystem>(cache, q, mu, row.symmetry);
-        set_borders_from_spectrum(*ns, row.omega, row.K, row.mu);
+  for (size_t i = first; i < curve.points.size(); i += stride) {
+    const CurvePoint& row = curve.points[i];
+    try {
+      std::vector<double> q = p;
+      q[along] = row.along;
+      q[mu] = row.mu;
+      if (row.long_wave) {
+        out[i] = long_wave_gradient(*cache, q, mu, row.symmetry, parameters, mass_modes[row.branch]);
+      } else {
+        auto& ns = systems[row.branch];
+        if (!ns) {
+          // The branch's first row: borders from the eigenpair of its pencil at the row's Omega.
+          ns = std::make_unique<NeutralSystem>(cache, q, mu, row.symmetry);
+          set_borders_from_spectrum(*ns, row.omega, row.K, row.mu);
+        }
+        ns->set_parameter(along, row.along);
+        out[i] = finite_k_gradient(*ns, Eigen::Vector3d(row.omega, row.K, row.mu), parameters);
       }
-      ns->set_parameter(along, row.along);
-      g = finite_k_gradient(*ns, Eigen::Vector3d(row.omega, row.K, row.mu), parameters);
+    } catch (...) {
+      failed[i] = std::current_exception();
+      return;
     }
-    if (!g.converged) throw SolveError("boundary gradient: " + g.message);
-    out.push_back(std::move(g));
+  }
+}
+
+}  // namespace
+
+// The rows are independent but for their warm starts, so they are taken in kStrands strands,
+// strand j the rows j, j + kStrands, ..., each warm from its own last row: the strands share
+// the work whatever its mix of cheap finite-K and dearer long-wave rows, and each pays one cold
+// base state and one border eigenpair per branch. The strands are fixed, not the threads'
+// number: a row's numbers depend on the strand it is in (its warm start: the base state and
+// borders it was polished from, round-off), so they are the same on any number of threads, as
+// the files of a run must be (parallel_cases.hpp). The strands run on case_threads() threads.
+constexpr size_t kStrands = 2;
+
+std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                              int along, int mu, const NeutralCurve& curve,
+                                              const std::vector<int>& parameters) {
+  const size_t n = curve.points.size();
+  const size_t strands = std::min(kStrands, n);
+  std::vector<BoundaryGradient> out(n);
+  std::vector<std::exception_ptr> failed(n);
+  auto strand = [&](size_t j) { gradient_rows(problem, grid, p, along, mu, curve, parameters, j, strands, out, failed); };
+  if (case_threads() > 1 && strands > 1) {
+    std::vector<std::thread> others;
+    for (size_t j = 1; j < strands; ++j) others.emplace_back(strand, j);
+    strand(0);
+    for (auto& t : others) t.join();
+  } else {
+    for (size_t j = 0; j < strands; ++j) strand(j);
+  }
+  // The first row in curve order that failed, as a serial run would report it.
+  for (size_t i = 0; i < n; ++i) {
+    if (failed[i]) std::rethrow_exception(failed[i]);
+    if (!out[i].converged) throw SolveError("boundary gradient: " + out[i].message);
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "base_fixture.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/stability/long_wave.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
@@ -327,6 +328,28 @@ TEST(BoundaryGradient, EveryRowThroughASwitchMatchesDifferences) {
   for (const auto& row : curve.points) branches.insert(row.branch);
   EXPECT_EQ(branches.size(), 2u);
   EXPECT_EQ(curve.points.size(), 7u);
+}
+
+// The rows' numbers do not depend on the threads they ran on (the files of a run must not:
+// parallel_cases.hpp): curve_gradients on one thread and on two, bit for bit, on the trace of
+// EveryRowOfATraceMatchesDifferences (9 rows, both strands).
+TEST(BoundaryGradient, RowsAreTheSameOnOneThreadAndOnTwo) {
+  const Grid g = make_chebyshev_grid(32);
+  const auto p = granular_params(0.1, 30, 0.5);
+  const NeutralCurve curve = trace_neutral_curve(problem, g, p, nc::testing::nubar_trace(0.09, 0.11, 15, 45, 0.02, 0.02, 20));
+  ASSERT_TRUE(curve.complete) << curve.message;
+  std::vector<int> params = {kNubar};
+  for (int k : gradient_parameters(problem)) params.push_back(k);
+  const int threads = case_threads();
+  set_case_threads(1);
+  const auto one = curve_gradients(problem, g, p, kNubar, kWidth, curve, params);
+  set_case_threads(2);
+  const auto two = curve_gradients(problem, g, p, kNubar, kWidth, curve, params);
+  set_case_threads(threads);
+  ASSERT_EQ(one.size(), curve.points.size());
+  ASSERT_EQ(two.size(), one.size());
+  for (size_t i = 0; i < one.size(); ++i)
+    for (size_t j = 0; j < params.size(); ++j) EXPECT_EQ(one[i].dmu_dp[j], two[i].dmu_dp[j]) << "row " << i << ", " << j;
 }
 
 // The switch's movement from both branches' gradients: for two planes m1 = 50 + 300 (a - 0.25)

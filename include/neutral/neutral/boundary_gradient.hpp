@@ -55,8 +55,9 @@ struct BoundaryGradient {
 // vectors): the point polished by ns.solve (usually no step), then the IFT above.
 BoundaryGradient finite_k_gradient(NeutralSystem& ns, const Eigen::Vector3d& z, const std::vector<int>& parameters);
 
-// At a converged critical point (solve_critical_point): borders from one dense eigensolve of
-// its class pencil, then finite_k_gradient.
+// At a converged critical point (solve_critical_point): borders from the eigenpair of its class
+// pencil nearest i omega (shift-invert; a dense eigensolve where that does not settle), then
+// finite_k_gradient.
 BoundaryGradient critical_point_gradient(const PdeProblem& problem, const Grid& grid, const NeutralPoint& np, int mu,
                                          const std::vector<int>& parameters);
 
@@ -66,9 +67,11 @@ BoundaryGradient critical_point_gradient(const PdeProblem& problem, const Grid& 
 BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double>& p, int mu, Symmetry s,
                                     const std::vector<int>& parameters, Eigen::VectorXcd& q0);
 
-// Every row of a traced curve: d mu_c / d p_k for the rows in order (each row re-solved warm on
-// `grid` from the previous row of its branch; the first row of a branch takes its borders from
-// one dense eigensolve). Throws SolveError naming the row and the last residual if one fails.
+// Every row of a traced curve: d mu_c / d p_k for the rows in order, in two fixed strands (the
+// even and the odd rows, on two threads unless case_threads() is 1; the same numbers either
+// way), each row re-solved warm on `grid` from the previous row of its strand (a strand's first
+// row of a branch takes its borders from the eigenpair nearest its i omega). Throws SolveError
+// naming the first failed row (curve order) and its last residual.
 std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
                                               int along, int mu, const NeutralCurve& curve,
                                               const std::vector<int>& parameters);
