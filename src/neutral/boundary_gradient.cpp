@@ -232,13 +232,15 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
 
 namespace {
 
-// The rows first, first + stride, ... of a curve, each warm from the last of them: one cache,
-// and per branch the borders (finite K) or the mass mode (long wave) of its last row. A row
-// that throws ends these rows (its exception is kept in `failed`, the rows after it left empty).
+// The rows first, first + stride, ... of a curve, each warm from the last of them (the first
+// from `seed`, the base state of the curve's first row): one cache, and per branch the borders
+// (finite K) or the mass mode (long wave) of its last row. A row that throws ends these rows
+// (its exception is kept in `failed`, the rows after it left empty).
 void gradient_rows(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int along, int mu,
-                   const NeutralCurve& curve, const std::vector<int>& parameters, size_t first, size_t stride,
-                   std::vector<BoundaryGradient>& out, std::vector<std::exception_ptr>& failed) {
+                   const NeutralCurve& curve, const std::vector<int>& parameters, const BaseState& seed, size_t first,
+                   size_t stride, std::vector<BoundaryGradient>& out, std::vector<std::exception_ptr>& failed) {
   auto cache = std::make_shared<PencilCache>(problem, grid);
+  cache->insert(seed);
   std::map<int, std::unique_ptr<NeutralSystem>> systems;  // finite-K branches: warm borders
   std::map<int, Eigen::VectorXcd> mass_modes;             // long-wave branches: the last q0
   for (size_t i = first; i < curve.points.size(); i += stride) {
@@ -270,9 +272,9 @@ void gradient_rows(const PdeProblem& problem, const Grid& grid, const std::vecto
 
 // The rows are independent but for their warm starts, so they are taken in kStrands strands,
 // strand j the rows j, j + kStrands, ..., each warm from its own last row: the strands share
-// the work whatever its mix of cheap finite-K and dearer long-wave rows, and each pays one cold
-// base state and one border eigenpair per branch. The strands are fixed, not the threads'
-// number: a row's numbers depend on the strand it is in (its warm start: the base state and
+// the work whatever its mix of cheap finite-K and dearer long-wave rows; each starts warm from
+// the first row's base state (one cold solve) and pays one border eigenpair per branch. The
+// strands are fixed, not the threads' number: a row's numbers depend on the strand it is in (its warm start: the base state and
 // borders it was polished from, round-off), so they are the same on any number of threads, as
 // the files of a run must be (parallel_cases.hpp). The strands run on case_threads() threads.
 constexpr size_t kStrands = 2;
@@ -284,7 +286,19 @@ std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const G
   const size_t strands = std::min(kStrands, n);
   std::vector<BoundaryGradient> out(n);
   std::vector<std::exception_ptr> failed(n);
-  auto strand = [&](size_t j) { gradient_rows(problem, grid, p, along, mu, curve, parameters, j, strands, out, failed); };
+  if (n == 0) return out;
+  // The first row's base state, solved cold once: every strand starts warm from it.
+  BaseState seed;
+  {
+    std::vector<double> q = p;
+    q[along] = curve.points[0].along;
+    q[mu] = curve.points[0].mu;
+    check_admissible(problem, q);
+    seed = solve_base_state(BaseSystem(problem, grid), q);  // as PencilCache::at solves a first state
+  }
+  auto strand = [&](size_t j) {
+    gradient_rows(problem, grid, p, along, mu, curve, parameters, seed, j, strands, out, failed);
+  };
   if (case_threads() > 1 && strands > 1) {
     std::vector<std::thread> others;
     for (size_t j = 1; j < strands; ++j) others.emplace_back(strand, j);

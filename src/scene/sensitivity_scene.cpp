@@ -23,6 +23,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <future>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -127,14 +129,25 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
   };
   const std::string no_derived(std::count(derived_header.begin(), derived_header.end(), ','), ',');
   // The largest dominant growth at mu_max over a few values of `along`: the evidence for
-  // "stable throughout" when no boundary is found.
+  // "stable throughout" when no boundary is found. The three points are independent: the first
+  // on a second thread unless --threads 1 (the last case of a run, it would otherwise leave
+  // the other core idle once the reference curve is done; the maximum is the same either way).
   auto growth_at_top = [&](std::vector<double> p, const TraceOptions& o) {
-    double g = -HUGE_VAL;
-    for (double t : {0.0, 0.5, 1.0}) {
+    auto at = [&, p](double t) mutable {
       p[plane.along] = o.from + t * (o.to - o.from);
       p[plane.mu] = o.mu_max;
-      g = std::max(g, dominant_growth(*in.problem, grid, p, o.K_grid).mode.growth());
+      return dominant_growth(*in.problem, grid, p, o.K_grid).mode.growth();
+    };
+    std::future<double> first = std::async(case_threads() > 1 ? std::launch::async : std::launch::deferred, at, 0.0);
+    double rest = -HUGE_VAL;
+    std::exception_ptr failed;
+    try {
+      rest = std::max(at(0.5), at(1.0));
+    } catch (...) {
+      failed = std::current_exception();
     }
+    const double g = std::max(first.get(), rest);  // the first point's failure first, as serially
+    if (failed) std::rethrow_exception(failed);
     return g;
   };
 

@@ -304,9 +304,9 @@ NeutralCurve check_trace_rows(const TraceOptions& o, const std::vector<double>& 
 // Every row of a test trace (nubar 0.09 -> 0.11, S finite K, N = 32): curve_gradients (each row
 // re-solved warm, the post-pass of the neutral_curve scene) against differences of the row's
 // critical point re-solved at p +- h, for each parameter; and its slope d width / d nubar
-// against the differences in nubar likewise. Measured: 9 rows, worst 1.3e-6 relative, at the
-// row nearest the width minimum (nubar 0.1027, slope 0.00999: the relative measure is hardest
-// there). The difference step is 1e-3 of the value: with 1e-3 absolute (1% of nubar) the
+// against the differences in nubar likewise. Measured: 12 rows, worst 7.5e-7 relative (7.4e-7
+// with the rows in one strand, before the two), nearest the width minimum (nubar 0.1027, slope
+// 0.00999: the relative measure is hardest there). The difference step is 1e-3 of the value: with 1e-3 absolute (1% of nubar) the
 // differences' own O(h^4) remainder was 2.7e-5 of that small slope.
 TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
   const NeutralCurve curve =
@@ -317,8 +317,8 @@ TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
 // Every row of a test trace through a branch switch, both switch rows included (one per
 // branch): nubar 0.27 -> 0.30 at N = 32, where the A hump at K = 5.0 meets the one at K = 2.0
 // at nubar 0.2910, width 57.95 (measured; figure 6 at N = 64 has its A -> long-wave switch at
-// 0.3044, which N = 32 puts at 0.3039), as above. Measured: 7 rows on 2 branches, worst 7.7e-8
-// relative. (The long-wave rows just past 0.3039 disagree with their a2 = 0 differences by up
+// 0.3044, which N = 32 puts at 0.3039), as above. Measured: 7 rows on 2 branches, worst 4.4e-8
+// relative (4.6e-8 with the rows in one strand). (The long-wave rows just past 0.3039 disagree with their a2 = 0 differences by up
 // to 0.4 relative: docs/validation.md, not yet resolved.)
 TEST(BoundaryGradient, EveryRowThroughASwitchMatchesDifferences) {
   const NeutralCurve curve =
