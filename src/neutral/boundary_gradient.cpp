@@ -274,9 +274,10 @@ void gradient_rows(const PdeProblem& problem, const Grid& grid, const std::vecto
 // strand j the rows j, j + kStrands, ..., each warm from its own last row: the strands share
 // the work whatever its mix of cheap finite-K and dearer long-wave rows; each starts warm from
 // the first row's base state (one cold solve) and pays one border eigenpair per branch. The
-// strands are fixed, not the threads' number: a row's numbers depend on the strand it is in (its warm start: the base state and
-// borders it was polished from, round-off), so they are the same on any number of threads, as
-// the files of a run must be (parallel_cases.hpp). The strands run on case_threads() threads.
+// strands are fixed, not the threads' number: a row's numbers depend on the strand it is in
+// (its warm start: the base state and borders it was polished from, round-off), so they are
+// the same on any number of threads, as the files of a run must be (parallel_cases.hpp). The
+// strands run on two threads unless case_threads() is 1.
 constexpr size_t kStrands = 2;
 
 std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
