@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <tuple>
 
 #include "neutral/core/parabola.hpp"
+#include "neutral/core/parallel_cases.hpp"
 #include "neutral/neutral/brute_force.hpp"
 #include "neutral/neutral/neutral_errors.hpp"
 
@@ -33,12 +36,24 @@ Extreme most_stable(const NeutralCurve& c) {
 
 double growth_at_mu_max(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o) {
   const TracePlane plane = trace_plane(problem, o);
-  double g = -HUGE_VAL;
-  for (double t : {0.0, 0.5, 1.0}) {
+  // The three points are independent: the first on a second thread unless --threads 1 (the
+  // last case of a sensitivity run, it would otherwise leave the other core idle once the
+  // reference curve is done; the maximum is the same either way).
+  auto at = [&, p](double t) mutable {
     p[plane.along] = o.from + t * (o.to - o.from);
     p[plane.mu] = o.mu_max;
-    g = std::max(g, dominant_growth(problem, grid, p, o.K_grid).mode.growth());
+    return dominant_growth(problem, grid, p, o.K_grid).mode.growth();
+  };
+  std::future<double> first = std::async(case_threads() > 1 ? std::launch::async : std::launch::deferred, at, 0.0);
+  double rest = -HUGE_VAL;
+  std::exception_ptr failed;
+  try {
+    rest = std::max(at(0.5), at(1.0));
+  } catch (...) {
+    failed = std::current_exception();
   }
+  const double g = std::max(first.get(), rest);  // the first point's failure first, as serially
+  if (failed) std::rethrow_exception(failed);
   return g;
 }
 

@@ -22,6 +22,7 @@
 // first; rank 0 writes, the files those of a serial run byte for byte.
 #include <algorithm>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <ostream>
 #include <sstream>
