@@ -8,7 +8,8 @@
 namespace nc::tracing {
 
 std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p, bool* any_mode) {
-  const StabilityPoint pt(problem_, g, p, true);
+  // Screening spectra: every hump found is refined on the fine grid's pencil below.
+  const StabilityPoint pt(problem_, g, p, true, true);
   const DispersionRelation& d = pt.dispersion();
   const auto& Ks = o_.K_grid;
   const size_t n = Ks.size();

@@ -8,7 +8,8 @@ namespace nc::tracing {
 // The long-wave branch a2(along, mu) = 0 by natural continuation in `along` on ln mu: a secant
 // predictor, Newton on a2 at fixed `along` (neutral_point), the step halved where Newton fails
 // or mu moves by more than half, grown where it is easy, and held so that the chord between
-// consecutive rows stays within row_tolerance of the curve (relative in mu: |d2 ln mu| h^2 / 8).
+// consecutive rows stays within row_tolerance of the curve (relative in mu: |d2 ln mu| h^2 / 8):
+// a step whose chord is more than twice that off is taken again, shorter.
 // Not LOCA: with one unknown its arclength corrector, started from a predictor 2% off in mu at
 // the source wall's (e_w = 1) steep start, wandered in `along` and never recovered; the long-wave
 // curve has no fold in `along` in any case traced (it would be reported here, as a step that
@@ -61,6 +62,14 @@ bool Tracer::trace_long_wave_to(double end) {
     }
     const double s_new = std::log(z(2) / br_.z(2)) / (an - along_);
     const double chord = std::isfinite(slope) ? std::abs(s_new - slope) * step / 8 : 0;
+    // A chord far off the curve is not a row: the step is taken again, shorter (the first step
+    // off a steep switch, e_w = 1: 0.305 -> 0.31 with the width 49.9 -> 33.7, an interpolation
+    // 1e-2 off). Down to 1e-6 of the step bound: a kink that small is left to the rows.
+    if (chord > 2 * o_.row_tolerance && step > 1e-6 * o_.max_step) {
+      br_.lw = saved;
+      h = step * std::max(0.2, 0.9 * std::sqrt(o_.row_tolerance / chord));
+      continue;
+    }
     slope = s_new;
     if (accept_row(an, z)) return false;
     h = std::min(o_.max_step, step * std::min(1.5, chord > 0 ? 0.9 * std::sqrt(o_.row_tolerance / chord) : 1.5));

@@ -22,8 +22,8 @@ int check_resolution(int N) {
 
 
 DispersionRelation::DispersionRelation(const BaseSystem& base, const BaseState& state, const BaseSystem& check,
-                                       const BaseState& check_state, double tol, bool keep_unconfirmed)
-    : base_(base), state_(state), tol_(tol), keep_unconfirmed_(keep_unconfirmed) {
+                                       const BaseState& check_state, double tol, bool keep_unconfirmed, bool screening)
+    : base_(base), state_(state), tol_(tol), keep_unconfirmed_(keep_unconfirmed), screening_(screening) {
   if (uses_sparse(base.grid())) {
     sparse_ = std::make_shared<const SparseDispersion>(base, state, check, check_state, tol, keep_unconfirmed);
     return;
@@ -98,6 +98,7 @@ std::vector<Eigenpair> DispersionRelation::raw(double K, Symmetry s, bool vector
                              std::to_string(kSparseFrom) + " only the modes near a coarse grid's are computed");
   const ClassPencil& c = pencil(s);
   if (c.pencil.size() == 0) return {};  // the absent A class of a problem without the symmetry
+  if (screening_ && !vectors) return screening_eigenvalues(c.pencil.L(K), c.pencil.B.cast<cd>());
   return generalized_eigen(c.pencil.L(K), c.pencil.B.cast<cd>(), vectors, vectors);
 }
 

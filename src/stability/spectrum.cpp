@@ -25,9 +25,10 @@ void sort_by_growth(std::vector<Eigenpair>& v) {
 // (wall conditions): those unknowns z eliminated through their own rows (A_zz x_z = -A_zd x_d),
 // the rest is the standard problem B_dd^-1 (A_dd - A_dz A_zz^-1 A_zd) x_d = Omega x_d, of the
 // same finite eigenvalues, by zgeev: about half the cost of zggev on the whole pencil (figure
-// 6's class pencils, N = 48 and 64, 80 spectra each: 0.77 -> 0.42 s and 1.56 -> 0.77 s CPU; the
-// top five eigenvalues the same to 3e-9 relative). False (nothing done) where B is not of that
-// form, or A_zz or B_dd is too ill-conditioned to eliminate through: QZ then.
+// 6's class pencils, N = 48 and 64, 80 spectra each: 0.77 -> 0.42 s and 1.56 -> 0.77 s CPU), but
+// less accurate: the top five eigenvalues 3e-9 relative from QZ's (which moved Brent's maximum
+// of a flat growth by 1e-6 in K): for screening only. False (nothing done) where B is not of
+// that form, or A_zz or B_dd is too ill-conditioned to eliminate through: QZ then.
 bool reduced_eigenvalues(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, std::vector<Eigenpair>& out) {
   using cd = std::complex<double>;
   const int n = static_cast<int>(A.rows());
@@ -80,15 +81,16 @@ bool reduced_eigenvalues(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, s
 
 }  // namespace
 
+std::vector<Eigenpair> screening_eigenvalues(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B) {
+  std::vector<Eigenpair> out;
+  if (!reduced_eigenvalues(A, B, out)) return generalized_eigen(A, B, false, false);
+  ++work_counters().dense_spectra;
+  sort_by_growth(out);
+  return out;
+}
+
 std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen::MatrixXcd& B0, bool right, bool left) {
   ++work_counters().dense_spectra;
-  if (!right && !left) {
-    std::vector<Eigenpair> out;
-    if (reduced_eigenvalues(A0, B0, out)) {
-      sort_by_growth(out);
-      return out;
-    }
-  }
   const int n = static_cast<int>(A0.rows());
   Eigen::MatrixXcd A = A0, B = B0;
   Eigen::VectorXcd alpha(n), beta(n);

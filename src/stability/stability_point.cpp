@@ -12,12 +12,12 @@ Grid check_grid(const Grid& g) {
 }
 
 StabilityPoint::StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
-                               bool keep_unconfirmed)
+                               bool keep_unconfirmed, bool screening)
     : fine_(problem, grid),
       check_(problem, check_grid(grid)),
       fine_state_(solve_base_state(fine_, p)),
       check_state_(solve_base_state_from(check_, p, interpolate_state(fine_, fine_state_, check_))),
-      relation_(std::make_unique<DispersionRelation>(fine_, fine_state_, check_, check_state_, 1e-4, keep_unconfirmed)) {}
+      relation_(std::make_unique<DispersionRelation>(fine_, fine_state_, check_, check_state_, 1e-4, keep_unconfirmed, screening)) {}
 
 Mode least_stable(const DispersionRelation& d, double K, const Symmetry* only, bool vectors) {
   Mode best;

@@ -65,13 +65,13 @@ TEST(Spectrum, EigenpairNearAShiftIsTheQZsNearest) {
   EXPECT_GE(checked, 12);
 }
 
-// The eigenvalues without vectors come from the standard problem left once the wall rows'
-// unknowns are eliminated (B is diagonal, zero at the wall rows): the same finite eigenvalues as
-// the whole pencil's QZ (zggev, as with vectors). Point C of figure 6 (0.15, 66) and point A
+// The screening eigenvalues come from the standard problem left once the wall rows' unknowns
+// are eliminated (B is diagonal, zero at the wall rows): the same finite eigenvalues as the
+// whole pencil's QZ. Point C of figure 6 (0.15, 66) and point A
 // (0.28, 55), N = 48, both classes, six K from 0.05 to 8: as many finite eigenvalues, and each
 // of the eight least stable within 1e-8 relative of the QZ's (measured: 7.6e-10 at worst over
 // figure 6's scan at (0.25, 49)), both within 1e-8 of the shift-invert refinement.
-TEST(Spectrum, EigenvaluesWithoutVectorsAreTheWholePencils) {
+TEST(Spectrum, ScreeningEigenvaluesAreTheWholePencils) {
   int compared = 0;
   for (const auto& [nubar, width] : {std::pair{0.15, 66.0}, std::pair{0.28, 55.0}}) {
     const StabilityPoint pt(problem, make_chebyshev_grid(48), granular_params(nubar, width, 0.5));
@@ -79,8 +79,8 @@ TEST(Spectrum, EigenvaluesWithoutVectorsAreTheWholePencils) {
       const Pencil& P = pt.dispersion().pencil(s).pencil;
       for (double K : {0.05, 0.3, 1.0, 2.5, 5.0, 8.0}) {
         const Eigen::MatrixXcd A = P.L(K), B = P.B.cast<cd>();
-        const auto reduced = generalized_eigen(A, B, false, false);
-        const auto qz = generalized_eigen(A, B, true, false);
+        const auto reduced = screening_eigenvalues(A, B);
+        const auto qz = generalized_eigen(A, B, false, false);
         ASSERT_EQ(reduced.size(), qz.size()) << symmetry_code(s) << " K " << K;
         for (size_t i = 0; i < 8; ++i) {
           const cd w = reduced[i].omega;

@@ -44,7 +44,7 @@ class DispersionRelation {
  public:
   // base and check are the same parameter point solved on the grids N and N2.
   DispersionRelation(const BaseSystem& base, const BaseState& state, const BaseSystem& check, const BaseState& check_state,
-                     double match_tolerance = 1e-4, bool keep_unconfirmed = false);
+                     double match_tolerance = 1e-4, bool keep_unconfirmed = false, bool screening = false);
 
   // The n least stable physical modes of a class at K, by decreasing growth. If `unresolved`
   // is given, a growing mode above every accepted one that the checks reproduce only to 1e-2
@@ -78,6 +78,7 @@ class DispersionRelation {
   std::vector<ClassPencil> sym_checks_, anti_checks_;
   double tol_;
   bool keep_unconfirmed_ = false;
+  bool screening_ = false;  // spectra without vectors by screening_eigenvalues (spectrum.hpp)
 };
 
 // The verdict on an eigenvalue omega of class s at K from its largest relative distance `worst`

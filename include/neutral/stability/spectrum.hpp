@@ -15,11 +15,15 @@ struct Eigenpair {
   Eigen::VectorXcd left;   // empty unless asked for
 };
 
-// Finite eigenvalues sorted by decreasing real part. Without vectors and for a diagonal B (the
-// problems here: zero entries at the wall rows), the wall rows' unknowns are eliminated and the
-// rest is a standard eigenproblem (zgeev), at about half zggev's cost.
+// Finite eigenvalues sorted by decreasing real part.
 std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, bool right_vectors,
                                          bool left_vectors);
+
+// The same eigenvalues (no vectors) at about half the cost, to about 1e-9 relative instead of
+// QZ's round-off: for a diagonal B (the problems here: zero at the wall rows) the wall rows'
+// unknowns are eliminated and the rest is a standard eigenproblem (zgeev); QZ otherwise. For
+// scans whose eigenvalues are only starting points (the tracer's audits refine every hump).
+std::vector<Eigenpair> screening_eigenvalues(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B);
 
 // The eigenpair nearest sigma (right and left vectors, unit norm; omega their two-sided Rayleigh
 // quotient), by shift-invert iteration from one LU of A - sigma B: the same pair as the nearest

@@ -12,9 +12,10 @@ Grid check_grid(const Grid& g);
 
 class StabilityPoint {
  public:
-  // keep_unconfirmed: see DispersionRelation (modes the checks reproduce only to 10% are kept
-  // and flagged rather than dropped).
-  StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, bool keep_unconfirmed = false);
+  // keep_unconfirmed, screening: see DispersionRelation (modes the checks reproduce only to 10%
+  // are kept and flagged rather than dropped; spectra without vectors to about 1e-9 only).
+  StabilityPoint(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, bool keep_unconfirmed = false,
+                 bool screening = false);
   const BaseSystem& check_system() const { return check_; }
   const BaseState& check_state() const { return check_state_; }
   const DispersionRelation& dispersion() const { return *relation_; }
