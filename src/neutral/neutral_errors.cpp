@@ -335,9 +335,12 @@ PointErrors estimate_point_errors(const PdeProblem& problem, const Grid& grid, c
   e.mu = check_error(grid, np.mu, c.mu);
   e.K = check_error(grid, np.K, c.K);
   // A stationary mode (omega = 0 by symmetry, Rayleigh-Benard) has no relative error of its
-  // frequency: below 1e-10 (times K for omega) the difference counts as absolute.
-  e.omega = check_error(grid, np.omega, c.omega, 1e-10 * std::max(1.0, std::abs(np.K)));
-  e.speed = check_error(grid, np.omega / np.K, c.omega / c.K, 1e-10);
+  // frequency: below 1e-10 (times K for omega) the difference counts as absolute. Before, it
+  // was divided by that threshold instead (a relative error of 1e-10): round-off of 1e-15 in a
+  // zero frequency read as 4.6e-5, the largest estimate of the Rayleigh-Benard curve at every N.
+  const double stationary = 1e-10 * std::max(1.0, std::abs(np.K));
+  e.omega = check_error(grid, np.omega, c.omega, std::abs(c.omega) < stationary ? 1.0 : 1e-300);
+  e.speed = check_error(grid, np.omega / np.K, c.omega / c.K, std::abs(c.omega / c.K) < 1e-10 ? 1.0 : 1e-300);
   e.mu_check = c.mu;
   e.check_N = ch.check_grid().N;
   return e;

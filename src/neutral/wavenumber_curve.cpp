@@ -63,22 +63,27 @@ std::string describe_end(const std::vector<ContinuationPoint>& run) {
 }
 
 // Newton on (omega, z[free]) with the third of (omega, K, mu) held: free = 1 (K, at fixed mu)
-// or 2 (mu, at fixed K). Borders as they are; on success z is the neutral point.
+// or 2 (mu, at fixed K). Borders as they are; on success z is the neutral point. Converged when
+// the step is below 1e-10 relative, after at least one: |g| below an absolute 1e-10 is no test
+// where g is small in units of mu (Rayleigh-Benard's Ra ~ 1700: |g| < 1e-10 left rows 1e-6
+// off in Ra, an error that does not fall with N and that the rows' estimates, re-converged
+// this way on the check grid, measured as theirs).
 bool solve_holding(NeutralSystem& ns, Eigen::Vector3d& z, int free) {
   for (int it = 0; it < 15; ++it) {
     const NeutralEvaluation e = ns.evaluate(z);
     if (!e.F.allFinite()) return false;
-    if (e.F.head<2>().lpNorm<Eigen::Infinity>() < 1e-10) {
-      ns.set_borders(e.phi, e.psi);
-      return true;
-    }
     const Eigen::Matrix3d J3 = ns.jacobian(z, e);
     Eigen::Matrix2d J;
     J << J3(0, 0), J3(0, free), J3(1, 0), J3(1, free);
     const Eigen::Vector2d d = J.partialPivLu().solve(-e.F.head<2>());
+    if (!d.allFinite()) return false;
     z(0) += d(0);
     z(free) += d(1);
     if (!(z(free) > 0)) return false;
+    if (std::abs(d(1)) <= 1e-10 * std::abs(z(free)) && std::abs(d(0)) <= 1e-10 * std::max(1.0, std::abs(z(0)))) {
+      ns.set_borders(e.phi, e.psi);
+      return true;
+    }
   }
   return false;
 }

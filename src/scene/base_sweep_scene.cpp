@@ -204,7 +204,10 @@ double sweep_on(const SceneInput& in, const Grid& grid, double tolerance, const 
 int run_base_sweep(const SceneInput& in, const OutputDir& out, std::ostream& log) {
   const double tolerance = read_tolerance(in);
   GridSpec spec = in.grid;
-  const std::vector<int> ladder = tolerance_ladder(in.grid.N, 1000, tolerance);
+  // fd stops at kSparseFrom, the largest fd N the kind takes as input: LOCA's continuation
+  // factors dense base Jacobians (scene.cpp's dense_only); before, the ladder climbed to 1000.
+  const int cap = in.grid.method == Method::FiniteDifference ? kSparseFrom : 1000;
+  const std::vector<int> ladder = tolerance_ladder(in.grid.N, std::max(in.grid.N, cap), tolerance);
   for (int N : ladder) {
     spec.N = N;
     const double e = sweep_on(in, spec.make(), tolerance, out, log);

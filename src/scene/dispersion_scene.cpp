@@ -96,6 +96,7 @@ double dispersion_on(const SceneInput& in, const Grid& grid, double tolerance, b
     j["growth_error"] = err.growth;
     j["growth_error_absolute"] = err.growth_absolute;
     j["frequency_error"] = err.frequency;
+    j["frequency_error_absolute"] = err.frequency_absolute;
     j["speed_error"] = err.speed;
     j["error"] = err.largest();
     largest_error = std::max(largest_error, err.largest());

@@ -272,7 +272,8 @@ KeySpec tolerance_key() {
   k.max = 1;
   k.default_text = "0";
   k.help = "relative accuracy asked of every reported number: N is raised from discretization.N by factors of 1.5 "
-           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep, 300 for dispersion "
+           "until the largest error estimate meets it, to N = 1000 for base_state and base_sweep (fd base_sweep to " +
+           std::to_string(kSparseFrom) + ", its dense continuation), 300 for dispersion "
            "(2000 for fd, the sparse path) and critical_point and wavenumber_curve (each curve traced again at the raised N), "
            "192 for the traced curves of neutral_curve and sensitivity (each traced again at the raised N) "
            "(cost; exit 1 naming the N and error reached if that cannot, at once when the round-off floor of finer grids, "

@@ -93,19 +93,76 @@ Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& 
   for (size_t i = 1; i < best.size(); ++i)
     if (best[i].first > best[k].first) k = i;
   const Symmetry s = best[k].second;
-  if (k > 0 && k + 1 < Ks.size()) return maximise_growth(d, s, Ks[k - 1], Ks[k], Ks[k + 1]);
+  if (k > 0 && k + 1 < Ks.size()) return polish_maximum(d, maximise_growth(d, s, Ks[k - 1], Ks[k], Ks[k + 1]));
   // At an end: probe between the end and its neighbour, closer to the end each time.
   const double end = Ks[k], inner = Ks[k == 0 ? 1 : k - 1];
   for (int j = 1; j <= 6; ++j) {
     const double probe = end + (inner - end) * std::pow(0.5, j);
     if (least_stable(d, probe, &s).growth() > best[k].first)
-      return k == 0 ? maximise_growth(d, s, end, probe, inner) : maximise_growth(d, s, inner, probe, end);
+      return polish_maximum(d, k == 0 ? maximise_growth(d, s, end, probe, inner) : maximise_growth(d, s, inner, probe, end));
   }
   throw std::runtime_error("the largest growth lies at the edge of the K range searched (K = " + std::to_string(end) +
                            "); widen the range");
 }
 
 double MaximumErrors::largest() const { return std::max({K, growth, frequency, speed}); }
+
+double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma, cd* omega) {
+  if (d.is_sparse()) {
+    // No left eigenvector on the sparse path: the central difference of eigenvalues converged
+    // to round-off, h = 1e-3 K (its truncation, h^2/6 of the third derivative, moves the root
+    // by about 1e-7 K).
+    const double h = 1e-3 * K;
+    const cd c = d.eigenvalue_near(K, s, sigma);
+    const cd up = d.eigenvalue_near(K + h, s, c), down = d.eigenvalue_near(K - h, s, c);
+    if (omega) *omega = c;
+    return (up.real() - down.real()) / (2 * h);
+  }
+  Eigenpair e;
+  if (!nearest_eigenpair(d.pencil(s).pencil, K, sigma, e)) return NAN;
+  if (omega) *omega = e.omega;
+  return d.d_omega_dK(K, s, e).real();
+}
+
+Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent) {
+  // Brent on the growth stops where the growth's round-off (about 1e-11 of it) hides its
+  // change: at a flat maximum (g'' ~ 1) that leaves K off by sqrt(2 1e-11 / g'') ~ 5e-6, on
+  // every grid alike. The slope crosses zero with slope g'' and its own round-off is of the
+  // order of the eigenvalue's, so its root is K to about 1e-10. Secant on the slope from
+  // Brent's K; the result is kept only if it stays the same mode within 2% of K.
+  const Mode& m = brent.mode;
+  const Symmetry s = m.symmetry;
+  cd w0 = m.omega;
+  double K0 = m.K, g0 = growth_slope(d, K0, s, m.omega, &w0);
+  if (!std::isfinite(g0)) return brent;
+  double K1 = K0 + (g0 > 0 ? 1e-3 : -1e-3) * K0;
+  cd w1 = w0;
+  double g1 = growth_slope(d, K1, s, w0, &w1);
+  Maximum out = brent;
+  out.evaluations += 2;
+  for (int it = 0; it < 8 && std::isfinite(g1); ++it) {
+    const double curvature = (g1 - g0) / (K1 - K0);
+    if (!(curvature < 0)) return brent;  // not a maximum in reach of the slope
+    const double K2 = K1 - g1 / curvature;
+    if (!(std::abs(K2 - m.K) <= 0.02 * m.K)) return brent;
+    K0 = K1, g0 = g1, w0 = w1;
+    K1 = K2;
+    g1 = growth_slope(d, K1, s, w0, &w1);
+    out.evaluations += 1;
+    if (std::abs(K1 - K0) <= 1e-12 * K1) break;
+  }
+  if (!std::isfinite(g1)) return brent;
+  try {
+    const Mode polished = least_stable(d, K1, &s);
+    // The same mode, and no lower than Brent's beyond the growth's round-off.
+    if (std::abs(polished.omega - w1) > 1e-6 * std::abs(w1) || polished.growth() < m.growth() - 1e-9 * std::abs(m.omega))
+      return brent;
+    out.mode = polished;
+  } catch (const std::runtime_error&) {
+    return brent;
+  }
+  return out;
+}
 
 MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m) {
   const Grid& g = d.base().grid();
@@ -124,15 +181,26 @@ MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m) {
   MaximumErrors e;
   const double dOmega = std::abs(fine[1] - check[1]);
   const double dK = std::abs(vertex(fine) - vertex(check));
-  e.K = std::max(factor * dK / m.K, floor);
+  // K: the grid's part (the vertex moves between N and 1.5 N) and the solver's, the Newton
+  // step g'/g'' that would take K to the N grid's own maximum (before, the grid's part alone:
+  // 7e-10 at figure 7's N = 64 against a true error of 6e-6, Brent's round-off).
+  const double curvature = (fine[0].real() - 2 * fine[1].real() + fine[2].real()) / (h * h);
+  const double slope = growth_slope(d, m.K, m.symmetry, m.omega, nullptr);
+  const double solver = curvature < 0 && std::isfinite(slope) ? std::abs(slope / curvature) : 0.0;
+  e.K = std::max((factor * dK + solver) / m.K, floor);
   e.growth_absolute = std::max(factor * dOmega, m.error * std::abs(m.omega));
   e.growth = e.growth_absolute / std::max(std::abs(m.growth()), 1e-300);
-  e.frequency = std::max(factor * std::abs((fine[1] - check[1]).imag()), m.error * std::abs(m.omega)) /
-                std::max(std::abs(m.frequency()), 1e-300);
+  // A frequency not resolved from zero (a stationary mode: Rayleigh-Benard's is zero by
+  // symmetry, to round-off) has no relative error of its own: there it is relative to |Omega|,
+  // the scale its absolute error is measured on (before: 1e283, relative to 1e-300).
+  e.frequency_absolute = std::max(factor * std::abs((fine[1] - check[1]).imag()), m.error * std::abs(m.omega));
+  const double f = std::abs(m.frequency());
+  e.frequency = e.frequency_absolute / (f > e.frequency_absolute ? f : std::max(std::abs(m.omega), 1e-300));
   // speed = -Im(Omega)/K at the optimum: its own change, and the change from K's error.
   const double dspeed_dK = (-fine[2].imag() / Ks[2] + fine[0].imag() / Ks[0]) / (2 * h);
   const double speed_abs = factor * std::abs((fine[1] - check[1]).imag()) / m.K + std::abs(dspeed_dK) * e.K * m.K;
-  e.speed = std::max(speed_abs / std::max(std::abs(m.speed()), 1e-300), floor);
+  const double c = std::abs(m.speed());
+  e.speed = std::max(speed_abs / (c > speed_abs ? c : std::max(std::abs(m.omega) / m.K, 1e-300)), floor);
   return e;
 }
 

@@ -89,6 +89,14 @@ TEST(VerificationProblems, RayleighBenardDispersionAndEigenfunction) {
   EXPECT_NEAR(j["K"].get<double>(), 3.1163, 1e-3);
   EXPECT_LT(std::abs(j["frequency"].get<double>()), 1e-9);
   EXPECT_EQ(j["symmetry"], "S");
+  // A zero frequency and speed have no relative error of their own: relative to |Omega| (and
+  // |Omega| / K) they are at the eigenvalue's round-off floor, 1e-14 N^2 = 1e-11 at N = 32
+  // (before: 1e283 and 3.6e276, relative to 1e-300).
+  for (const char* key : {"frequency_error", "speed_error"}) EXPECT_LT(j[key].get<double>(), 1e-6) << key;
+  // The largest is the growth's, relative to a growth of 1.7e-6 (near neutral): 3e-5.
+  EXPECT_LT(j["error"].get<double>(), 1e-3);
+  EXPECT_GE(j["frequency_error"].get<double>(), 1.024e-11);
+  EXPECT_LT(j["frequency_error_absolute"].get<double>(), 1e-12);
   // The temperature of that mode, by name: even about the mid-plane, largest there.
   const fs::path e = run_text("rb_eigenfunction",
                               "scene: eigenfunction\nproblem: rayleigh_benard\npanels:\n  - {k: 3.1163, Ra: 1707.762}\n"

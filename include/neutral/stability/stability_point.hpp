@@ -40,7 +40,7 @@ struct Maximum {
 Maximum maximise_growth(const DispersionRelation& d, Symmetry s, double a, double b, double c, double tol = 1e-7);
 
 // The dominant mode over K and both classes: the largest growth on the grid Ks, refined by
-// maximise_growth between its neighbours. A largest growth at an end of Ks is probed inside
+// maximise_growth between its neighbours and polish_maximum. A largest growth at an end of Ks is probed inside
 // the first (last) interval, halving towards the end: an interior maximum found there is
 // refined; if the end itself stays highest, the maximum is not bracketed and
 // std::runtime_error asks for a wider range.
@@ -50,12 +50,27 @@ Maximum dominant_mode(const DispersionRelation& d, const std::vector<double>& Ks
 // the check grid (1.5 N) evaluated at m.K and m.K (1 +- 0.02) by shift-invert: the growth's
 // vertex on each grid gives K's error, the eigenvalue's distance Omega's. Relative, each times
 // error_factor(grid), at least the round-off floor.
+// K's error adds the solver's part, |g'/g''| at m.K (g the growth; g' from the eigenvectors).
+// A frequency below its own absolute error (a stationary mode) is relative to |Omega|, a speed
+// below its own to |Omega| / K.
 struct MaximumErrors {
   double K = 0, growth = 0, frequency = 0, speed = 0;  // relative to |K|, |growth|, |frequency|, |speed|
   double growth_absolute = 0;                          // on Re(Omega)
+  double frequency_absolute = 0;                       // on Im(Omega)
   double largest() const;
 };
 MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m);
+
+// Re dOmega/dK of the eigenvalue of class s nearest sigma at K (that eigenvalue in *omega):
+// psi^H L_K phi / psi^H B phi from its eigenvectors (dense); on the sparse path the central
+// difference of converged eigenvalues. NaN where no eigenpair settles.
+double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma, cd* omega);
+
+// A maximum of the growth found by Brent (maximise_growth), moved to the root of the growth's
+// slope by secant steps: Brent's K at a flat maximum is set by the growth's round-off (5e-6
+// at point A, whatever the grid), the slope's root to about 1e-10. Brent's result where the
+// secant leaves 2% of K, meets no negative curvature, or lands on another mode.
+Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent);
 
 // The same from a scan already made: best[k] = (growth, class) of the least stable mode at Ks[k].
 Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& Ks,

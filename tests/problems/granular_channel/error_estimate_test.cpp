@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
+#include <vector>
 
 #include "base_fixture.hpp"
 #include "neutral/stability/stability_point.hpp"
@@ -101,5 +103,44 @@ TEST(ErrorEstimates, BaseStateAtTheCornersBoundsTheTrueErrorWithinFactor100) {
     }
     std::printf("| %s | chebyshev N = %d | %.2g (%.2g) | %.2g .. %.2g |\n", c.name, c.N, worst_est, worst_true, best_ratio,
                 worst_ratio);
+  }
+}
+
+// The dominant mode (a maximum of the growth over K, dominant_mode, and maximum_errors) at the
+// paper's points A, B, C for both walls and at two corners of the extreme-case suite (e_w 0,
+// phi' 1, the rest at point A): K_error, growth_error_absolute and speed_error at Chebyshev
+// N = 48 against the dominant mode of N = 96, each bounded and within a factor 100 of the
+// true error (taken no smaller than the floor eigenvalue_floor(N) times the quantity; for the
+// growth, times |Omega|). The scan: 16 K from 0.1 to 6, both classes. Printed as
+// docs/accuracy.md tabulates it. Before polish_maximum, K at such a flat maximum was Brent's,
+// off by about 5e-6 on every grid (the growth's round-off), with K_error the grid's part alone
+// (7e-10 at figure 7's N = 64).
+TEST(ErrorEstimates, DominantModeBoundsTheTrueErrorWithinFactor100) {
+  struct Case { const char* name; int param; double value, nubar, width, e_w; };
+  const Case cases[] = {{"A", -1, 0, 0.15, 33.3, 0.5},     {"A", -1, 0, 0.15, 33.3, 0.97},  {"B", -1, 0, 0.40, 33.3, 0.5},
+                        {"B", -1, 0, 0.40, 33.3, 0.97},    {"C", -1, 0, 0.15, 66, 0.5},     {"C", -1, 0, 0.15, 66, 0.97},
+                        {"e_w 0", kEw, 0.0, 0.15, 33.3, 0.5}, {"phi' 1", kPhi, 1.0, 0.15, 33.3, 0.5}};
+  std::vector<double> Ks;
+  for (int k = 0; k < 16; ++k) Ks.push_back(0.1 * std::pow(60.0, k / 15.0));
+  const Grid g = make_chebyshev_grid(48);
+  for (const Case& c : cases) {
+    auto p = granular_params(c.nubar, c.width, c.e_w);
+    if (c.param >= 0) p[c.param] = c.value;
+    const StabilityPoint pt(problem, g, p, true), ref(problem, make_chebyshev_grid(96), p);
+    const Mode m = dominant_mode(pt.dispersion(), Ks).mode, truth = dominant_mode(ref.dispersion(), Ks).mode;
+    ASSERT_EQ(m.symmetry, truth.symmetry) << c.name << " e_w " << c.e_w;
+    const MaximumErrors e = maximum_errors(pt.dispersion(), m);
+    const double floor = eigenvalue_floor(g);
+    const double tK = std::max(std::abs(m.K - truth.K) / truth.K, floor);
+    const double tg = std::max(std::abs(m.growth() - truth.growth()), floor * std::abs(truth.omega));
+    const double ts = std::max(std::abs(m.speed() - truth.speed()) / std::abs(truth.speed()), floor);
+    std::printf("| %s | %.2f | %c | K %.7f (%.7f) | %.2g (%.2g) | growth %.9f (%.9f) | %.2g (%.2g) | speed %.7f | %.2g (%.2g) |\n",
+                c.name, c.e_w, symmetry_code(m.symmetry), m.K, truth.K, e.K, tK, m.growth(), truth.growth(),
+                e.growth_absolute, tg, m.speed(), e.speed, ts);
+    for (const auto& [what, est, t] : {std::tuple<const char*, double, double>{"K", e.K, tK}, {"growth", e.growth_absolute, tg},
+                                       {"speed", e.speed, ts}}) {
+      EXPECT_GE(est, t) << c.name << " e_w " << c.e_w << " " << what;
+      EXPECT_LE(est, 100 * t) << c.name << " e_w " << c.e_w << " " << what;
+    }
   }
 }
