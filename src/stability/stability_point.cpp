@@ -128,7 +128,7 @@ Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent) {
   // Brent on the growth stops where the growth's round-off (about 1e-11 of it) hides its
   // change: at a flat maximum (g'' ~ 1) that leaves K off by sqrt(2 1e-11 / g'') ~ 5e-6, on
   // every grid alike. The slope crosses zero with slope g'' and its own round-off is of the
-  // order of the eigenvalue's, so its root is K to about 1e-10. Secant on the slope from
+  // order of the eigenvalue's, so its root is K to about 1e-10. Chord steps on the slope from
   // Brent's K; the result is kept only if it stays the same mode within 2% of K.
   const Mode& m = brent.mode;
   const Symmetry s = m.symmetry;
@@ -140,16 +140,20 @@ Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent) {
   double g1 = growth_slope(d, K1, s, w0, &w1);
   Maximum out = brent;
   out.evaluations += 2;
-  for (int it = 0; it < 8 && std::isfinite(g1); ++it) {
-    const double curvature = (g1 - g0) / (K1 - K0);
-    if (!(curvature < 0)) return brent;  // not a maximum in reach of the slope
+  // The curvature from this first chord (1e-3 K apart) and kept: a chord recomputed from
+  // steps near the root is the slope's round-off over 1e-10 K and can have either sign
+  // (seen at point A, e_w 0.97, N = 96). Chord steps then converge by 1e-3 a step.
+  const double curvature = (g1 - g0) / (K1 - K0);
+  if (!(curvature < 0) || !std::isfinite(g1)) return brent;  // not a maximum in reach of the slope
+  for (int it = 0; it < 6 && std::isfinite(g1); ++it) {
     const double K2 = K1 - g1 / curvature;
     if (!(std::abs(K2 - m.K) <= 0.02 * m.K)) return brent;
-    K0 = K1, g0 = g1, w0 = w1;
+    const bool done = std::abs(K2 - K1) <= 1e-12 * K1;
     K1 = K2;
+    w0 = w1;
     g1 = growth_slope(d, K1, s, w0, &w1);
     out.evaluations += 1;
-    if (std::abs(K1 - K0) <= 1e-12 * K1) break;
+    if (done) break;
   }
   if (!std::isfinite(g1)) return brent;
   try {

@@ -139,3 +139,41 @@ TEST(WavenumberCurve, RayleighBenardRowEstimatesBoundTheirTrueErrors) {
   o.K_max = 4.5;
   expect_row_estimates_bound_true_errors(rayleigh_benard::RayleighBenard(), make_chebyshev_grid(12), {1700.0, 1.0}, o);
 }
+
+// Issue 10: the Rayleigh-Benard curve's estimates fall with N (k 2 to 4.5). Before, the
+// largest did not (2.5e-6 at N = 12, 7.9e-6 at 18, 3.9e-6 at 28, measured on main 8322e97):
+// the critical point's frequency error was a round-off zero divided by the threshold 1e-10
+// instead of counted absolute, and each row carried its own polish error (Newton at fixed k
+// stopped at |g| < 1e-10, 5e-8 relative in Ra: rows' estimates 7.8e-8, 7.6e-8, 9.6e-8).
+// Measured now: rows 8.8e-9 at N = 12, then the round-off floor 1e-14 N^2 (3.2e-12 at 18,
+// 7.8e-12 at 28); the critical point's 2.7e-9 at N = 12, then at the floor.
+TEST(WavenumberCurve, RayleighBenardEstimatesFallWithN) {
+  const rayleigh_benard::RayleighBenard problem;
+  WavenumberCurveOptions o;
+  o.solve_for = "Ra";
+  o.K = 3.1;
+  o.K_min = 2;
+  o.K_max = 4.5;
+  const std::vector<double> p = {1700.0, 1.0};
+  const int mu = problem.param_index("Ra");
+  double previous = HUGE_VAL;
+  for (int N : {12, 18, 28}) {
+    const Grid g = make_chebyshev_grid(N);
+    const WavenumberCurve c = trace_wavenumber_curve(problem, g, p, o);
+    ASSERT_TRUE(c.complete) << c.message;
+    double rows = 0;
+    for (const FixedKError& e : estimate_wavenumber_curve_errors(problem, g, p, mu, c)) rows = std::max(rows, e.error);
+    const PointErrors crit = estimate_point_errors(problem, g, c.critical, mu);
+    std::printf("N = %d: rows %.2g, critical point %.2g (Ra %.2g, k %.2g, frequency %.2g, speed %.2g)\n", N, rows,
+                crit.largest(), crit.mu, crit.K, crit.omega, crit.speed);
+    if (N == 12) {
+      EXPECT_LT(rows, 3e-8);
+    } else {
+      EXPECT_LE(rows, 10 * eigenvalue_floor(g)) << N;
+    }
+    if (N == 18) EXPECT_LT(rows, previous / 100);  // the floor grows with N after that
+    // N = 12 is not converged (the critical Ra 1.7e-9 off against N = 18's, estimate 2.7e-9).
+    EXPECT_LE(crit.largest(), N == 12 ? 1e-8 : 10 * eigenvalue_floor(g)) << N;
+    previous = rows;
+  }
+}
