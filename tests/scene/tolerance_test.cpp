@@ -80,9 +80,10 @@ TEST(Tolerance, UnreachableIsRefusedByEveryScene) {
 // The wavenumber_curve scene raises N until its rows and its critical point meet the
 // tolerance: Rayleigh-Benard (rigid plates) from N = 10, whose largest estimate is 1.1e-5, to
 // N = 16 (measured: 5.7e-7, the critical point's); the critical Ra then within its own estimate
-// of the scene file's N = 32 value 1707.76178 (Reid & Harris: 1707.762). Not lower: the largest
-// estimate of this curve does not fall steadily with N (2.5e-6 at N = 12, 2.6e-5 at 18, 1.6e-5
-// at 28, 1e-6 at 96; docs/accuracy.md), so 1e-7 from N = 12 climbs the ladder towards 300.
+// of the scene file's N = 32 value 1707.76178 (Reid & Harris: 1707.762). Until session 7 the
+// largest estimate of this curve did not fall with N (a zero frequency's round-off read as a
+// relative error, and the rows' own polish error; docs/accuracy.md): now it reaches the floor
+// 1e-14 N^2 from N = 18 (WavenumberCurve.RayleighBenardEstimatesFallWithN).
 TEST(Tolerance, WavenumberCurveRaisesN) {
   const ToolResult r = run("rayleigh_benard_curve",
                            "--set curve.K_min=2 --set curve.K_max=4.5 --set discretization.N=10 --set discretization.tolerance=1e-5");
