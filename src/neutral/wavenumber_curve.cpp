@@ -65,7 +65,7 @@ std::string describe_end(const std::vector<ContinuationPoint>& run) {
 // Newton on (omega, z[free]) with the third of (omega, K, mu) held: free = 1 (K, at fixed mu)
 // or 2 (mu, at fixed K). Borders as they are; on success z is the neutral point. Converged when
 // the step is below 1e-10 relative, after at least one: |g| below an absolute 1e-10 is no test
-// where g is small in units of mu (Rayleigh-Benard's Ra ~ 1700: |g| < 1e-10 left rows 1e-6
+// where g is small in units of mu (Rayleigh-Benard's Ra ~ 1700: |g| < 1e-10 left rows 4e-8
 // off in Ra, an error that does not fall with N and that the rows' estimates, re-converged
 // this way on the check grid, measured as theirs).
 bool solve_holding(NeutralSystem& ns, Eigen::Vector3d& z, int free) {
