@@ -78,21 +78,21 @@ TEST(Tolerance, UnreachableIsRefusedByEveryScene) {
 }
 
 // The wavenumber_curve scene raises N until its rows and its critical point meet the
-// tolerance: Rayleigh-Benard (rigid plates) from N = 10, whose largest estimate is 1.1e-5, to
-// N = 16 (measured: 5.7e-7, the critical point's); the critical Ra then within its own estimate
-// of the scene file's N = 32 value 1707.76178 (Reid & Harris: 1707.762). Until session 7 the
-// largest estimate of this curve did not fall with N (a zero frequency's round-off read as a
-// relative error, and the rows' own polish error; docs/accuracy.md): now it reaches the floor
-// 1e-14 N^2 from N = 18 (WavenumberCurve.RayleighBenardEstimatesFallWithN).
+// tolerance: Rayleigh-Benard (rigid plates) from N = 10, whose largest estimate is 2.3e-7 (a
+// row's), to N = 16 (measured: 3.4e-11, the critical point's); the critical Ra then within its
+// own estimate of the scene file's N = 32 value 1707.76178 (Reid & Harris: 1707.762). Until
+// session 7 the largest estimate of this curve did not fall with N (a zero frequency's
+// round-off read as a relative error, and the rows' own polish error; docs/accuracy.md): N = 10
+// carried 1.1e-5 and N = 16 5.7e-7, so this test asked for 1e-5; N = 10 now meets that itself.
 TEST(Tolerance, WavenumberCurveRaisesN) {
   const ToolResult r = run("rayleigh_benard_curve",
-                           "--set curve.K_min=2 --set curve.K_max=4.5 --set discretization.N=10 --set discretization.tolerance=1e-5");
+                           "--set curve.K_min=2 --set curve.K_max=4.5 --set discretization.N=10 --set discretization.tolerance=1e-7");
   ASSERT_EQ(r.status, 0) << r.log;
   const auto s = nc::result_files::read_json(r.out / "summary.json");
   EXPECT_EQ(s["N"].get<int>(), 16);
-  EXPECT_LE(s["error"].get<double>(), 1e-5);
-  EXPECT_EQ(s["tolerance"].get<double>(), 1e-5);
+  EXPECT_LE(s["error"].get<double>(), 1e-7);
+  EXPECT_EQ(s["tolerance"].get<double>(), 1e-7);
   const auto c = nc::result_files::read_json(r.out / "critical.json");
   EXPECT_NEAR(c["Ra"].get<double>(), 1707.76178, 1707.76178 * c["error"].get<double>() + 5e-6);
-  EXPECT_NE(r.log.find("discretization.tolerance = 1e-05: N = 10 reaches"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("discretization.tolerance = 1e-07: N = 10 reaches"), std::string::npos) << r.log;
 }

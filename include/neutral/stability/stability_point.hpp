@@ -40,9 +40,9 @@ struct Maximum {
 Maximum maximise_growth(const DispersionRelation& d, Symmetry s, double a, double b, double c, double tol = 1e-7);
 
 // The dominant mode over K and both classes: the largest growth on the grid Ks, refined by
-// maximise_growth between its neighbours and polish_maximum. A largest growth at an end of Ks
-// is probed inside the first (last) interval, halving towards the end: an interior maximum
-// found there is refined; if the end itself stays highest, the maximum is not bracketed and
+// maximise_growth between its neighbours and polish_maximum. A largest growth at an end of Ks is probed inside
+// the first (last) interval, halving towards the end: an interior maximum found there is
+// refined; if the end itself stays highest, the maximum is not bracketed and
 // std::runtime_error asks for a wider range.
 Maximum dominant_mode(const DispersionRelation& d, const std::vector<double>& Ks);
 
@@ -67,10 +67,9 @@ MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m);
 double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma, cd* omega);
 
 // A maximum of the growth found by Brent (maximise_growth), moved to the root of the growth's
-// slope by chord steps: Brent's K at a flat maximum is set by the growth's round-off (5e-6
+// slope by secant steps: Brent's K at a flat maximum is set by the growth's round-off (5e-6
 // at point A, whatever the grid), the slope's root to about 1e-10. Brent's result where the
-// steps leave 2% of K, the first chord meets no negative curvature, or they land on another
-// mode.
+// secant leaves 2% of K, meets no negative curvature, or lands on another mode.
 Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent);
 
 // The same from a scan already made: best[k] = (growth, class) of the least stable mode at Ks[k].
