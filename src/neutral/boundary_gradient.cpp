@@ -176,35 +176,27 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
   const PdeProblem& problem = cache.problem();
   try {
     const Pencil& P = cache.class_pencil(p, s).pencil;
-    LongWaveExpansion at;
-    if (q0.size() == 0) {
+    Eigen::VectorXcd guess = q0;
+    int null_dimension = 0;
+    if (guess.size() == 0) {
       const auto branches = long_wave_branches(P, 2);
       const LongWaveExpansion* best = nullptr;
       for (const auto& b : branches)
         if (!best || std::abs(b.a2) < std::abs(best->a2)) best = &b;
-      at = *best;
-    } else {
-      at = long_wave_expansion(P, 2, &q0);
+      guess = best->q[0];
+      null_dimension = best->null_dimension;
     }
-    q0 = at.q[0];
-    out.residual = std::abs(at.a2);
-    auto a2_derivative = [&](int k) {
-      // Richardson on central differences of a2 on the pencils moved along the tangent (steps
-      // h and h/2, h = 2e-3 relative). Plain central differences at nubar 0.40 (N = 40) were off
-      // by 80 h^2 relative in e_p (7e-6 at h = 3e-4, 8e-7 at 1e-4); the extrapolation removes
-      // that. What is left is a2's round-off (|a2| converges to 3e-12 at width 18, 1.5e-9 at
-      // width 35, N = 64) over h: at h = 1e-4 it gave 2e-7 at width 18 and 4e-4 in dwidth/dphi
-      // at width 35; at 2e-3, 3e-8 and 3e-6 (BoundaryGradient.*LongWave*).
-      auto a2_at = [&](double h) {
-        return long_wave_expansion(cache.moved_class_pencil(p, s, k, h).pencil, 2, &q0, at.null_dimension).a2;
-      };
-      const double h = step(p[k], 2e-3);
-      const double d1 = (a2_at(h) - a2_at(-h)) / (2 * h);
-      const double d2 = (a2_at(h / 2) - a2_at(-h / 2)) / h;
-      return (4 * d2 - d1) / 3;
-    };
-    const double a2_mu = a2_derivative(mu);
-    for (int k : parameters) out.dmu_dp.push_back(-a2_derivative(k) / a2_mu);
+    const LongWaveSeries series(P, 2, &guess, null_dimension);
+    q0 = series.expansion().q[0];
+    out.residual = std::abs(series.expansion().a2);
+    // da2 along the base tangent in mu and in every parameter: exact (second-order AD for the
+    // pencils' derivatives, forward mode through the expansion with its one LU).
+    std::vector<int> ks = {mu};
+    ks.insert(ks.end(), parameters.begin(), parameters.end());
+    const std::vector<Pencil> dP = cache.class_pencil_derivatives(p, s, ks);
+    std::vector<double> da2;
+    for (const Pencil& d : dP) da2.push_back(series.derivative(d).at(2).real());
+    for (size_t j = 1; j < da2.size(); ++j) out.dmu_dp.push_back(-da2[j] / da2[0]);
   } catch (const std::exception& ex) {
     out.dmu_dp.clear();
     std::ostringstream m;

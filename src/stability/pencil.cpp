@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 namespace nc {
@@ -16,49 +17,132 @@ std::vector<Symmetry> symmetry_classes(const PdeProblem& problem) {
 
 int class_first_node(const PdeProblem& problem, int N) { return problem.mirror_symmetric() ? N / 2 : 0; }
 
-NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& state, int variant, int first_node) {
-  ++work_counters().linearizations;
+namespace {
+// The node loop of linearize_nodes and linearize_nodes_along, on AD scalars S whose values are
+// V (double, or TangentScalar carrying the tangent directions): base[i][f] the base jets,
+// p the parameters, store(index, coefficient) each coefficient (an S derivative, a V).
+template <class S, class V, class Store>
+void node_coefficients(const BaseSystem& system, const std::vector<std::vector<Jet<V>>>& base, const std::vector<S>& p,
+                       int variant, int first_node, NodeLinearization& out, Store store) {
   const PdeProblem& problem = system.problem();
   const Grid& g = system.grid();
   const int n = g.n_nodes(), nf = problem.n_fields();
   // Per field, the AD directions: value, d/dX, d/dY, d2/dX2, d2/dXdY, d2/dY2, d/dtau.
   constexpr int kDirs = NodeLinearization::kDirs;
-  enum { V = NodeLinearization::kValue, X, Y, XX, XY, YY, T };
+  enum { Val = NodeLinearization::kValue, X, Y, XX, XY, YY, T };
   const int nd = kDirs * nf;
   require_directions(nd, "the linearisation of " + problem.name());
-  const auto base = system.full_state(state.x, state.p);
-  std::vector<Fad> p(state.p.begin(), state.p.end());
   // wall_source[row] = the wall-condition slot whose equation sits in that row, or -1.
   std::vector<int> wall_source(nf, -1);
   const std::vector<int> slots = problem.wall_rows();
   const std::vector<int> target = problem.wall_row_variants().at(variant);
   for (size_t k = 0; k < slots.size(); ++k) wall_source[target[k]] = slots[k];
 
-  NodeLinearization out;
   out.first_node = first_node;
   out.n_fields = nf;
-  out.c.assign(static_cast<size_t>(n - first_node) * nf * nf * kDirs, 0.0);
   out.wall_row.assign(static_cast<size_t>(n - first_node) * nf, 0);
-  std::vector<Jet<Fad>> q(nf);
-  std::vector<Fad> qt(nf), r(nf), rw(nf);
+  std::vector<Jet<S>> q(nf);
+  std::vector<S> qt(nf), r(nf), rw(nf);
+  const V zero(0.0);
   for (int i = first_node; i < n; ++i) {
     for (int f = 0; f < nf; ++f) {
-      const Jet<double>& b = base[i][f];
-      q[f] = Jet<Fad>(Fad(nd, kDirs * f + V, b.v), Fad(nd, kDirs * f + X, 0.0), Fad(nd, kDirs * f + Y, b.y),
-                      Fad(nd, kDirs * f + XX, 0.0), Fad(nd, kDirs * f + XY, 0.0), Fad(nd, kDirs * f + YY, b.yy));
-      qt[f] = Fad(nd, kDirs * f + T, 0.0);
+      const Jet<V>& b = base[i][f];
+      q[f] = Jet<S>(S(nd, kDirs * f + Val, b.v), S(nd, kDirs * f + X, zero), S(nd, kDirs * f + Y, b.y),
+                    S(nd, kDirs * f + XX, zero), S(nd, kDirs * f + XY, zero), S(nd, kDirs * f + YY, b.yy));
+      qt[f] = S(nd, kDirs * f + T, zero);
     }
     problem.interior(p.data(), g.y(i), q.data(), qt.data(), r.data());
     const bool at_wall = (i == 0 || i == g.N);
     if (at_wall) problem.wall(i == 0 ? -1 : +1, p.data(), q.data(), rw.data());
     for (int row = 0; row < nf; ++row) {
       const bool bc = at_wall && wall_source[row] >= 0;
-      const Fad& res = bc ? rw[wall_source[row]] : r[row];
+      const S& res = bc ? rw[wall_source[row]] : r[row];
       const size_t base_index = (static_cast<size_t>(i - first_node) * nf + row) * nf * kDirs;
       out.wall_row[static_cast<size_t>(i - first_node) * nf + row] = bc;
       for (int f = 0; f < nf; ++f)
-        for (int d = 0; d < kDirs; ++d) out.c[base_index + f * kDirs + d] = (bc && d == T) ? 0.0 : res.dx(kDirs * f + d);
+        for (int d = 0; d < kDirs; ++d) store(base_index + f * kDirs + d, (bc && d == T) ? zero : V(res.dx(kDirs * f + d)));
     }
+  }
+}
+}  // namespace
+
+NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& state, int variant, int first_node) {
+  ++work_counters().linearizations;
+  const int n = system.grid().n_nodes(), nf = system.problem().n_fields();
+  NodeLinearization out;
+  out.c.assign(static_cast<size_t>(n - first_node) * nf * nf * NodeLinearization::kDirs, 0.0);
+  const std::vector<Fad> p(state.p.begin(), state.p.end());
+  node_coefficients(system, system.full_state(state.x, state.p), p, variant, first_node, out,
+                    [&](size_t at, double c) { out.c[at] = c; });
+  return out;
+}
+
+NodeTangents linearize_nodes_along(const BaseSystem& system, const BaseState& state, const std::vector<Eigen::VectorXd>& dx,
+                                   const std::vector<int>& ks, int variant, int first_node) {
+  ++work_counters().linearizations;
+  const int nt = static_cast<int>(ks.size());
+  if (nt < 1 || nt > kMaxTangents || static_cast<int>(dx.size()) != nt)
+    throw std::invalid_argument("linearize_nodes_along: 1 to " + std::to_string(kMaxTangents) + " directions, one dx each");
+  const PdeProblem& problem = system.problem();
+  const Grid& g = system.grid();
+  const int n = g.n_nodes(), nf = problem.n_fields(), nb = system.n_base_fields();
+  // The base jets and parameters with their derivatives along (dx_j, e_{k_j}): the base
+  // unknowns' from dx, the full fields' from base_to_full by AD (Fad, nt directions).
+  const std::vector<double> p0 = system.with_unknowns(state.x, state.p);
+  std::vector<Fad> pf(p0.begin(), p0.end());
+  for (auto& a : pf) a = Fad(nt, a.val());  // nt directions, zero
+  for (int j = 0; j < nt; ++j) {
+    pf[ks[j]].fastAccessDx(j) = 1.0;
+    for (size_t c = 0; c < system.constraints().size(); ++c)
+      pf[system.constraints()[c].unknown_param].fastAccessDx(j) = dx[j](system.scalar_offset() + static_cast<int>(c));
+  }
+  auto tangent_scalar = [&](const Fad& a) {
+    TangentScalar t(nt, a.val());
+    for (int j = 0; j < nt; ++j) t.fastAccessDx(j) = a.dx(j);
+    return t;
+  };
+  std::vector<Eigen::VectorXd> d1(nb), d2(nb);
+  std::vector<std::vector<Eigen::VectorXd>> t1(nb), t2(nb);
+  for (int k = 0; k < nb; ++k) {
+    d1[k] = g.D1 * state.x.segment(k * n, n);
+    d2[k] = g.D2 * state.x.segment(k * n, n);
+    for (int j = 0; j < nt; ++j) {
+      t1[k].push_back(g.D1 * dx[j].segment(k * n, n));
+      t2[k].push_back(g.D2 * dx[j].segment(k * n, n));
+    }
+  }
+  std::vector<std::vector<Jet<TangentScalar>>> base(n, std::vector<Jet<TangentScalar>>(nf));
+  std::vector<Jet<Fad>> b(nb), q(nf);
+  for (int i = first_node; i < n; ++i) {
+    for (int k = 0; k < nb; ++k) {
+      Fad v(nt, state.x(k * n + i)), y(nt, d1[k](i)), yy(nt, d2[k](i));
+      for (int j = 0; j < nt; ++j) {
+        v.fastAccessDx(j) = dx[j](k * n + i);
+        y.fastAccessDx(j) = t1[k][j](i);
+        yy.fastAccessDx(j) = t2[k][j](i);
+      }
+      b[k] = Jet<Fad>(v, Fad(0.0), y, Fad(0.0), Fad(0.0), yy);
+    }
+    problem.base_to_full(pf.data(), b.data(), q.data());
+    for (int f = 0; f < nf; ++f)
+      base[i][f] = Jet<TangentScalar>(tangent_scalar(q[f].v), TangentScalar(0.0), tangent_scalar(q[f].y), TangentScalar(0.0),
+                                      TangentScalar(0.0), tangent_scalar(q[f].yy));
+  }
+  std::vector<TangentFad> p;
+  for (const Fad& a : pf) p.emplace_back(tangent_scalar(a));
+  NodeTangents out;
+  const size_t size = static_cast<size_t>(n - first_node) * nf * nf * NodeLinearization::kDirs;
+  out.value.c.assign(size, 0.0);
+  out.along.assign(nt, NodeLinearization{});
+  for (auto& d : out.along) d.c.assign(size, 0.0);
+  node_coefficients(system, base, p, variant, first_node, out.value, [&](size_t at, const TangentScalar& c) {
+    out.value.c[at] = c.val();
+    for (int j = 0; j < nt; ++j) out.along[j].c[at] = c.dx(j);
+  });
+  for (auto& d : out.along) {
+    d.first_node = out.value.first_node;
+    d.n_fields = out.value.n_fields;
+    d.wall_row = out.value.wall_row;
   }
   return out;
 }

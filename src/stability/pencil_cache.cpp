@@ -174,6 +174,20 @@ Eigen::VectorXd PencilCache::tangent(const std::vector<double>& p, int k) {
   return d.lu.solve(-d.dfdp.col(k));
 }
 
+std::vector<Pencil> PencilCache::class_pencil_derivatives(const std::vector<double>& p, Symmetry s, const std::vector<int>& ks) {
+  std::vector<Pencil> out;
+  const int first = class_first_node(problem_, system_.grid().N);
+  // At most kMaxTangents directions per pass over the nodes.
+  for (size_t start = 0; start < ks.size(); start += kMaxTangents) {
+    const std::vector<int> part(ks.begin() + start, ks.begin() + std::min(ks.size(), start + kMaxTangents));
+    std::vector<Eigen::VectorXd> dx;
+    for (int k : part) dx.push_back(tangent(p, k));
+    const NodeTangents nodes = linearize_nodes_along(system_, at(p).state, dx, part, 0, first);
+    for (const NodeLinearization& d : nodes.along) out.push_back(build_class_pencil(d, problem_, system_.grid(), s).pencil);
+  }
+  return out;
+}
+
 ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h) {
   const Eigen::VectorXd t = tangent(p, k);
   const BaseState& st = at(p).state;

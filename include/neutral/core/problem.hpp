@@ -36,6 +36,13 @@ namespace nc {
 // one node seeds (derivative slots per field times fields, plus parameters).
 inline constexpr int kMaxDirections = 64;
 using Fad = Sacado::Fad::SLFad<double, kMaxDirections>;
+// Second derivatives along a few directions of the base state (its tangents in parameters):
+// each value and each derivative of a Fad carries its own derivatives in those directions, so
+// the linearisation's coefficients come with their exact derivatives along the tangents
+// (linearize_nodes_along). kMaxTangents bounds the directions of one pass.
+inline constexpr int kMaxTangents = 8;
+using TangentScalar = Sacado::Fad::SLFad<double, kMaxTangents>;
+using TangentFad = Sacado::Fad::SLFad<TangentScalar, kMaxDirections>;
 // Throws if a problem needs more AD directions per node than Fad holds.
 inline void require_directions(int nd, const std::string& what) {
   if (nd > kMaxDirections)
@@ -93,6 +100,7 @@ class PdeProblem {
   // Interior residual at Y, all rows.
   virtual void interior(const double* p, double Y, const Jet<double>* q, const double* q_t, double* r) const = 0;
   virtual void interior(const Fad* p, double Y, const Jet<Fad>* q, const Fad* q_t, Fad* r) const = 0;
+  virtual void interior(const TangentFad* p, double Y, const Jet<TangentFad>* q, const TangentFad* q_t, TangentFad* r) const = 0;
   // Wall residual at side = -1 (Y = -1/2) or +1 (Y = +1/2); rows not in wall_rows() are ignored.
   virtual std::vector<int> wall_rows() const = 0;
   // Where the wall conditions sit in the stability problem. Variant 0 puts the condition of
@@ -102,6 +110,7 @@ class PdeProblem {
   virtual std::vector<std::vector<int>> wall_row_variants() const { return {wall_rows()}; }
   virtual void wall(int side, const double* p, const Jet<double>* q, double* r) const = 0;
   virtual void wall(int side, const Fad* p, const Jet<Fad>* q, Fad* r) const = 0;
+  virtual void wall(int side, const TangentFad* p, const Jet<TangentFad>* q, TangentFad* r) const = 0;
 
   // Base state.
   virtual std::vector<std::string> base_fields() const = 0;
@@ -145,8 +154,12 @@ class ProblemModel : public PdeProblem {
  public:
   void interior(const double* p, double Y, const Jet<double>* q, const double* q_t, double* r) const override { call_interior(p, Y, q, q_t, r); }
   void interior(const Fad* p, double Y, const Jet<Fad>* q, const Fad* q_t, Fad* r) const override { call_interior(p, Y, q, q_t, r); }
+  void interior(const TangentFad* p, double Y, const Jet<TangentFad>* q, const TangentFad* q_t, TangentFad* r) const override {
+    call_interior(p, Y, q, q_t, r);
+  }
   void wall(int side, const double* p, const Jet<double>* q, double* r) const override { self().wall_t(side, p, q, r); }
   void wall(int side, const Fad* p, const Jet<Fad>* q, Fad* r) const override { self().wall_t(side, p, q, r); }
+  void wall(int side, const TangentFad* p, const Jet<TangentFad>* q, TangentFad* r) const override { self().wall_t(side, p, q, r); }
   void base_to_full(const double* p, const Jet<double>* b, Jet<double>* q) const override { self().base_to_full_t(p, b, q); }
   void base_to_full(const Fad* p, const Jet<Fad>* b, Jet<Fad>* q) const override { self().base_to_full_t(p, b, q); }
   double constraint_integrand(int k, const double* p, const Jet<double>* q) const override { return self().constraint_integrand_t(k, p, q); }

@@ -20,8 +20,9 @@
 // O(h^4); four residual sweeps of the half grid per parameter).
 //
 // Long wave. A long-wave row solves a2(mu; p) = 0 (long_wave.hpp): dmu_c/dp = -a2_p / a2_mu,
-// a2 of the class pencils moved along the base tangent (PencilCache::moved_class_pencil),
-// central differences.
+// each a2 derivative exact: the class pencil's derivative along the base tangent by
+// second-order AD (PencilCache::class_pencil_derivatives), pushed through the expansion in
+// forward mode (LongWaveSeries::derivative). No difference step.
 //
 // Contract: the point is at the grid and parameters of the cache; the result is finite or
 // `converged` is false with a message naming the point and the last residual.

@@ -41,6 +41,7 @@
 // the other branches' directions is fixed by the solvability of order k (the y part of that
 // order's bordered solve, expanded in the eigenvectors of Y). The w do not depend on that
 // normalisation. With r > 1 the branch is chosen by the largest overlap with q0_guess.
+#include <memory>
 #include <vector>
 
 #include "neutral/stability/pencil.hpp"
@@ -79,6 +80,25 @@ struct LongWaveExpansion {
 // null_dimension > 0: L0 has that many null vectors (one LU instead of one per count tried).
 LongWaveExpansion long_wave_expansion(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr,
                                       int null_dimension = 0);
+// The same expansion, kept with its LU so that its derivatives cost solves, not LUs:
+// derivative(dP) is d w_k / ds (k = 0..order, [0] = 0) for the pencil P + s dP at s = 0, by
+// forward-mode differentiation of every step above (null basis, borders, order-1 problem and
+// each order's bordered solve) with the one LU of M: about 3 r + order back-substitutions and a
+// few products with dL0, dL1, dL2, dB. da2/ds = Re derivative(dP)[2]. dP from
+// PencilCache::class_pencil_derivatives (the exact derivative along a base-state tangent).
+// Exact up to round-off: no step. The branch is the one chosen at P.
+class LongWaveSeries {
+ public:
+  explicit LongWaveSeries(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr, int null_dimension = 0);
+  const LongWaveExpansion& expansion() const { return e_; }
+  std::vector<cd> derivative(const Pencil& dP) const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+  LongWaveExpansion e_;
+};
+
 // Every branch (one per null vector of L0), by increasing |w1|.
 std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order = 4, int null_dimension = 0);
 

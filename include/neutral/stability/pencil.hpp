@@ -52,6 +52,18 @@ struct NodeLinearization {
 };
 NodeLinearization linearize_nodes(const BaseSystem& system, const BaseState& state, int variant = 0, int first_node = 0);
 
+// The same coefficients and their exact derivatives along base-state directions: direction j
+// moves the state by dx[j] and parameter ks[j] by one (dx[j] = dx/dp_{ks[j]}, the tangent, for
+// the derivative in that parameter). Second-order AD (TangentFad) in one pass over the nodes;
+// up to kMaxTangents directions. The coefficients are linear in the pencil, so
+// build_class_pencil(along[j]) is the class pencil's exact derivative.
+struct NodeTangents {
+  NodeLinearization value;
+  std::vector<NodeLinearization> along;
+};
+NodeTangents linearize_nodes_along(const BaseSystem& system, const BaseState& state, const std::vector<Eigen::VectorXd>& dx,
+                                   const std::vector<int>& ks, int variant = 0, int first_node = 0);
+
 // Symmetry classes under Y -> -Y: Symmetric (fields with their declared parity, e.g. the
 // symmetric density waves of granular flow: u, nu, T even, v odd) and Antisymmetric (all
 // parities flipped). A problem without the symmetry (PdeProblem::mirror_symmetric() false)

@@ -46,6 +46,10 @@ class PencilCache {
   // (implicit function theorem: AD and one LU at p) by h in parameter k.
   ClassPencil moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h);
   Eigen::VectorXd tangent(const std::vector<double>& p, int k);
+  // The exact derivatives of class_pencil(p, s) along the base tangents in parameters ks (in
+  // that order): d/dh class_pencil of (x + h dx/dp_k, p + h e_k) at h = 0, by second-order AD
+  // (linearize_nodes_along), no difference step.
+  std::vector<Pencil> class_pencil_derivatives(const std::vector<double>& p, Symmetry s, const std::vector<int>& ks);
 
   const BaseSystem& system() const { return system_; }
   const PdeProblem& problem() const { return problem_; }
