@@ -15,6 +15,8 @@
 #include "neutral/neutral/neutral_errors.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
 #include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/long_wave.hpp"
+#include "neutral/stability/pencil_cache.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 using namespace nc;
@@ -278,6 +280,38 @@ void Figure6BoundaryGradient(benchmark::State& state) {
   }
 }
 BENCHMARK(Figure6BoundaryGradient)->Iterations(1)->Unit(benchmark::kSecond);
+
+// da2/dwidth of the mass mode at the long-wave row near point B (nubar 0.35, width 22.846,
+// N = 64), the tracer's long-wave Jacobian: Exact is the class pencil's derivative by
+// second-order AD and the expansion's forward mode with its LU (what LongWaveAdapter does);
+// OneSided is what it did before, a moved pencil and a second expansion (two LUs), h = 1e-7.
+// Both from the cached base state and pencil, the value's expansion included.
+void LongWaveA2DerivativeExact(benchmark::State& state) {
+  PencilCache cache(problem, make_chebyshev_grid(64));
+  const auto p = nc::testing::granular_params(0.35, 22.846, 0.5);
+  const Pencil& P = cache.class_pencil(p, Symmetry::Symmetric).pencil;
+  const Eigen::VectorXcd q0 = long_wave_branches(P, 2).at(0).q[0];
+  for (auto _ : state) {
+    const LongWaveSeries s(P, 4, &q0, 2);
+    const Pencil dP = cache.class_pencil_derivatives(p, Symmetry::Symmetric, {kWidth}).at(0);
+    benchmark::DoNotOptimize(s.derivative(dP, 2));
+  }
+}
+BENCHMARK(LongWaveA2DerivativeExact)->Unit(benchmark::kMillisecond);
+
+void LongWaveA2DerivativeOneSided(benchmark::State& state) {
+  PencilCache cache(problem, make_chebyshev_grid(64));
+  const auto p = nc::testing::granular_params(0.35, 22.846, 0.5);
+  const Pencil& P = cache.class_pencil(p, Symmetry::Symmetric).pencil;
+  const Eigen::VectorXcd q0 = long_wave_branches(P, 2).at(0).q[0];
+  for (auto _ : state) {
+    const double a2 = long_wave_expansion(P, 4, &q0, 2).a2;
+    const double h = 1e-7 * p[kWidth];
+    const double a2h = long_wave_expansion(cache.moved_class_pencil(p, Symmetry::Symmetric, kWidth, h).pencil, 4, &q0, 2).a2;
+    benchmark::DoNotOptimize((a2h - a2) / h);
+  }
+}
+BENCHMARK(LongWaveA2DerivativeOneSided)->Unit(benchmark::kMillisecond);
 
 // The brute-force way to one boundary point at the traced curve's accuracy: bisection on the
 // dominant growth (40 K, both classes, N = 64) to 1e-4 in width at nubar = 0.15 (one run).

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -108,13 +110,16 @@ struct LongWaveState {
   Eigen::VectorXcd q0;
   int null_dimension = 0;
   double c1 = 0, a4 = 0;
-  LongWaveExpansion expand(const Pencil& P) {
-    const LongWaveExpansion e = long_wave_expansion(P, 4, q0.size() ? &q0 : nullptr, null_dimension);
+  LongWaveExpansion expand(const Pencil& P) { return series(P)->expansion(); }
+  // The same, kept with its LU for derivatives.
+  std::shared_ptr<const LongWaveSeries> series(const Pencil& P) {
+    auto s = std::make_shared<const LongWaveSeries>(P, 4, q0.size() ? &q0 : nullptr, null_dimension);
+    const LongWaveExpansion& e = s->expansion();
     q0 = e.q[0];
     null_dimension = e.null_dimension;
     c1 = e.c1;
     a4 = e.a4;
-    return e;
+    return s;
   }
   // The expansion at P on the branch of `from` (its q0), into *this; false where that branch is
   // not clearly one of L0's null vectors there. The granular pencils have two (the mass mode's
@@ -123,8 +128,15 @@ struct LongWaveState {
   // while a line-search iterate 40% away in width had 0.856 with the other branch, whose a2
   // root the Newton then converged to (kinematic speed 3.87 for 8.2, a false boundary).
   bool expand_from(const LongWaveState& from, const Pencil& P, LongWaveExpansion& e) {
+    std::shared_ptr<const LongWaveSeries> s;
+    if (!series_from(from, P, s)) return false;
+    e = s->expansion();
+    return true;
+  }
+  bool series_from(const LongWaveState& from, const Pencil& P, std::shared_ptr<const LongWaveSeries>& out) {
     LongWaveState s = from;
-    e = s.expand(P);
+    out = s.series(P);
+    const LongWaveExpansion& e = out->expansion();
     if (e.null_dimension > 1 && from.q0.size() && e.overlap < 0.9) return false;
     *this = s;
     return true;
@@ -134,61 +146,24 @@ struct LongWaveState {
 // The long-wave neutral condition a2(along, mu) = 0 exactly (the K^2 coefficient of the mass
 // mode's growth, by its regular expansion in K): x = (ln mu), solved by Newton at fixed `along`
 // (trace_long_wave_to); ln mu makes the steep stretch near a switch (65 -> 39 over 0.005 in
-// nubar) as long as the rest. da2/dmu moves the base state along its tangent (one assembly).
+// nubar) as long as the rest. da2/dp exact: the class pencil's derivative along the base
+// tangent (second-order AD) through the expansion's LU (LongWaveSeries::derivative).
 // F = a2 / scale with scale = |da2/dmu| mu at the branch's start:
 // F is then the relative error of mu, and a tolerance on it one on the width (a2 itself has a
 // round-off floor near 1e-8 at width 60, where da2/dmu = 0.33: 5e-10 in mu relative).
 class LongWaveAdapter : public TracedAdapter {
  public:
-  LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state)
-      : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state), anchor_(state) {
-    Eigen::VectorXd d;
-    if (parameter_derivative(reduced(Eigen::Vector3d(0, 0, p_[mu_])), p_, mu_, d) && d(0) != 0)
-      scale_ = std::abs(d(0) * p_[mu_]) * scale_;
-  }
+  LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state);
   int size() const override { return 1; }
   Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return Eigen::Vector3d(0, 0, std::exp(x(0))); }
   Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return Eigen::VectorXd::Constant(1, std::log(z(2))); }
-  bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override {
-    if (!trusted(x, p)) return false;
-    try {
-      f.resize(1);
-      LongWaveExpansion e;
-      if (!state_.expand_from(anchor_, cache_.class_pencil(at(p, full(x)(2)), Symmetry::Symmetric).pencil, e)) {
-        last_refusal_ = "the long-wave branch is not clearly the one of the solve's start there";
-        return false;
-      }
-      f(0) = e.a2 / scale_;
-      return std::isfinite(f(0));
-    } catch (const std::exception& ex) {
-      last_refusal_ = ex.what();
-      return false;
-    }
-  }
-  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override {
-    Eigen::VectorXd d;
-    if (!parameter_derivative(x, p, mu_, d)) return false;
-    J = d * full(x)(2);  // dF/d(ln mu)
-    return true;
-  }
-  // da2/dp_k: the base state moved along its tangent in p_k (one assembly), one-sided.
-  bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override {
-    if (!trusted(x, p)) return false;
-    try {
-      const std::vector<double> q = at(p, full(x)(2));
-      LongWaveExpansion e;
-      if (!state_.expand_from(anchor_, cache_.class_pencil(q, Symmetry::Symmetric).pencil, e)) return false;
-      const double a2 = e.a2;
-      const double h = 1e-7 * std::max(1.0, std::abs(q[k]));
-      LongWaveState probe = state_;
-      const double a2h = probe.expand(cache_.moved_class_pencil(q, Symmetry::Symmetric, k, h).pencil).a2;
-      d = Eigen::VectorXd::Constant(1, (a2h - a2) / h / scale_);
-      return std::isfinite(d(0));
-    } catch (const std::exception& ex) {
-      last_refusal_ = ex.what();
-      return false;
-    }
-  }
+  bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override;
+  bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override;
+  bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override;
+  // dF/dp_k for every k in ks at once (one pass of the second-order AD for those not yet known
+  // at x): d[j] for ks[j].
+  bool parameter_derivatives(const Eigen::VectorXd& x, const std::vector<double>& p, const std::vector<int>& ks,
+                             std::vector<double>& d) const;
 
  private:
   std::vector<double> at(const std::vector<double>& p, double mu) const {
@@ -197,12 +172,26 @@ class LongWaveAdapter : public TracedAdapter {
     q[mu_] = mu;
     return q;
   }
+  // The expansion at parameters q (on the branch of anchor_, state_ updated as expand_from
+  // does), or null where refused. Newton asks for F and then for dF/dmu at the same x: the last
+  // expansion is kept, keyed by value by what it is a function of (q and the base state there;
+  // the grid, the class and anchor_ are the adapter's own), with the derivatives asked there.
+  struct Memo {
+    std::vector<double> q;
+    Eigen::VectorXd x;
+    std::shared_ptr<const LongWaveSeries> series;  // null: refused (another branch)
+    LongWaveState state;
+    std::map<int, double> da2;
+    bool valid = false;
+  };
+  Memo& expansion_at(const std::vector<double>& q) const;
   PencilCache& cache_;
   std::vector<double> p_;
   int mu_;
   LongWaveState& state_;
   const LongWaveState anchor_;  // the state at the solve's start, whose null branch every iterate keeps
   double scale_ = 1;
+  mutable Memo memo_;
 };
 
 }  // namespace nc::tracing

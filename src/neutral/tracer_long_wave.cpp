@@ -73,11 +73,10 @@ double Tracer::long_wave_slope(double along, double mu, double* a2_mu) {
     LongWaveState s = br_.lw;
     LongWaveAdapter lw(*cache_, at(along, mu), plane_.along, plane_.mu, s);
     const Eigen::VectorXd x = lw.reduced(Eigen::Vector3d(0, 0, mu));
-    Eigen::VectorXd da, dm;
-    if (!lw.parameter_derivative(x, at(along, mu), plane_.along, da) || !lw.parameter_derivative(x, at(along, mu), plane_.mu, dm) || dm(0) == 0)
-      return NAN;
-    if (a2_mu) *a2_mu = dm(0);  // F = a2 / scale, scale > 0
-    return -da(0) / (dm(0) * mu);
+    std::vector<double> d;  // dF/dalong, dF/dmu
+    if (!lw.parameter_derivatives(x, at(along, mu), {plane_.along, plane_.mu}, d) || d[1] == 0) return NAN;
+    if (a2_mu) *a2_mu = d[1];  // F = a2 / scale, scale > 0
+    return -d[0] / (d[1] * mu);
   } catch (const std::exception&) {
     return NAN;
   }

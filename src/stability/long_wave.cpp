@@ -373,12 +373,13 @@ LongWaveSeries::LongWaveSeries(const Pencil& P, int order, const Eigen::VectorXc
   impl_ = std::move(impl);
 }
 
-std::vector<cd> LongWaveSeries::derivative(const Pencil& dP) const {
+std::vector<cd> LongWaveSeries::derivative(const Pencil& dP, int order) const {
   if (dP.size() != impl_->P.size()) throw std::invalid_argument("LongWaveSeries::derivative: dP has the wrong size");
+  order = order < 1 ? impl_->order : std::min(order, impl_->order);
   const SetupDerivative D = setup_derivative(impl_->S, impl_->P, dP);
   std::vector<cd> dw;
   const BranchDerivative d{dP, D, dw};
-  expand_branch(impl_->S, impl_->P, impl_->branch, impl_->order, &d);
+  expand_branch(impl_->S, impl_->P, impl_->branch, order, &d);
   return dw;
 }
 

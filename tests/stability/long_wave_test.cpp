@@ -109,6 +109,37 @@ TEST(LongWave, TaylorDispersionMatchesClosedFormAndDenseEigenvalue) {
   EXPECT_NEAR(remainder[1] / remainder[2], 16.0, 0.5);
 }
 
+// The expansion's derivative (LongWaveSeries::derivative) against Taylor dispersion's closed
+// form: w1 = -i a/12 and a2 = -D - a^2/7560 (above), so dw1/da = -i/12, da2/da = -2a/7560,
+// da2/dD = -1, dw1/dD = 0. The pencil is linear in a (L1) and in D (L2), so the difference of
+// two pencils is its exact derivative. The qk are polynomials the grid holds exactly: round-off,
+// 1e-12. a4 has no closed form here: against Richardson on central differences in a (steps
+// 1e-2, 5e-3, remainder O(h^4)), to 1e-8.
+TEST(LongWave, DerivativeMatchesTaylorDispersionClosedForm) {
+  const double a = 24, D = 0.5;
+  auto pencil = [](double av, double Dv) { return scalar_transport(32, [&](double y) { return av * y * y; }, Dv); };
+  auto difference = [](const Pencil& x, const Pencil& y) {
+    Pencil d = x;
+    d.L0 -= y.L0, d.L1 -= y.L1, d.L2 -= y.L2, d.B -= y.B;
+    return d;
+  };
+  const LongWaveSeries s(pencil(a, D), 4);
+  const std::vector<cd> da = s.derivative(difference(pencil(1, D), pencil(0, D)));
+  const std::vector<cd> dD = s.derivative(difference(pencil(a, 1), pencil(a, 0)));
+  ASSERT_EQ(da.size(), 5u);
+  EXPECT_LT(std::abs(da[1] - cd(0, -1.0 / 12)), 1e-12);
+  EXPECT_NEAR(da[2].real(), -2 * a / 7560, 1e-12);
+  EXPECT_LT(std::abs(dD[1]), 1e-12);
+  EXPECT_NEAR(dD[2].real(), -1.0, 1e-12);
+  EXPECT_EQ(s.derivative(difference(pencil(1, D), pencil(0, D)), 2).size(), 3u);
+  auto a4_at = [&](double av) { return long_wave_expansion(pencil(av, D), 4).a4; };
+  const double h = 1e-2;
+  const double d1 = (a4_at(a + h) - a4_at(a - h)) / (2 * h), d2 = (a4_at(a + h / 2) - a4_at(a - h / 2)) / h;
+  const double fd = (4 * d2 - d1) / 3;
+  std::printf("[ long-wave ] Taylor: da4/da exact %.12g, Richardson %.12g\n", da[4].real(), fd);
+  EXPECT_NEAR(da[4].real(), fd, 1e-8 * std::abs(fd));
+}
+
 // A pencil without a conserved quantity is refused: u = 0 at the walls (Dirichlet) leaves L0
 // regular, no mode has Omega(0) = 0. With two null vectors and no guess the choice is refused
 // too; long_wave_branches gives both: at point B (N = 32) the mass mode's w1 = +0.5575i

@@ -81,7 +81,8 @@ struct LongWaveExpansion {
 LongWaveExpansion long_wave_expansion(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr,
                                       int null_dimension = 0);
 // The same expansion, kept with its LU so that its derivatives cost solves, not LUs:
-// derivative(dP) is d w_k / ds (k = 0..order, [0] = 0) for the pencil P + s dP at s = 0, by
+// derivative(dP) is d w_k / ds (k = 0..order, [0] = 0) for the pencil P + s dP at s = 0 (to
+// `order` if given and lower: da2 needs order 2), by
 // forward-mode differentiation of every step above (null basis, borders, order-1 problem and
 // each order's bordered solve) with the one LU of M: about 3 r + order back-substitutions and a
 // few products with dL0, dL1, dL2, dB. da2/ds = Re derivative(dP)[2]. dP from
@@ -91,7 +92,7 @@ class LongWaveSeries {
  public:
   explicit LongWaveSeries(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr, int null_dimension = 0);
   const LongWaveExpansion& expansion() const { return e_; }
-  std::vector<cd> derivative(const Pencil& dP) const;
+  std::vector<cd> derivative(const Pencil& dP, int order = 0) const;
 
  private:
   struct Impl;
