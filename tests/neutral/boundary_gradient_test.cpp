@@ -255,6 +255,19 @@ TEST(BoundaryGradient, WideLongWavePointMatchesDifferences) {
   EXPECT_NEAR(d[0], 401.75, 1e-5 * 401.75);  // e_p
 }
 
+// The steep long-wave row just past figure 6's A -> long-wave switch at N = 32 (nubar 0.31,
+// width 40.65; the branch falls 48.5 -> 40.7 over 0.003 in nubar). Session 6 found the
+// gradient's dwidth/de_p = 610 there against 471 from differences of re-solved widths: the
+// gradient's a2 derivatives were Richardson differences with a fixed step of 2e-3 relative,
+// and a2 is far from linear over such steps there (at N = 40, h = 1e-3: da2/de_p 0.4% off,
+// da2/dnubar 10%; LongWaveDerivative.GranularA2AgainstRichardson). The exact a2 derivatives
+// agree with the differences of re-solved widths at h = 1e-5, which converge there.
+TEST(BoundaryGradient, SteepLongWaveRowAfterTheSwitchMatchesDifferences) {
+  const std::vector<double> d = check_long_wave(0.31, 40.65, 32, 1e-5);
+  ASSERT_EQ(d.size(), 5u);
+  EXPECT_NEAR(d[0], 471, 0.01 * 471);  // e_p: the differences' 471 (docs/validation.md), not 610
+}
+
 namespace {
 // Traces (from, to) at N = 32 from p, takes curve_gradients in nubar and every material and
 // wall parameter, and checks each finite-K row against differences of the row's critical

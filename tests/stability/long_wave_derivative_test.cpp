@@ -46,26 +46,36 @@ A2Check check_a2_derivative(PencilCache& cache, const std::vector<double>& p, in
 
 // Two granular points on figure 6's long-wave branch (e_w = 0.5, N = 40): point B's nubar at
 // its a2 = 0 width (0.40, 18.4524) and the steep stretch after the A -> long-wave switch
-// (0.31, 40.65). In the width and in e_p, with differences at h = 1e-3 relative: Richardson's
-// remainder is O(h^4); the tolerance is 1e-6 relative of the derivative.
+// (0.31, 40.65). In the width, e_p and nubar, against Richardson with steps h and h/2. At
+// (0.40, 18.45), h = 1e-3 relative: agreement to 1.4e-9. At (0.31, 40.65) a2 is far from
+// linear over 1e-3 in e_p or nubar (Richardson's pair differ by 1.2 in da2/de_p = -200 and by
+// 71 in da2/dnubar = 773 at h = 1e-3): there the differences converge only at smaller steps,
+// and the test asks the sequence h = 1e-4, 1e-5 to approach the exact value.
 TEST(LongWaveDerivative, GranularA2AgainstRichardson) {
   const Grid g = make_chebyshev_grid(40);
   for (const auto& [nubar, width] : {std::pair{0.40, 18.4524}, std::pair{0.31, 40.65}}) {
     PencilCache cache(gc, g);
     const auto p = granular_params(nubar, width, 0.5);
     for (int k : {kWidth, kEp, kNubar}) {
-      const double h = 1e-3 * std::max(1.0, std::abs(p[k]));
-      const A2Check c = check_a2_derivative(cache, p, k, h);
-      std::printf("[ long-wave ] (%.2f, %.4f) da2/dp%d: exact %.12g, Richardson %.12g (spread %.2e)\n", nubar, width, k,
-                  c.exact, c.fd, c.spread);
-      EXPECT_NEAR(c.exact, c.fd, 1e-6 * std::abs(c.fd)) << "nubar " << nubar << ", parameter " << k;
+      double previous = HUGE_VAL;
+      for (double rh : {1e-3, 1e-4, 1e-5}) {
+        const double h = rh * std::max(1.0, std::abs(p[k]));
+        const A2Check c = check_a2_derivative(cache, p, k, h);
+        const double err = std::abs(c.exact - c.fd) / std::abs(c.exact);
+        std::printf("[ long-wave ] (%.2f, %.4f) da2/dp%d, h %.0e: exact %.12g, Richardson %.12g (spread %.2e, off %.2e)\n",
+                    nubar, width, k, rh, c.exact, c.fd, c.spread, err);
+        if (nubar > 0.35 && rh == 1e-3) EXPECT_LT(err, 1e-8) << "nubar " << nubar << ", parameter " << k;
+        if (nubar < 0.35 && rh < 1e-3) EXPECT_LT(err, std::max(1e-6, 0.1 * previous)) << "nubar " << nubar << ", parameter " << k;
+        previous = err;
+      }
     }
   }
 }
 
-// The derivative pencils themselves: class_pencil_derivatives against central differences of
-// the moved pencils (h = 1e-4 relative, O(h^2) = 1e-8 of the pencil's curvature), entry by
-// entry relative to the largest entry of each matrix.
+// The derivative pencils themselves: class_pencil_derivatives against Richardson on central
+// differences of the moved pencils, entry by entry relative to the largest entry of each
+// matrix, to 1e-9. At h = 1e-3 relative the differences' remainder (O(h^4)) was 1.3e-8 (L2 in
+// e_p); h = 2.5e-4 divides it by 256 while round-off (1e-16 / h) stays below 1e-12.
 TEST(LongWaveDerivative, PencilDerivativeAgainstMovedPencils) {
   const Grid g = make_chebyshev_grid(24);
   PencilCache cache(gc, g);
@@ -73,16 +83,17 @@ TEST(LongWaveDerivative, PencilDerivativeAgainstMovedPencils) {
   const std::vector<int> ks = {kWidth, kEp, kEw, kNubar};
   const std::vector<Pencil> d = cache.class_pencil_derivatives(p, Symmetry::Antisymmetric, ks);
   for (size_t j = 0; j < ks.size(); ++j) {
-    const double h = 1e-4 * std::max(1.0, std::abs(p[ks[j]]));
-    const Pencil plus = cache.moved_class_pencil(p, Symmetry::Antisymmetric, ks[j], h).pencil;
-    const Pencil minus = cache.moved_class_pencil(p, Symmetry::Antisymmetric, ks[j], -h).pencil;
-    auto rel = [&](const auto& exact, const auto& a, const auto& b) {
-      const double scale = exact.cwiseAbs().maxCoeff();
-      return ((a - b) / (2 * h) - exact).cwiseAbs().maxCoeff() / scale;
+    const double h = 2.5e-4 * std::max(1.0, std::abs(p[ks[j]]));
+    auto moved = [&](double hh) { return cache.moved_class_pencil(p, Symmetry::Antisymmetric, ks[j], hh).pencil; };
+    const Pencil plus = moved(h), minus = moved(-h), plus2 = moved(h / 2), minus2 = moved(-h / 2);
+    // Richardson on central differences (steps h, h/2), relative to the largest entry.
+    auto rel = [&](const auto& exact, const auto& a, const auto& b, const auto& a2, const auto& b2) {
+      const auto fd = (4.0 * (a2 - b2) / h - (a - b) / (2 * h)) / 3.0;
+      return (fd - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff();
     };
-    EXPECT_LT(rel(d[j].L0, plus.L0, minus.L0), 1e-7) << ks[j];
-    EXPECT_LT(rel(d[j].L1, plus.L1, minus.L1), 1e-7) << ks[j];
-    EXPECT_LT(rel(d[j].L2, plus.L2, minus.L2), 1e-7) << ks[j];
-    EXPECT_LT(rel(d[j].B, plus.B, minus.B), 1e-7) << ks[j];
+    EXPECT_LT(rel(d[j].L0, plus.L0, minus.L0, plus2.L0, minus2.L0), 1e-9) << ks[j];
+    EXPECT_LT(rel(d[j].L1, plus.L1, minus.L1, plus2.L1, minus2.L1), 1e-9) << ks[j];
+    EXPECT_LT(rel(d[j].L2, plus.L2, minus.L2, plus2.L2, minus2.L2), 1e-9) << ks[j];
+    EXPECT_LT(rel(d[j].B, plus.B, minus.B, plus2.B, minus2.B), 1e-9) << ks[j];
   }
 }
