@@ -286,28 +286,29 @@ BENCHMARK(Figure6BoundaryGradient)->Iterations(1)->Unit(benchmark::kSecond);
 // second-order AD and the expansion's forward mode with its LU (what LongWaveAdapter does);
 // OneSided is what it did before, a moved pencil and a second expansion (two LUs), h = 1e-7.
 // Both from the cached base state and pencil, the value's expansion included.
-void LongWaveA2DerivativeExact(benchmark::State& state) {
-  PencilCache cache(problem, make_chebyshev_grid(64));
-  const auto p = nc::testing::granular_params(0.35, 22.846, 0.5);
+struct LongWaveRow {
+  PencilCache cache{problem, make_chebyshev_grid(64)};
+  std::vector<double> p = nc::testing::granular_params(0.35, 22.846, 0.5);
   const Pencil& P = cache.class_pencil(p, Symmetry::Symmetric).pencil;
-  const Eigen::VectorXcd q0 = long_wave_branches(P, 2).at(0).q[0];
+  Eigen::VectorXcd q0 = long_wave_branches(P, 2).at(0).q[0];
+};
+
+void LongWaveA2DerivativeExact(benchmark::State& state) {
+  LongWaveRow r;
   for (auto _ : state) {
-    const LongWaveSeries s(P, 4, &q0, 2);
-    const Pencil dP = cache.class_pencil_derivatives(p, Symmetry::Symmetric, {kWidth}).at(0);
+    const LongWaveSeries s(r.P, 4, &r.q0, 2);
+    const Pencil dP = r.cache.class_pencil_derivatives(r.p, Symmetry::Symmetric, {kWidth}).at(0);
     benchmark::DoNotOptimize(s.derivative(dP, 2));
   }
 }
 BENCHMARK(LongWaveA2DerivativeExact)->Unit(benchmark::kMillisecond);
 
 void LongWaveA2DerivativeOneSided(benchmark::State& state) {
-  PencilCache cache(problem, make_chebyshev_grid(64));
-  const auto p = nc::testing::granular_params(0.35, 22.846, 0.5);
-  const Pencil& P = cache.class_pencil(p, Symmetry::Symmetric).pencil;
-  const Eigen::VectorXcd q0 = long_wave_branches(P, 2).at(0).q[0];
+  LongWaveRow r;
   for (auto _ : state) {
-    const double a2 = long_wave_expansion(P, 4, &q0, 2).a2;
-    const double h = 1e-7 * p[kWidth];
-    const double a2h = long_wave_expansion(cache.moved_class_pencil(p, Symmetry::Symmetric, kWidth, h).pencil, 4, &q0, 2).a2;
+    const double a2 = long_wave_expansion(r.P, 4, &r.q0, 2).a2;
+    const double h = 1e-7 * r.p[kWidth];
+    const double a2h = long_wave_expansion(r.cache.moved_class_pencil(r.p, Symmetry::Symmetric, kWidth, h).pencil, 4, &r.q0, 2).a2;
     benchmark::DoNotOptimize((a2h - a2) / h);
   }
 }

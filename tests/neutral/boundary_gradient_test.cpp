@@ -194,7 +194,7 @@ double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, con
 // differences of a2 = 0 widths re-solved at p +- h; measured dwidth/de_p = 216.7497,
 // dwidth/de_w = -2.56994, the differences agreeing to 3e-8.
 // Checks the long-wave gradient at (nubar, width guess) against the differences; returns it.
-std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3) {
+std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3, double tolerance = 1e-5) {
   const Grid g = make_chebyshev_grid(N);
   PencilCache cache(problem, g);
   auto p = granular_params(nubar, width, 0.5);
@@ -229,7 +229,7 @@ std::vector<double> check_long_wave(double nubar, double width, int N, double fd
     const double rel = std::abs(grad.dmu_dp[j] - fd) / std::abs(fd);
     std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
               << fd << ", relative " << std::setprecision(2) << rel << ")\n";
-    EXPECT_LT(rel, 1e-5) << info[k].name;
+    EXPECT_LT(rel, tolerance) << info[k].name;
   }
   return grad.dmu_dp;
 }
@@ -261,9 +261,11 @@ TEST(BoundaryGradient, WideLongWavePointMatchesDifferences) {
 // gradient's a2 derivatives were Richardson differences with a fixed step of 2e-3 relative,
 // and a2 is far from linear over such steps there (at N = 40, h = 1e-3: da2/de_p 0.4% off,
 // da2/dnubar 10%; LongWaveDerivative.GranularA2AgainstRichardson). The exact a2 derivatives
-// agree with the differences of re-solved widths at h = 1e-5, which converge there.
+// agree with the differences of re-solved widths at h = 1e-5, which converge there; at that
+// step the differences carry the secant's wander in width (1e-9 relative) over h: 1e-4 of the
+// smallest derivatives (dwidth/dphi' ~ 0.1), the tolerance here.
 TEST(BoundaryGradient, SteepLongWaveRowAfterTheSwitchMatchesDifferences) {
-  const std::vector<double> d = check_long_wave(0.31, 40.65, 32, 1e-5);
+  const std::vector<double> d = check_long_wave(0.31, 40.65, 32, 1e-5, 1e-4);
   ASSERT_EQ(d.size(), 5u);
   EXPECT_NEAR(d[0], 471, 0.01 * 471);  // e_p: the differences' 471 (docs/validation.md), not 610
 }
