@@ -16,6 +16,8 @@
 #include "neutral/neutral/neutral_errors.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
 #include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/long_wave.hpp"
+#include "neutral/stability/pencil_cache.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 using namespace nc;
@@ -293,6 +295,39 @@ void ShortTraceGradient(benchmark::State& state) {
                 nc::testing::nubar_trace(0.27, 0.34, 30, 70, 0.04, 0.02, 20), static_cast<int>(state.range(0)));
 }
 BENCHMARK(ShortTraceGradient)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+
+// da2/dwidth of the mass mode at the long-wave row near point B (nubar 0.35, width 22.846,
+// N = 64), the tracer's long-wave Jacobian: Exact is the class pencil's derivative by
+// second-order AD and the expansion's forward mode with its LU (what LongWaveAdapter does);
+// OneSided is what it did before, a moved pencil and a second expansion (two LUs), h = 1e-7.
+// Both from the cached base state and pencil, the value's expansion included.
+struct LongWaveRow {
+  PencilCache cache{problem, make_chebyshev_grid(64)};
+  std::vector<double> p = nc::testing::granular_params(0.35, 22.846, 0.5);
+  const Pencil& P = cache.class_pencil(p, Symmetry::Symmetric).pencil;
+  Eigen::VectorXcd q0 = long_wave_branches(P, 2).at(0).q[0];
+};
+
+void LongWaveA2DerivativeExact(benchmark::State& state) {
+  LongWaveRow r;
+  for (auto _ : state) {
+    const LongWaveSeries s(r.P, 4, &r.q0, 2);
+    const Pencil dP = r.cache.class_pencil_derivatives(r.p, Symmetry::Symmetric, {kWidth}).at(0);
+    benchmark::DoNotOptimize(s.derivative(dP, 2));
+  }
+}
+BENCHMARK(LongWaveA2DerivativeExact)->Unit(benchmark::kMillisecond);
+
+void LongWaveA2DerivativeOneSided(benchmark::State& state) {
+  LongWaveRow r;
+  for (auto _ : state) {
+    const double a2 = long_wave_expansion(r.P, 4, &r.q0, 2).a2;
+    const double h = 1e-7 * r.p[kWidth];
+    const double a2h = long_wave_expansion(r.cache.moved_class_pencil(r.p, Symmetry::Symmetric, kWidth, h).pencil, 4, &r.q0, 2).a2;
+    benchmark::DoNotOptimize((a2h - a2) / h);
+  }
+}
+BENCHMARK(LongWaveA2DerivativeOneSided)->Unit(benchmark::kMillisecond);
 
 // The brute-force way to one boundary point at the traced curve's accuracy: bisection on the
 // dominant growth (40 K, both classes, N = 64) to 1e-4 in width at nubar = 0.15 (one run).
