@@ -610,7 +610,15 @@ TEST(Scenes, SensitivityContinuesTheMostStablePoint) {
   EXPECT_EQ(rows[2].at("parameter") + rows[2].at("kind") + rows[2].at("width"), "e_wswitch" + rows[0].at("width"));
   expect_digits(cell(rows[0], "nubar"), 0.3039193804, "most stable nubar at e_p = 0.95");
   expect_digits(cell(rows[0], "width"), 59.74877306, "most stable width at e_p = 0.95");
-  expect_digits(cell(rows[0], "error"), 0.3357957978, "its estimate");
+  // The largest row estimate of the window's trace (relative in width), at N = 32: the long-wave
+  // row at nubar 0.30416 just past the switch, where the curve falls by 2500 per unit nubar and
+  // N = 32 does not resolve it (N = 48 and 64 give 2e-4 and 1e-7 there). It was 0.3357957978
+  // before the long-wave chord rule (tracer_long_wave.cpp) added rows off the switch.
+  expect_digits(cell(rows[0], "error"), 0.3479393824, "its estimate");
+  // At N = 32 the long-wave expansion degenerates near nubar 0.3102 (a4 not finite; at N = 48
+  // and 64 the curve is smooth there): the window's trace stops and says so, the most stable
+  // point, before it, is kept.
+  EXPECT_NE(read_json(out / "summary.json")["most_stable"][0].value("stopped", "").find("long-wave branch"), std::string::npos);
   EXPECT_EQ(rows[1].at("kind"), "stable");
   EXPECT_EQ(rows[1].at("width"), "");
   const nlohmann::json j = read_json(out / "summary.json");
@@ -822,9 +830,11 @@ void expect_neutral_row(const std::map<std::string, std::string>& row, const std
 // towards 0.66, past nu_m = 0.65 where the granular closures end (N = 32). Exit 1 naming the
 // rule broken; the 17 rows up to nubar 0.6499999 (long-wave) in neutral_curve.csv, summary.json
 // saying failed, where and why; its rows true neutral points (checked: the first, 0.6, and the
-// fifth, 0.634). Their estimates are tried and fail (the long-wave expansion degenerates at
-// nu_m: "L0 is zero" at nubar 0.6485), so the error and gradient cells stay empty and
-// summary.json says why.
+// fifth, 0.634). Their estimates are made, to the last row: the long-wave gradient is exact
+// (second-order AD along the base tangent), so nothing steps past nu_m. Before, its central
+// differences in nubar (step 2e-3) crossed nu_m = 0.65 from the row at 0.6485 ("L0 is zero",
+// NaN closures) and every estimate was lost. The estimates grow towards nu_m, where the
+// closures are singular (1e-11 at 0.6485, 3e-7 at 0.6499999).
 TEST(Scenes, NeutralCurveFailureKeepsTheTracedPart) {
   const fs::path out = fs::temp_directory_path() / "neutral_scene_failure_keeps";
   fs::remove_all(out);
@@ -841,9 +851,13 @@ TEST(Scenes, NeutralCurveFailureKeepsTheTracedPart) {
   EXPECT_GE(cell(rows.front(), "nubar"), 0.6);
   EXPECT_LT(cell(rows.back(), "nubar"), 0.65);
   const auto s = read_json(out / "summary.json");
-  EXPECT_FALSE(s["cases"][0]["estimated"].get<bool>());
-  EXPECT_NE(s["cases"][0].value("estimates_failed", "").find("L0 is zero"), std::string::npos) << s.dump();
-  for (const auto& row : rows) EXPECT_EQ(row.count("error") ? row.at("error") : "", "");
+  EXPECT_TRUE(s["cases"][0]["estimated"].get<bool>()) << s.dump();
+  EXPECT_FALSE(s["cases"][0].contains("estimates_failed")) << s.dump();
+  for (const auto& row : rows) {
+    EXPECT_GT(cell(row, "error"), 0) << row.at("nubar");
+    EXPECT_LT(cell(row, "error"), 1e-5) << row.at("nubar");
+    EXPECT_TRUE(std::isfinite(cell(row, "dwidth_dnubar"))) << row.at("nubar");
+  }
   expect_neutral_row(rows.front(), sets);
   expect_neutral_row(rows.at(4), sets);
 }

@@ -92,14 +92,22 @@ TEST(VerificationProblems, RayleighBenardDispersionAndEigenfunction) {
   EXPECT_NEAR(j["k"].get<double>(), 3.1163, 1e-3);
   EXPECT_LT(std::abs(j["frequency"].get<double>()), 1e-9);
   EXPECT_EQ(j["symmetry"], "S");
-  // A zero frequency and speed have no relative error of their own: relative to |Omega| (and
-  // |Omega| / K) they are at the eigenvalue's round-off floor, 1e-14 N^2 = 1e-11 at N = 32
-  // (before: 1e283 and 3.6e276, relative to 1e-300).
-  for (const char* key : {"frequency_error", "speed_error"}) EXPECT_LT(j[key].get<double>(), 1e-6) << key;
-  // The largest is the growth's, relative to a growth of 1.7e-6 (near neutral): 3e-5.
+  // A zero frequency and speed (named c here) have no relative error of their own: they are
+  // relative to |Omega| (and |Omega| / k), and absolutely at the eigenvalue's round-off floor,
+  // 1e-14 N^2 = 1.024e-11 at N = 32 (before: 1e283 and 3.6e276, relative to 1e-300). At this
+  // near-neutral point |Omega| = 1.7e-6, so the relative values are up to 1.024e-11 / 1.7e-6 =
+  // 6e-6 (measured: absolute 7.3e-12, the mode's N against 1.5 N error times |Omega|, which bounds
+  // the frequency's as well; relative 4.3e-6). Before the field z was dropped from the problem
+  // (its pencil changed) it was below 1e-12: a round-off number, not a property to pin.
+  const double omega = std::hypot(j["growth"].get<double>(), j["frequency"].get<double>());
+  EXPECT_LT(j["frequency_error_absolute"].get<double>(), 1.024e-11);
+  for (const char* key : {"frequency_error", "c_error"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_LT(j[key].get<double>(), 1.024e-11 / omega) << key;
+  }
+  // The largest is the growth's, relative to a growth of 1.7e-6 (near neutral): 8e-6.
   EXPECT_LT(j["error"].get<double>(), 1e-3);
   EXPECT_GE(j["frequency_error"].get<double>(), 1.024e-11);
-  EXPECT_LT(j["frequency_error_absolute"].get<double>(), 1e-12);
   // The temperature of that mode, by name: even about the mid-plane, largest there.
   const fs::path e = run_text("rb_eigenfunction",
                               "scene: eigenfunction\nproblem: rayleigh_benard\npanels:\n  - {k: 3.1163, Ra: 1707.762}\n"
