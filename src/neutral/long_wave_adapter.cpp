@@ -2,8 +2,14 @@
 
 namespace nc::tracing {
 
-LongWaveAdapter::LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state)
-    : TracedAdapter(cache.problem(), along), cache_(cache), p_(std::move(p)), mu_(mu), state_(state), anchor_(state) {
+LongWaveAdapter::LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state, bool secant)
+    : TracedAdapter(cache.problem(), along),
+      secant_(secant && std::isfinite(state.a2_lnmu) && state.a2_lnmu != 0),
+      cache_(cache), p_(std::move(p)), mu_(mu), state_(state), anchor_(state) {
+  if (secant_) {
+    scale_ = std::abs(state.a2_lnmu);
+    return;
+  }
   Eigen::VectorXd d;
   if (parameter_derivative(reduced(Eigen::Vector3d(0, 0, p_[mu_])), p_, mu_, d) && d(0) != 0)
     scale_ = std::abs(d(0) * p_[mu_]) * scale_;
@@ -40,7 +46,9 @@ bool LongWaveAdapter::residual(const Eigen::VectorXd& x, const std::vector<doubl
       return false;
     }
     f(0) = m.series->expansion().a2 / scale_;
-    return std::isfinite(f(0));
+    if (!std::isfinite(f(0))) return false;
+    if (x(0) != last_.x) before_ = last_, last_ = {x(0), f(0)};
+    return true;
   } catch (const std::exception& ex) {
     last_refusal_ = ex.what();
     return false;
@@ -48,9 +56,23 @@ bool LongWaveAdapter::residual(const Eigen::VectorXd& x, const std::vector<doubl
 }
 
 bool LongWaveAdapter::jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const {
+  if (secant_) {
+    if (!trusted(x, p)) return false;
+    // At the first iterate the last solved point's slope (F is scaled by it: +-1), then the
+    // secant through the last two residuals.
+    double slope = state_.a2_lnmu / scale_;
+    if (x(0) == last_.x && std::isfinite(before_.x) && before_.x != last_.x) {
+      const double s = (last_.f - before_.f) / (last_.x - before_.x);
+      if (std::isfinite(s) && s != 0) slope = s;
+    }
+    state_.a2_lnmu = slope * scale_;
+    J = Eigen::MatrixXd::Constant(1, 1, slope);
+    return true;
+  }
   Eigen::VectorXd d;
   if (!parameter_derivative(x, p, mu_, d)) return false;
   J = d * full(x)(2);  // dF/d(ln mu)
+  state_.a2_lnmu = J(0, 0) * scale_;
   return true;
 }
 
@@ -78,6 +100,7 @@ bool LongWaveAdapter::parameter_derivatives(const Eigen::VectorXd& x, const std:
     }
     d.clear();
     for (int k : ks) d.push_back(m.da2.at(k) / scale_);
+    if (m.da2.count(mu_)) state_.a2_lnmu = m.da2.at(mu_) * q[mu_];
     for (double v : d)
       if (!std::isfinite(v)) return false;
     return true;

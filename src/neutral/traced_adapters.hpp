@@ -110,6 +110,9 @@ struct LongWaveState {
   Eigen::VectorXcd q0;
   int null_dimension = 0;
   double c1 = 0, a4 = 0;
+  // da2/d(ln mu) at the last point solved (exact, or the last secant): the next solve's first
+  // Newton slope, so that a row costs expansions only (LongWaveAdapter, secant mode).
+  double a2_lnmu = NAN;
   LongWaveExpansion expand(const Pencil& P) { return series(P)->expansion(); }
   // The same, kept with its LU for derivatives.
   std::shared_ptr<const LongWaveSeries> series(const Pencil& P) {
@@ -153,12 +156,17 @@ struct LongWaveState {
 // round-off floor near 1e-8 at width 60, where da2/dmu = 0.33: 5e-10 in mu relative).
 class LongWaveAdapter : public TracedAdapter {
  public:
-  LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state);
+  // secant: dF/d(ln mu) for Newton from the last two residuals (the first step from
+  // state.a2_lnmu), not from the second-order AD: the exact derivative costs five expansions
+  // (20 ms against 4 ms at N = 64), and Newton needs a slope, not an exact one. Without a
+  // finite state.a2_lnmu the adapter is exact.
+  LongWaveAdapter(PencilCache& cache, std::vector<double> p, int along, int mu, LongWaveState& state, bool secant = false);
   int size() const override { return 1; }
   Eigen::Vector3d full(const Eigen::VectorXd& x) const override { return Eigen::Vector3d(0, 0, std::exp(x(0))); }
   Eigen::VectorXd reduced(const Eigen::Vector3d& z) const override { return Eigen::VectorXd::Constant(1, std::log(z(2))); }
   bool residual(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::VectorXd& f) const override;
   bool jacobian(const Eigen::VectorXd& x, const std::vector<double>& p, Eigen::MatrixXd& J) const override;
+  bool secant() const { return secant_; }
   bool parameter_derivative(const Eigen::VectorXd& x, const std::vector<double>& p, int k, Eigen::VectorXd& d) const override;
   // dF/dp_k for every k in ks at once (one pass of the second-order AD for those not yet known
   // at x): d[j] for ks[j].
@@ -185,6 +193,12 @@ class LongWaveAdapter : public TracedAdapter {
     bool valid = false;
   };
   Memo& expansion_at(const std::vector<double>& q) const;
+  // The last two distinct residual evaluations (x, F), for the secant slope.
+  struct Sample {
+    double x = NAN, f = NAN;
+  };
+  mutable Sample last_, before_;
+  bool secant_ = false;
   PencilCache& cache_;
   std::vector<double> p_;
   int mu_;

@@ -85,6 +85,7 @@ double Tracer::long_wave_slope(double along, double mu, double* a2_mu) {
     std::vector<double> d;  // dF/dalong, dF/dmu
     if (!lw.parameter_derivatives(x, at(along, mu), {plane_.along, plane_.mu}, d) || d[1] == 0) return NAN;
     if (a2_mu) *a2_mu = d[1];  // F = a2 / scale, scale > 0
+    if (along == along_ && mu == br_.z(2)) br_.lw.a2_lnmu = s.a2_lnmu;  // the next solve's first slope
     return -d[0] / (d[1] * mu);
   } catch (const std::exception&) {
     return NAN;

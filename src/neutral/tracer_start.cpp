@@ -17,21 +17,28 @@ bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::str
     z = Eigen::Vector3d(np.omega, np.K, np.mu);
     return true;
   }
-  LongWaveAdapter lw(*cache_, at(along, z(2)), plane_.along, plane_.mu, b.lw);
-  // Iterates within half of the guess's mu, as the finite-K Newton's steps: a step beyond is
-  // refused before any base state is solved there (the line search halves it). Unguarded, a
-  // step in ln mu went to width 3e-14 (e_w = 1, e_p = 0.93, N = 40, nubar 0.315) and the
-  // cache then warm-started every later state from the base state solved there.
-  lw.set_trust(along, z(2), 0);
-  Eigen::VectorXd x = lw.reduced(z);
-  const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-10, 1e-8, 30});
-  if (!r.converged) {
+  // Secant slopes from the last row's first (expansions only), the exact derivative where
+  // none is known yet or where the secant Newton fails (a switch's steep start).
+  const LongWaveState start = b.lw;
+  for (const bool secant : {true, false}) {
+    if (!secant) b.lw = start;
+    LongWaveAdapter lw(*cache_, at(along, z(2)), plane_.along, plane_.mu, b.lw, secant);
+    // Iterates within half of the guess's mu, as the finite-K Newton's steps: a step beyond is
+    // refused before any base state is solved there (the line search halves it). Unguarded, a
+    // step in ln mu went to width 3e-14 (e_w = 1, e_p = 0.93, N = 40, nubar 0.315) and the
+    // cache then warm-started every later state from the base state solved there.
+    lw.set_trust(along, z(2), 0);
+    Eigen::VectorXd x = lw.reduced(z);
+    const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-10, 1e-8, 30});
+    if (r.converged) {
+      z = lw.full(x);
+      return true;
+    }
     curve_.last_residual = r.residual;
     if (why) *why = "long-wave neutral point (a2 = 0): " + r.message + (lw.last_refusal().empty() ? "" : " (" + lw.last_refusal() + ")");
-    return false;
+    if (!lw.secant()) break;
   }
-  z = lw.full(x);
-  return true;
+  return false;
 }
 
 Branch Tracer::promote(const Competitor& c, double along, const Eigen::Vector3d& guess) {
