@@ -338,6 +338,28 @@ void BruteForceBoundaryPoint(benchmark::State& state) {
     benchmark::DoNotOptimize(critical_by_bisection(problem, g, kPointA, kWidth, 20, 40, Ks, 1e-4));
 }
 BENCHMARK(BruteForceBoundaryPoint)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The error estimates of a dominant mode (maximum_errors, the dispersion scene's
+// dominant.json) at point B, e_w 0.5, Chebyshev N = range(0), beside one modes() call at its K
+// (a dense spectrum and its checks; the scan before it makes one per K and class): counter
+// `per_spectrum`.
+void DominantModeErrors(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const StabilityPoint pt(problem, make_chebyshev_grid(N), nc::testing::granular_params(0.40, 33.3, 0.5), true);
+  const Mode m = dominant_mode(pt.dispersion(), nc::testing::geometric_K(0.1, 6, 16)).mode;
+  const std::clock_t c0 = std::clock();
+  benchmark::DoNotOptimize(pt.dispersion().modes(m.K, m.symmetry, 1));
+  const double spectrum_cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  double cpu = 0;
+  for (auto _ : state) {
+    const std::clock_t t0 = std::clock();
+    benchmark::DoNotOptimize(maximum_errors(pt.dispersion(), m));
+    cpu += double(std::clock() - t0) / CLOCKS_PER_SEC;
+  }
+  state.counters["cpu_ms"] = 1e3 * cpu / state.iterations();
+  state.counters["per_spectrum"] = cpu / state.iterations() / spectrum_cpu;
+}
+BENCHMARK(DominantModeErrors)->Arg(48)->Arg(96)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 // BENCHMARK_MAIN with the tool's allocator settings (what neutral_curve runs with).

@@ -81,6 +81,11 @@ const ClassPencil& DispersionRelation::pencil(Symmetry s) const {
   return s == Symmetry::Symmetric ? sym_ : anti_;
 }
 
+const ClassPencil& DispersionRelation::check_pencil(Symmetry s) const {
+  if (sparse_) throw std::logic_error("no dense check pencil on " + base_.grid().describe());
+  return (s == Symmetry::Symmetric ? sym_checks_ : anti_checks_).front();
+}
+
 cd DispersionRelation::check_eigenvalue(double K, Symmetry s, cd sigma) const {
   if (sparse_) return sparse_->check_eigenvalue(K, s, sigma);
   // To round-off: these values are differenced for error estimates.
@@ -104,9 +109,12 @@ std::vector<Eigenpair> DispersionRelation::raw(double K, Symmetry s, bool vector
 
 cd DispersionRelation::d_omega_dK(double K, Symmetry s, const Eigenpair& e) const {
   if (sparse_) return sparse_->d_omega_dK(K, s, e);
-  const ClassPencil& c = pencil(s);
-  const cd num = e.left.dot(c.pencil.dL(K) * e.right);  // dot() conjugates its left argument
-  const cd den = e.left.dot(c.pencil.B.cast<cd>() * e.right);
+  return nc::d_omega_dK(pencil(s).pencil, K, e);
+}
+
+cd d_omega_dK(const Pencil& P, double K, const Eigenpair& e) {
+  const cd num = e.left.dot(P.dL(K) * e.right);  // dot() conjugates its left argument
+  const cd den = e.left.dot(P.B.cast<cd>() * e.right);
   return num / den;
 }
 

@@ -107,21 +107,30 @@ Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& 
 
 double MaximumErrors::largest() const { return std::max({K, growth, frequency, speed}); }
 
-double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma, cd* omega) {
+namespace {
+// growth_slope on the main grid (check = false) or on the check grid (1.5 N).
+double slope_on(const DispersionRelation& d, bool check, double K, Symmetry s, cd sigma, cd* omega) {
   if (d.is_sparse()) {
     // No left eigenvector on the sparse path: the central difference of eigenvalues converged
     // to round-off, h = 1e-3 K (its truncation, h^2/6 of the third derivative, moves the root
     // by about 1e-7 K).
+    auto near = [&](double k, cd z) { return check ? d.check_eigenvalue(k, s, z) : d.eigenvalue_near(k, s, z); };
     const double h = 1e-3 * K;
-    const cd c = d.eigenvalue_near(K, s, sigma);
-    const cd up = d.eigenvalue_near(K + h, s, c), down = d.eigenvalue_near(K - h, s, c);
+    const cd c = near(K, sigma);
+    const cd up = near(K + h, c), down = near(K - h, c);
     if (omega) *omega = c;
     return (up.real() - down.real()) / (2 * h);
   }
+  const Pencil& P = (check ? d.check_pencil(s) : d.pencil(s)).pencil;
   Eigenpair e;
-  if (!nearest_eigenpair(d.pencil(s).pencil, K, sigma, e)) return NAN;
+  if (!nearest_eigenpair(P, K, sigma, e)) return NAN;
   if (omega) *omega = e.omega;
-  return d.d_omega_dK(K, s, e).real();
+  return d_omega_dK(P, K, e).real();
+}
+}  // namespace
+
+double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma, cd* omega) {
+  return slope_on(d, false, K, s, sigma, omega);
 }
 
 Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent) {
@@ -172,37 +181,36 @@ MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m) {
   const Grid& g = d.base().grid();
   const double factor = error_factor(g), floor = eigenvalue_floor(g), h = 0.02 * m.K;
   const double Ks[3] = {m.K - h, m.K, m.K + h};
-  cd fine[3], check[3];
-  for (int j = 0; j < 3; ++j) {
-    fine[j] = j == 1 ? m.omega : d.eigenvalue_near(Ks[j], m.symmetry, m.omega);
-    check[j] = d.check_eigenvalue(Ks[j], m.symmetry, fine[j]);
-  }
-  // The vertex of the parabola through three equally spaced growths.
-  auto vertex = [&](const cd* w) {
-    const double a = w[0].real(), b = w[1].real(), c = w[2].real(), curv = a - 2 * b + c;
-    return curv < 0 ? m.K + 0.5 * h * (a - c) / curv : m.K;
-  };
+  cd fine[3];
+  for (int j = 0; j < 3; ++j) fine[j] = j == 1 ? m.omega : d.eigenvalue_near(Ks[j], m.symmetry, m.omega);
+  const cd check = d.check_eigenvalue(m.K, m.symmetry, m.omega);
   MaximumErrors e;
-  const double dOmega = std::abs(fine[1] - check[1]);
-  const double dK = std::abs(vertex(fine) - vertex(check));
-  // K: the grid's part (the vertex moves between N and 1.5 N) and the solver's, the Newton
-  // step g'/g'' that would take K to the N grid's own maximum (before, the grid's part alone:
-  // 7e-10 at figure 7's N = 64 against a true error of 6e-6, Brent's round-off).
+  const double dOmega = std::abs(fine[1] - check);
+  // K: the grid's part, the Newton step -delta g' / g'' by which the maximum moves between N
+  // and 1.5 N (delta g' the change of the growth's slope at m.K, from the eigenvectors on
+  // each grid), and the solver's, the step g'/g'' that would take K to the N grid's own
+  // maximum. Before, the grid's part was the move of the vertex of the parabola through the
+  // three growths on each grid: growth round-off of about 5e-11 moves that vertex by about
+  // 1e-9 (0.5 h / (g'' h^2) times it), as much as the grid's move at point B, e_w 0.5, where
+  // it read 3.8e-10 against 3.2e-9 (docs/accuracy.md). The slopes' round-off is about 1e-12.
   const double curvature = (fine[0].real() - 2 * fine[1].real() + fine[2].real()) / (h * h);
   const double slope = growth_slope(d, m.K, m.symmetry, m.omega, nullptr);
-  const double solver = curvature < 0 && std::isfinite(slope) ? std::abs(slope / curvature) : 0.0;
-  e.K = std::max((factor * dK + solver) / m.K, floor);
+  const double check_slope = slope_on(d, true, m.K, m.symmetry, check, nullptr);
+  const bool maximum = curvature < 0 && std::isfinite(slope);
+  const double solver = maximum ? std::abs(slope / curvature) : 0.0;
+  const double grid = maximum && std::isfinite(check_slope) ? std::abs((check_slope - slope) / curvature) : 0.0;
+  e.K = std::max((factor * grid + solver) / m.K, floor);
   e.growth_absolute = std::max(factor * dOmega, m.error * std::abs(m.omega));
   e.growth = e.growth_absolute / std::max(std::abs(m.growth()), 1e-300);
   // A frequency not resolved from zero (a stationary mode: Rayleigh-Benard's is zero by
   // symmetry, to round-off) has no relative error of its own: there it is relative to |Omega|,
   // the scale its absolute error is measured on (before: 1e283, relative to 1e-300).
-  e.frequency_absolute = std::max(factor * std::abs((fine[1] - check[1]).imag()), m.error * std::abs(m.omega));
+  e.frequency_absolute = std::max(factor * std::abs((fine[1] - check).imag()), m.error * std::abs(m.omega));
   const double f = std::abs(m.frequency());
   e.frequency = e.frequency_absolute / (f > e.frequency_absolute ? f : std::max(std::abs(m.omega), 1e-300));
   // speed = -Im(Omega)/K at the optimum: its own change, and the change from K's error.
   const double dspeed_dK = (-fine[2].imag() / Ks[2] + fine[0].imag() / Ks[0]) / (2 * h);
-  const double speed_abs = factor * std::abs((fine[1] - check[1]).imag()) / m.K + std::abs(dspeed_dK) * e.K * m.K;
+  const double speed_abs = factor * std::abs((fine[1] - check).imag()) / m.K + std::abs(dspeed_dK) * e.K * m.K;
   const double c = std::abs(m.speed());
   e.speed = std::max(speed_abs / (c > speed_abs ? c : std::max(std::abs(m.omega) / m.K, 1e-300)), floor);
   return e;

@@ -68,6 +68,8 @@ class DispersionRelation {
   // spectrum (raw throws std::runtime_error): modes, eigenvalue_near, check_eigenvalue and
   // d_omega_dK are what the sparse path offers (sparse_dispersion.hpp).
   const ClassPencil& pencil(Symmetry s) const;
+  // The same on the check grid (1.5 N; dense only, std::logic_error on a uses_sparse grid).
+  const ClassPencil& check_pencil(Symmetry s) const;
   bool is_sparse() const { return sparse_ != nullptr; }
 
  private:
@@ -93,6 +95,9 @@ const Eigenpair& nearest_eigenpair(const std::vector<Eigenpair>& pairs, cd targe
 // The eigenpair of P at K nearest sigma, with both vectors: shift-invert iteration (one LU), and
 // the dense QZ only where that does not settle. False if P has no finite eigenvalue.
 bool nearest_eigenpair(const Pencil& P, double K, cd sigma, Eigenpair& out);
+
+// dOmega/dK of an eigenpair of P at K from its left and right eigenvectors: psi^H L_K phi / psi^H B phi.
+cd d_omega_dK(const Pencil& P, double K, const Eigenpair& e);
 
 // The even N2 used for the spurious-mode check of grid N: round(1.5 N) made even.
 int check_resolution(int N);

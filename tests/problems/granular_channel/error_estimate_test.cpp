@@ -115,7 +115,13 @@ TEST(ErrorEstimates, BaseStateAtTheCornersBoundsTheTrueErrorWithinFactor100) {
 // growth, times |Omega|). The scan: 16 K from 0.1 to 6, both classes. Printed as
 // docs/accuracy.md tabulates it. Before polish_maximum, K at such a flat maximum was Brent's,
 // off by about 5e-6 on every grid (the growth's round-off), with K_error the grid's part alone
-// (7e-10 at figure 7's N = 64).
+// (7e-10 at figure 7's N = 64). The grid's part of K_error was the move of the growth
+// parabola's vertex between N and 1.5 N: at B, e_w 0.5 (K = 0.135, where 0.5 h / (g'' h^2) is
+// 17) the growth's round-off moved it as much as the grid did, and the estimate read 5.6e-9
+// against a true 2.4e-8 (speed 1.2e-8 against 1.4e-8); it is now the slope's change
+// between the grids over g'' (4.7e-8 there). N = 96 is a converged reference there: its K,
+// 0.1354817890, is within 1e-9 of N = 72's, 128's and 160's (0.1354817889, ...886, ...897),
+// N = 48's 3.3e-9 below (docs/accuracy.md).
 TEST(ErrorEstimates, DominantModeBoundsTheTrueErrorWithinFactor100) {
   struct Case { const char* name; int param; double value, nubar, width, e_w; };
   const Case cases[] = {{"A", -1, 0, 0.15, 33.3, 0.5},     {"A", -1, 0, 0.15, 33.3, 0.97},  {"B", -1, 0, 0.40, 33.3, 0.5},
@@ -140,12 +146,7 @@ TEST(ErrorEstimates, DominantModeBoundsTheTrueErrorWithinFactor100) {
                 e.growth_absolute, tg, m.speed(), e.speed, ts);
     for (const auto& [what, est, t] : {std::tuple<const char*, double, double>{"K", e.K, tK}, {"growth", e.growth_absolute, tg},
                                        {"speed", e.speed, ts}}) {
-      // Open: at B, e_w 0.5, K's estimate is below its true error (5.6e-9 against 2.4e-8, and
-      // the speed's, through K, 1.2e-8 against 1.4e-8; measured, cause not found: K = 0.135
-      // there, a flatter maximum, and N = 96's own K may be off by as much). Held to a factor
-      // 10 below, so that it cannot get worse unseen.
-      const bool open = std::string(c.name) == "B" && c.e_w == 0.5 && std::string(what) != "growth";
-      EXPECT_GE(open ? 10 * est : est, t) << c.name << " e_w " << c.e_w << " " << what;
+      EXPECT_GE(est, t) << c.name << " e_w " << c.e_w << " " << what;
       // An unconfirmed mode (C's at N = 48; the scenes use 64 there) carries its distance to
       // the other wall row, which can be far above its grid error: bounded, not within 100
       // (C, e_w 0.97: growth estimate 3.6e-2 against a true 2.1e-4, measured).
