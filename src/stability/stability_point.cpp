@@ -108,20 +108,8 @@ Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& 
 double MaximumErrors::largest() const { return std::max({K, growth, frequency, speed}); }
 
 namespace {
-// growth_slope on the main grid (check = false) or on the check grid (1.5 N).
-double slope_on(const DispersionRelation& d, bool check, double K, Symmetry s, cd sigma, cd* omega) {
-  if (d.is_sparse()) {
-    // No left eigenvector on the sparse path: the central difference of eigenvalues converged
-    // to round-off, h = 1e-3 K (its truncation, h^2/6 of the third derivative, moves the root
-    // by about 1e-7 K).
-    auto near = [&](double k, cd z) { return check ? d.check_eigenvalue(k, s, z) : d.eigenvalue_near(k, s, z); };
-    const double h = 1e-3 * K;
-    const cd c = near(K, sigma);
-    const cd up = near(K + h, c), down = near(K - h, c);
-    if (omega) *omega = c;
-    return (up.real() - down.real()) / (2 * h);
-  }
-  const Pencil& P = (check ? d.check_pencil(s) : d.pencil(s)).pencil;
+// Re dOmega/dK of P's eigenvalue nearest sigma from its eigenvectors (that eigenvalue in *omega).
+double pencil_slope(const Pencil& P, double K, cd sigma, cd* omega) {
   Eigenpair e;
   if (!nearest_eigenpair(P, K, sigma, e)) return NAN;
   if (omega) *omega = e.omega;
@@ -130,7 +118,17 @@ double slope_on(const DispersionRelation& d, bool check, double K, Symmetry s, c
 }  // namespace
 
 double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma, cd* omega) {
-  return slope_on(d, false, K, s, sigma, omega);
+  if (d.is_sparse()) {
+    // No left eigenvector on the sparse path: the central difference of eigenvalues converged
+    // to round-off, h = 1e-3 K (its truncation, h^2/6 of the third derivative, moves the root
+    // by about 1e-7 K).
+    const double h = 1e-3 * K;
+    const cd c = d.eigenvalue_near(K, s, sigma);
+    const cd up = d.eigenvalue_near(K + h, s, c), down = d.eigenvalue_near(K - h, s, c);
+    if (omega) *omega = c;
+    return (up.real() - down.real()) / (2 * h);
+  }
+  return pencil_slope(d.pencil(s).pencil, K, sigma, omega);
 }
 
 Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent) {
@@ -190,15 +188,25 @@ MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m) {
   // and 1.5 N (delta g' the change of the growth's slope at m.K, from the eigenvectors on
   // each grid), and the solver's, the step g'/g'' that would take K to the N grid's own
   // maximum. Before, the grid's part was the move of the vertex of the parabola through the
-  // three growths on each grid: growth round-off of about 5e-11 moves that vertex by about
-  // 1e-9 (0.5 h / (g'' h^2) times it), as much as the grid's move at point B, e_w 0.5, where
-  // it read 3.8e-10 against 3.2e-9 (docs/accuracy.md). The slopes' round-off is about 1e-12.
+  // three growths on each grid: the check grid's growth round-off (1.6e-10 over 20 shifts at
+  // point B, e_w 0.5, N = 72) moves that vertex by 0.5 h / (g'' h^2) = 17 times it, as much as
+  // the grid's move there: it read 3.8e-10 against 3.2e-9 (docs/accuracy.md). The slope's
+  // round-off there, 6e-10, moves K by 5e-11.
   const double curvature = (fine[0].real() - 2 * fine[1].real() + fine[2].real()) / (h * h);
   const double slope = growth_slope(d, m.K, m.symmetry, m.omega, nullptr);
-  const double check_slope = slope_on(d, true, m.K, m.symmetry, check, nullptr);
+  double slope_change;  // check grid's slope at m.K minus the main grid's
+  if (d.is_sparse()) {
+    // No eigenvectors: central differences over the three points on each grid (h = 0.02 K; the
+    // truncation, nearly the same on both grids, cancels in the difference, and a smaller h
+    // would raise the round-off).
+    const cd c0 = d.check_eigenvalue(Ks[0], m.symmetry, fine[0]), c2 = d.check_eigenvalue(Ks[2], m.symmetry, fine[2]);
+    slope_change = ((c2 - c0).real() - (fine[2] - fine[0]).real()) / (2 * h);
+  } else {
+    slope_change = pencil_slope(d.check_pencil(m.symmetry).pencil, m.K, check, nullptr) - slope;
+  }
   const bool maximum = curvature < 0 && std::isfinite(slope);
   const double solver = maximum ? std::abs(slope / curvature) : 0.0;
-  const double grid = maximum && std::isfinite(check_slope) ? std::abs((check_slope - slope) / curvature) : 0.0;
+  const double grid = maximum && std::isfinite(slope_change) ? std::abs(slope_change / curvature) : 0.0;
   e.K = std::max((factor * grid + solver) / m.K, floor);
   e.growth_absolute = std::max(factor * dOmega, m.error * std::abs(m.omega));
   e.growth = e.growth_absolute / std::max(std::abs(m.growth()), 1e-300);
