@@ -107,6 +107,16 @@ Maximum refine_dominant(const DispersionRelation& d, const std::vector<double>& 
 
 double MaximumErrors::largest() const { return std::max({K, growth, frequency, speed}); }
 
+namespace {
+// Re dOmega/dK of P's eigenvalue nearest sigma from its eigenvectors (that eigenvalue in *omega).
+double pencil_slope(const Pencil& P, double K, cd sigma, cd* omega) {
+  Eigenpair e;
+  if (!nearest_eigenpair(P, K, sigma, e)) return NAN;
+  if (omega) *omega = e.omega;
+  return d_omega_dK(P, K, e).real();
+}
+}  // namespace
+
 double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma, cd* omega) {
   if (d.is_sparse()) {
     // No left eigenvector on the sparse path: the central difference of eigenvalues converged
@@ -118,10 +128,7 @@ double growth_slope(const DispersionRelation& d, double K, Symmetry s, cd sigma,
     if (omega) *omega = c;
     return (up.real() - down.real()) / (2 * h);
   }
-  Eigenpair e;
-  if (!nearest_eigenpair(d.pencil(s).pencil, K, sigma, e)) return NAN;
-  if (omega) *omega = e.omega;
-  return d.d_omega_dK(K, s, e).real();
+  return pencil_slope(d.pencil(s).pencil, K, sigma, omega);
 }
 
 Maximum polish_maximum(const DispersionRelation& d, const Maximum& brent) {
@@ -172,37 +179,46 @@ MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m) {
   const Grid& g = d.base().grid();
   const double factor = error_factor(g), floor = eigenvalue_floor(g), h = 0.02 * m.K;
   const double Ks[3] = {m.K - h, m.K, m.K + h};
-  cd fine[3], check[3];
-  for (int j = 0; j < 3; ++j) {
-    fine[j] = j == 1 ? m.omega : d.eigenvalue_near(Ks[j], m.symmetry, m.omega);
-    check[j] = d.check_eigenvalue(Ks[j], m.symmetry, fine[j]);
-  }
-  // The vertex of the parabola through three equally spaced growths.
-  auto vertex = [&](const cd* w) {
-    const double a = w[0].real(), b = w[1].real(), c = w[2].real(), curv = a - 2 * b + c;
-    return curv < 0 ? m.K + 0.5 * h * (a - c) / curv : m.K;
-  };
+  cd fine[3];
+  for (int j = 0; j < 3; ++j) fine[j] = j == 1 ? m.omega : d.eigenvalue_near(Ks[j], m.symmetry, m.omega);
+  const cd check = d.check_eigenvalue(m.K, m.symmetry, m.omega);
   MaximumErrors e;
-  const double dOmega = std::abs(fine[1] - check[1]);
-  const double dK = std::abs(vertex(fine) - vertex(check));
-  // K: the grid's part (the vertex moves between N and 1.5 N) and the solver's, the Newton
-  // step g'/g'' that would take K to the N grid's own maximum (before, the grid's part alone:
-  // 7e-10 at figure 7's N = 64 against a true error of 6e-6, Brent's round-off).
+  const double dOmega = std::abs(fine[1] - check);
+  // K: the grid's part, the Newton step -delta g' / g'' by which the maximum moves between N
+  // and 1.5 N (delta g' the change of the growth's slope at m.K, from the eigenvectors on
+  // each grid), and the solver's, the step g'/g'' that would take K to the N grid's own
+  // maximum. Before, the grid's part was the move of the vertex of the parabola through the
+  // three growths on each grid: the check grid's growth round-off (1.6e-10 over 20 shifts at
+  // point B, e_w 0.5, N = 72) moves that vertex by 0.5 h / (g'' h^2) = 17 times it, as much as
+  // the grid's move there: it read 3.8e-10 against 3.2e-9 (docs/accuracy.md). The slope's
+  // round-off there, 6e-10, moves K by 5e-11.
   const double curvature = (fine[0].real() - 2 * fine[1].real() + fine[2].real()) / (h * h);
   const double slope = growth_slope(d, m.K, m.symmetry, m.omega, nullptr);
-  const double solver = curvature < 0 && std::isfinite(slope) ? std::abs(slope / curvature) : 0.0;
-  e.K = std::max((factor * dK + solver) / m.K, floor);
+  double slope_change;  // check grid's slope at m.K minus the main grid's
+  if (d.is_sparse()) {
+    // No eigenvectors: central differences over the three points on each grid (h = 0.02 K; the
+    // truncation, nearly the same on both grids, cancels in the difference, and a smaller h
+    // would raise the round-off).
+    const cd c0 = d.check_eigenvalue(Ks[0], m.symmetry, fine[0]), c2 = d.check_eigenvalue(Ks[2], m.symmetry, fine[2]);
+    slope_change = ((c2 - c0).real() - (fine[2] - fine[0]).real()) / (2 * h);
+  } else {
+    slope_change = pencil_slope(d.check_pencil(m.symmetry).pencil, m.K, check, nullptr) - slope;
+  }
+  const bool maximum = curvature < 0 && std::isfinite(slope);
+  const double solver = maximum ? std::abs(slope / curvature) : 0.0;
+  const double grid = maximum && std::isfinite(slope_change) ? std::abs(slope_change / curvature) : 0.0;
+  e.K = std::max((factor * grid + solver) / m.K, floor);
   e.growth_absolute = std::max(factor * dOmega, m.error * std::abs(m.omega));
   e.growth = e.growth_absolute / std::max(std::abs(m.growth()), 1e-300);
   // A frequency not resolved from zero (a stationary mode: Rayleigh-Benard's is zero by
   // symmetry, to round-off) has no relative error of its own: there it is relative to |Omega|,
   // the scale its absolute error is measured on (before: 1e283, relative to 1e-300).
-  e.frequency_absolute = std::max(factor * std::abs((fine[1] - check[1]).imag()), m.error * std::abs(m.omega));
+  e.frequency_absolute = std::max(factor * std::abs((fine[1] - check).imag()), m.error * std::abs(m.omega));
   const double f = std::abs(m.frequency());
   e.frequency = e.frequency_absolute / (f > e.frequency_absolute ? f : std::max(std::abs(m.omega), 1e-300));
   // speed = -Im(Omega)/K at the optimum: its own change, and the change from K's error.
   const double dspeed_dK = (-fine[2].imag() / Ks[2] + fine[0].imag() / Ks[0]) / (2 * h);
-  const double speed_abs = factor * std::abs((fine[1] - check[1]).imag()) / m.K + std::abs(dspeed_dK) * e.K * m.K;
+  const double speed_abs = factor * std::abs((fine[1] - check).imag()) / m.K + std::abs(dspeed_dK) * e.K * m.K;
   const double c = std::abs(m.speed());
   e.speed = std::max(speed_abs / (c > speed_abs ? c : std::max(std::abs(m.omega) / m.K, 1e-300)), floor);
   return e;
