@@ -17,6 +17,7 @@
 // Base state (19)-(21): u0(Y), nu0(Y), T0 = 1/f1(nu0) (eq. 20 integrated: sigma_yy = N), and A
 // fixed by (22a): integral nu0 dY = nubar.
 #include "neutral/core/problem.hpp"
+#include "neutral/core/taylor.hpp"
 
 namespace nc::granular {
 
@@ -24,36 +25,59 @@ namespace nc::granular {
 enum Param { kA = 0, kWidth, kNubar, kEp, kPhi, kAlpha, kNuM, kEw, kNumParams };
 enum Field { kU = 0, kV, kNu, kT, kNumFields };
 
-// The dimensionless functions of table 1 at one point, as jets in (X, Y).
-template <class S>
-struct Closures {
-  Jet<S> g0, f1, f2, f3, f4, f5, f6, f7, f8;
+// The dimensionless functions of table 1 at one point: T is a jet in (X, Y) (Jet<S>) or a
+// series in nu (Taylor<V>), C the scalar of the material parameters.
+template <class T>
+struct ClosureSet {
+  T g0, f1, f2, f3, f4, f5, f6, f7, f8;
 };
-
 template <class S>
-Closures<S> closures(const S* p, const Jet<S>& nu) {
-  const S eta = (S(1) + p[kEp]) / S(2);
-  const S nu_m = p[kNuM];
+using Closures = ClosureSet<Jet<S>>;
+
+template <class T, class C>
+ClosureSet<T> closure_functions(const C* p, const T& nu) {
+  const C eta = (C(1) + p[kEp]) / C(2);
+  const C nu_m = p[kNuM];
   const double rpi = std::sqrt(M_PI);
-  Closures<S> c;
-  const Jet<S> r = pow(nu / nu_m, 1.0 / 3.0);
+  ClosureSet<T> c;
+  const T r = pow(nu / nu_m, 1.0 / 3.0);
   c.g0 = 1.0 / (1.0 - r);
   // d g0 / d nu = g0^2 (1/3) (nu/nu_m)^(-2/3) / nu_m, used in f4's d/dnu [nu^2 g0].
-  const Jet<S> dg0 = sq(c.g0) * (r / (3.0 * nu));
-  const Jet<S> nu2g0_prime = 2.0 * nu * c.g0 + sq(nu) * dg0;
+  const T dg0 = sq(c.g0) * (r / (3.0 * nu));
+  const T nu2g0_prime = 2.0 * nu * c.g0 + sq(nu) * dg0;
   c.f1 = nu * (1.0 + 4.0 * eta * nu * c.g0);
-  c.f2 = (S(5.0 * rpi) * (S(2) + p[kAlpha]) / (S(288) * eta * (S(2) - eta))) *
-             (1.0 / c.g0 + S(1.6) * eta * nu) * (1.0 + S(1.6) * eta * (S(3) * eta - S(2)) * nu * c.g0) +
-         (S(8) * eta * (S(2) + p[kAlpha]) / S(15 * rpi)) * sq(nu) * c.g0;
-  const S k3 = S(25 * rpi) / (S(16) * eta * (S(41) - S(33) * eta));
-  c.f3 = k3 * ((1.0 / c.g0 + S(2.4) * eta * nu) * (1.0 + S(2.4) * eta * eta * (S(4) * eta - S(3)) * nu * c.g0) +
-               (S(64.0 / (25.0 * M_PI)) * (S(41) - S(33) * eta) * eta * eta) * sq(nu) * c.g0);
-  c.f4 = k3 * (1.0 / (nu * c.g0) + S(2.4) * eta) * (S(2.4) * eta * (S(2) * eta - S(1)) * (eta - S(1))) * nu2g0_prime;
-  c.f5 = (S(48 / rpi) * eta * (S(1) - eta)) * sq(nu) * c.g0;
-  c.f6 = (S(M_PI * std::sqrt(3.0) / 4.0) / nu_m) * nu * c.g0 / c.f3;
-  c.f7 = (S(M_PI / (2.0 * std::sqrt(3.0))) / nu_m) * nu * c.g0 / c.f3;
-  c.f8 = (S(M_PI / (2.0 * std::sqrt(3.0))) / nu_m) * nu * c.g0 / c.f2;
+  c.f2 = (C(5.0 * rpi) * (C(2) + p[kAlpha]) / (C(288) * eta * (C(2) - eta))) *
+             (1.0 / c.g0 + C(1.6) * eta * nu) * (1.0 + C(1.6) * eta * (C(3) * eta - C(2)) * nu * c.g0) +
+         (C(8) * eta * (C(2) + p[kAlpha]) / C(15 * rpi)) * sq(nu) * c.g0;
+  const C k3 = C(25 * rpi) / (C(16) * eta * (C(41) - C(33) * eta));
+  c.f3 = k3 * ((1.0 / c.g0 + C(2.4) * eta * nu) * (1.0 + C(2.4) * eta * eta * (C(4) * eta - C(3)) * nu * c.g0) +
+               (C(64.0 / (25.0 * M_PI)) * (C(41) - C(33) * eta) * eta * eta) * sq(nu) * c.g0);
+  c.f4 = k3 * (1.0 / (nu * c.g0) + C(2.4) * eta) * (C(2.4) * eta * (C(2) * eta - C(1)) * (eta - C(1))) * nu2g0_prime;
+  c.f5 = (C(48 / rpi) * eta * (C(1) - eta)) * sq(nu) * c.g0;
+  c.f6 = (C(M_PI * std::sqrt(3.0) / 4.0) / nu_m) * nu * c.g0 / c.f3;
+  c.f7 = (C(M_PI / (2.0 * std::sqrt(3.0))) / nu_m) * nu * c.g0 / c.f3;
+  c.f8 = (C(M_PI / (2.0 * std::sqrt(3.0))) / nu_m) * nu * c.g0 / c.f2;
   return c;
+}
+
+// The closures on the jet nu. They depend on nu alone: on an AD scalar whose material
+// parameters carry no derivatives they are evaluated once as series in nu on the scalar's
+// values and applied by the chain rule (compose_series), which gives the same derivatives
+// for a fraction of the AD work; otherwise on the jets themselves.
+template <class S>
+Closures<S> closures(const S* p, const Jet<S>& nu) {
+  if constexpr (Sacado::IsADType<S>::value) {
+    if (p[kEp].size() == 0 && p[kAlpha].size() == 0 && p[kNuM].size() == 0) {
+      using V = typename S::value_type;
+      V q[kNumParams];
+      for (int k = 0; k < kNumParams; ++k) q[k] = p[k].val();
+      const ClosureSet<Taylor<V>> t = closure_functions(q, Taylor<V>::variable(nu.v.val()));
+      return {compose_series(nu, t.g0), compose_series(nu, t.f1), compose_series(nu, t.f2),
+              compose_series(nu, t.f3), compose_series(nu, t.f4), compose_series(nu, t.f5),
+              compose_series(nu, t.f6), compose_series(nu, t.f7), compose_series(nu, t.f8)};
+    }
+  }
+  return closure_functions(p, nu);
 }
 
 class GranularChannel : public ProblemModel<GranularChannel> {

@@ -82,7 +82,7 @@ NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, doub
   return e;
 }
 
-Eigen::Vector3d NeutralSystem::parameter_column(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
+Eigen::Vector3d NeutralSystem::parameter_column_by_moved_lu(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
   // One-sided along the tangent from the evaluation `at`: h = 1e-7 relative keeps truncation
   // (1e-7 relative) and round-off (1e-9) below what Newton and LOCA's predictor notice.
   const std::vector<double> p = parameters_at(z(2));
@@ -183,27 +183,21 @@ Eigen::Vector3d substituted_column(PencilCache& cache, const std::vector<double>
 }
 }  // namespace
 
-Eigen::Vector3d NeutralSystem::parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
+Eigen::Vector3d NeutralSystem::parameter_column(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k) {
   const Pencil& P = pencil_at(z(2));
   return substituted_column(*cache_, parameters_at(z(2)), s_, P, z, at, k, Substitution(P, z(1), at));
 }
 
 Eigen::Matrix3d NeutralSystem::jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at) {
-  const double K = z(1);
+  // Every column by back-substitution with the evaluation's LU: the omega and K columns
+  // exact, the parameter column along the base tangent (no LU besides the evaluation's; the
+  // third row by central differences cost four LUs and the parameter column one).
   const Pencil& P = pencil_at(z(2));
+  const Substitution sub(P, z(1), at);
   Eigen::Matrix3d J;
-  g_columns(P, K, at, J);
-  // The third row's omega and K columns by central differences on the same pencil (an LU
-  // each): what LOCA's tracer steps have been taken with (its rows move along the curve by
-  // 1e-8 with the exact row, which solve() uses).
-  for (int j = 0; j < 2; ++j) {
-    const double h = 1e-6 * std::max(1.0, std::abs(z(j)));
-    Eigen::Vector3d zp = z, zm = z;
-    zp(j) += h;
-    zm(j) -= h;
-    J(2, j) = (evaluate_at(P, zp(0), zp(1)).F(2) - evaluate_at(P, zm(0), zm(1)).F(2)) / (2 * h);
-  }
-  J.col(2) = parameter_column(z, at, mu_);
+  g_columns(P, z(1), at, J);
+  exact_third_row(P, at, sub, J);
+  J.col(2) = substituted_column(*cache_, parameters_at(z(2)), s_, P, z, at, mu_, sub);
   return J;
 }
 
@@ -229,16 +223,7 @@ NeutralPoint NeutralSystem::solve(Eigen::Vector3d z, double tol, int max_iterati
       break;
     }
     if (it == max_iterations) break;
-    // Exact omega and K columns, and the parameter column along the base tangent, all by
-    // back-substitution: no LU besides the evaluation's.
-    // One Substitution (L_K, L_K phi, B phi) serves the third row and the parameter column.
-    const Pencil& P = pencil_at(z(2));
-    const Substitution sub(P, z(1), e);
-    Eigen::Matrix3d J;
-    g_columns(P, z(1), e, J);
-    exact_third_row(P, e, sub, J);
-    J.col(2) = substituted_column(*cache_, parameters_at(z(2)), s_, P, z, e, mu_, sub);
-    const Eigen::Vector3d dz = J.partialPivLu().solve(-e.F);
+    const Eigen::Vector3d dz = jacobian(z, e).partialPivLu().solve(-e.F);
     // Keep K and mu positive, and mu within a factor 1.5 a step: halve a step that would not.
     // (Unbounded, Newton from point A's guess at e_p = 1, where there is no boundary, walked to
     // width 3e-8, where the base state is satisfied to its row scale trivially.)

@@ -47,11 +47,11 @@ TEST(NeutralSystem, BorderedNewtonConvergesQuadratically) {
   EXPECT_GT(dominant_growth(problem, g, q, geometric_K(0.05, 6, 16)).mode.growth(), 0.0);
 }
 
-// solve()'s parameter column (the pencil's change along the base tangent applied by
-// back-substitution with the evaluation's LU) against LOCA's (F at the moved pencil, its own
-// LU): both are one-sided differences with h = 1e-7 relative, so they agree to about h times
-// the curvature of F in the parameter, far below Newton's needs. Off the neutral point (width
-// 2% above it), in the width and in nubar.
+// The parameter column (the pencil's change along the base tangent applied by back-substitution
+// with the evaluation's LU) against F at the moved pencil with its own LU: both are one-sided
+// differences with h = 1e-7 relative, so they agree to about h times the curvature of F in the
+// parameter, far below Newton's needs. Off the neutral point (width 2% above it), in the width
+// and in nubar.
 TEST(NeutralSystem, SubstitutedParameterColumnMatchesTheMovedPencilsLU) {
   const Grid g = make_chebyshev_grid(32);
   const auto p = granular_params(0.15, 33.3, 0.5);
@@ -66,9 +66,38 @@ TEST(NeutralSystem, SubstitutedParameterColumnMatchesTheMovedPencilsLU) {
   const Eigen::Vector3d z(np.omega, np.K, 1.02 * np.mu);
   const NeutralEvaluation e = ns.evaluate(z);
   for (int k : {kWidth, kNubar}) {
-    const Eigen::Vector3d lu = ns.parameter_column(z, e, k), sub = ns.parameter_column_substituted(z, e, k);
+    const Eigen::Vector3d lu = ns.parameter_column_by_moved_lu(z, e, k), sub = ns.parameter_column(z, e, k);
     EXPECT_GT(lu.norm(), 1e-6) << "parameter " << k;
     EXPECT_LT((lu - sub).norm(), 1e-5 * lu.norm()) << "parameter " << k << ": " << lu.transpose() << " vs " << sub.transpose();
+  }
+}
+
+// The bordered Jacobian (every column by back-substitution with the evaluation's LU: omega and
+// K exact, the width along the base tangent) against central differences of F with fresh
+// evaluations (h = 1e-5 relative: truncation about 1e-10 of F's second derivative, round-off
+// 1e-11 / 1e-5 = 1e-6 of F), off the neutral point (2% wider, omega and K shifted), both classes'
+// dominant branches at (0.15, 33.3), N = 32: agreement to 1e-5 of the column's size.
+TEST(NeutralSystem, JacobianMatchesCentralDifferencesOfF) {
+  const Grid g = make_chebyshev_grid(32);
+  const auto p = granular_params(0.15, 33.3, 0.5);
+  const StabilityPoint pt(problem, g, p);
+  for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
+    const Mode m = least_stable(pt.dispersion(), 0.68, &s);
+    const auto raw = pt.dispersion().raw(0.68, s, true);
+    const Eigenpair& start = nearest_eigenpair(raw, m.omega);
+    NeutralSystem ns(problem, g, p, kWidth, s);
+    ns.set_borders(start.right, start.left);
+    const Eigen::Vector3d z(1.01 * m.omega.imag(), 0.7, 1.02 * 33.3);
+    const Eigen::Matrix3d J = ns.jacobian(z, ns.evaluate(z));
+    for (int j = 0; j < 3; ++j) {
+      const double h = 1e-5 * std::max(1.0, std::abs(z(j)));
+      Eigen::Vector3d zp = z, zm = z;
+      zp(j) += h, zm(j) -= h;
+      const Eigen::Vector3d fd = (ns.evaluate(zp).F - ns.evaluate(zm).F) / (2 * h);
+      EXPECT_GT(fd.norm(), 1e-8) << "column " << j;
+      EXPECT_LT((J.col(j) - fd).norm(), 1e-5 * fd.norm())
+          << symmetry_code(s) << " column " << j << ": " << J.col(j).transpose() << " vs " << fd.transpose();
+    }
   }
 }
 

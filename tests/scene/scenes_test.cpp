@@ -394,9 +394,14 @@ TEST(Scenes, ContourMapHeader) {
   ASSERT_EQ(rows.size(), 4u);
   const double growth[] = {-0.0001314274231, 0.0425393312, -6.828186545e-05, -0.0001029361908};
   const double K[] = {0.01, 0.1657259534, 0.01, 0.01};
+  // Digits below round-off are not pinned: a growth near zero (the long-wave points at K =
+  // 0.01) to the eigenvalues' round-off floor 1e-15 N^2 = 1e-12 (N = 32) absolute, and K at a
+  // maximum over K, where the growth is flat, to 1e-7 relative: a change of the growth in its
+  // last digits moves the maximiser by the square root of it (the closures by series in nu,
+  // same formulas, moved point 1's K by 1.2e-9 and point 2's growth by 3.9e-13).
   for (size_t i = 0; i < 4; ++i) {
-    expect_digits(cell(rows[i], "growth"), growth[i], "growth at point " + std::to_string(i));
-    expect_digits(cell(rows[i], "K"), K[i], "K at point " + std::to_string(i));
+    EXPECT_NEAR(cell(rows[i], "growth"), growth[i], std::max(1e-9 * std::abs(growth[i]), 1e-15 * 32 * 32)) << "growth at point " << i;
+    EXPECT_NEAR(cell(rows[i], "K"), K[i], 1e-7 * K[i]) << "K at point " << i;
   }
 }
 

@@ -50,7 +50,10 @@ TEST(ModeFollower, SecondDerivativeInKMatchesQZ) {
 // The largest growth over K of the dominant symmetric mode at point A (0.15, 33.3; paper: K
 // about 0.68) and of the antisymmetric mode at point C (0.15, 66; K about 4.0), each from a
 // start 30% off in K, against Brent's maximisation on QZ spectra with the spurious-mode
-// check: K to 1e-5, growth to 1e-9, in at most 20 LU factorisations.
+// check: K to 1e-5, growth to 1e-9, in at most 20 LU factorisations. The eigenvalue itself is
+// compared with QZ's at the followed K, to 1e-9: at Brent's K it differs by dOmega/dK (the
+// speed, about 5) times the maximisers' distance, which round-off alone moves by 1e-6 where the
+// growth is this flat (the closures by series in nu moved it so: omega 4.5e-6 apart).
 TEST(ModeFollower, MaximumOverKMatchesBrentOnSpectra) {
   struct Case { double width, K_start; Symmetry s; double a, b, c; };
   for (const Case& cs : {Case{33.3, 0.9, Symmetry::Symmetric, 0.4, 0.68, 1.0},
@@ -63,7 +66,8 @@ TEST(ModeFollower, MaximumOverKMatchesBrentOnSpectra) {
     ASSERT_TRUE(r.converged) << r.message;
     EXPECT_NEAR(m.K, brent.mode.K, 1e-5);
     EXPECT_NEAR(m.growth(), brent.mode.growth(), 1e-9);
-    EXPECT_LT(std::abs(m.omega - brent.mode.omega), 1e-7 * std::abs(m.omega));
+    const cd qz = nearest_eigenpair(d.raw(m.K, cs.s), m.omega).omega;
+    EXPECT_LT(std::abs(m.omega - qz), 1e-9 * std::abs(m.omega)) << m.omega << " vs QZ " << qz;
     EXPECT_LE(r.solves, 20) << symmetry_code(cs.s);  // measured: 15 from 25% off (steps held to 25% of K)
   }
 }

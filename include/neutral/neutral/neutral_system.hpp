@@ -66,13 +66,13 @@ class NeutralSystem {
   NeutralEvaluation evaluate(const Eigen::Vector3d& z);
   // The same at the given class pencil (the base state already chosen).
   NeutralEvaluation evaluate_at(const Pencil& P, double omega, double K) const;
+  // dF/dz at z: every column by back-substitution with at's LU (no LU of its own).
   Eigen::Matrix3d jacobian(const Eigen::Vector3d& z, const NeutralEvaluation& at);
-  // dF/dp_k at z (k any parameter, not a base unknown): the pencil moved along the base tangent.
+  // dF/dp_k at z (k any parameter, not a base unknown): the pencil moved along the base
+  // tangent, F's change to first order in it by back-substitution with at's LU.
   Eigen::Vector3d parameter_column(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k);
-  // The same to first order in the pencil's change, by back-substitution with at's LU (no LU
-  // of the moved pencil): what solve() uses. LOCA keeps parameter_column, whose steps the
-  // tracer's rows were taken with.
-  Eigen::Vector3d parameter_column_substituted(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k);
+  // The same from the moved pencil's own LU (one more LU): parameter_column's check.
+  Eigen::Vector3d parameter_column_by_moved_lu(const Eigen::Vector3d& z, const NeutralEvaluation& at, int k);
   // The parameters at z (mu set) and the cache holding its base state and pencils.
   std::vector<double> parameters_at(double mu) const;
   PencilCache& cache() { return *cache_; }
