@@ -169,11 +169,15 @@ TEST(BoundaryGradient, RayleighBenardCriticalRaDoesNotMoveWithPrandtl) {
 
 namespace {
 // The long-wave critical width (a2 = 0, the mass mode's K^2 growth coefficient) at p by the
-// secant method from w0, each a2 from the expansion of the class pencil at a solved base state.
+// secant method from w0, each a2 from the expansion of the long-wave pencil (the symmetric class
+// on the problem's long_wave_variant(), the one long_wave_gradient differentiates) at a solved
+// base state. On the variant-0 pencil these differences measured another quantity: at (0.31,
+// 40.65), N = 32, the variant-1 a2 is 6.6e-3 at variant 0's root, and the gradient disagreed
+// with them by 0.7% (e_p) to 6% (phi').
 double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, const Eigen::VectorXcd& q0) {
   auto a2 = [&](double w) {
     p[kWidth] = w;
-    return long_wave_expansion(cache.class_pencil(p, Symmetry::Symmetric).pencil, 2, &q0).a2;
+    return long_wave_expansion(cache.long_wave_pencil(p).pencil, 2, &q0).a2;
   };
   double w1 = w0, w2 = w0 * (1 + 1e-4), f1 = a2(w1), f2 = a2(w2);
   double best = w2, f_best = std::abs(f2);
@@ -200,10 +204,11 @@ std::vector<double> check_long_wave(double nubar, double width, int N, double fd
   PencilCache cache(problem, g);
   auto p = granular_params(nubar, width, 0.5);
   Eigen::VectorXcd q0;
-  // The mass mode's branch: the one with a2 near 0 at the guess (the grid's sawtooth null
-  // vector has a2 of another size).
+  // The mass mode's branch: the one with a2 near 0 at the guess (on the long-wave variant the
+  // mass mode is L0's only symmetric null vector; on variant 0 the grid's sawtooth null vector
+  // is a second branch with a2 of another size).
   {
-    const auto branches = long_wave_branches(cache.class_pencil(p, Symmetry::Symmetric).pencil, 2);
+    const auto branches = long_wave_branches(cache.long_wave_pencil(p).pencil, 2);
     const LongWaveExpansion* best = &branches[0];
     for (const auto& b : branches)
       if (std::abs(b.a2) < std::abs(best->a2)) best = &b;

@@ -8,6 +8,8 @@
 #include "neutral/neutral/brute_force.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 #include "neutral/neutral/neutral_system.hpp"
+#include "neutral/stability/pencil_cache.hpp"
+#include "neutral/stability/spectrum.hpp"
 #include "neutral/stability/stability_point.hpp"
 
 using namespace nc;
@@ -144,19 +146,41 @@ TEST(NeutralCurve, LongWaveSwitchIsWhereA2VanishesWithTheHumpNeutral) {
   // between two runs at one point) over K^2 = 6e-8 is 8e-5 at K = 2.5e-4, which is what the
   // earlier two-point check at 2.5e-4 / 5e-4 read (-2.4e-5 once, -1.1e-4 another time). At the
   // switch point the three-point value is 1.9e-5, the expansion's a2 -7.9e-8.
-  double f[3];
-  int k = 0;
-  for (double K : {5e-4, 1e-3, 2e-3}) {
-    const auto modes = pt.dispersion().modes(K, Symmetry::Symmetric, 8);
-    ASSERT_FALSE(modes.empty());
-    const Mode* mass = &modes[0];
-    for (const auto& x : modes)
-      if (std::abs(x.omega) < std::abs(mass->omega)) mass = &x;
-    f[k++] = mass->omega.real() / (K * K);
-  }
-  const double r0 = (4 * f[0] - f[1]) / 3, r1 = (4 * f[1] - f[2]) / 3;
-  const double a2 = (16 * r0 - r1) / 15;
-  std::cout << "dense a2 at the switch: " << a2 << " (Re Omega/K^2: " << f[0] << ", " << f[1] << ", " << f[2] << ")\n";
+  // The dense eigenvalues are those of the pencil the tracer's a2 is taken on: the symmetric
+  // class on the problem's long_wave_variant() (1), where the mass mode is the only eigenvalue
+  // near 0 at small K. On the variant-0 pencil (the dispersion relation's) the same three-point
+  // value is -2.2e-4: variant 0's own a2 at N = 64, which differs from variant 1's by the grid's
+  // error (2.0e-4 at (0.31, 62), N = 64; 2e-8 at N = 96; docs/validation.md), not a property of
+  // the switch.
+  PencilCache cache(problem, g);
+  const Pencil& P = cache.long_wave_pencil(granular_params(sw.along, sw.mu, 0.5)).pencil;
+  auto three_point_a2 = [](auto&& mass_omega, double* f) {
+    int k = 0;
+    for (double K : {5e-4, 1e-3, 2e-3}) f[k++] = mass_omega(K).real() / (K * K);
+    const double r0 = (4 * f[0] - f[1]) / 3, r1 = (4 * f[1] - f[2]) / 3;
+    return (16 * r0 - r1) / 15;
+  };
+  double f[3], f0[3];
+  const double a2 = three_point_a2(
+      [&](double K) {
+        const auto raw = generalized_eigen(P.L(K), P.B.cast<cd>(), false, false);
+        cd mass = HUGE_VAL;
+        for (const auto& x : raw)
+          if (std::abs(x.omega) < std::abs(mass)) mass = x.omega;
+        return mass;
+      },
+      f);
+  const double a2_variant0 = three_point_a2(
+      [&](double K) {
+        const auto modes = pt.dispersion().modes(K, Symmetry::Symmetric, 8);
+        cd mass = HUGE_VAL;
+        for (const auto& x : modes)
+          if (std::abs(x.omega) < std::abs(mass)) mass = x.omega;
+        return mass;
+      },
+      f0);
+  std::cout << "dense a2 at the switch: " << a2 << " (Re Omega/K^2: " << f[0] << ", " << f[1] << ", " << f[2]
+            << "); on the variant-0 pencil " << a2_variant0 << "\n";
   EXPECT_LT(std::abs(a2), 1e-4);  // 1e-4: five times the round-off estimate above
   // The long-wave rows carry K = 0 and the kinematic wave speed.
   for (const auto& p : curve.points)

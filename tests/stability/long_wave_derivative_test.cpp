@@ -97,3 +97,54 @@ TEST(LongWaveDerivative, PencilDerivativeAgainstMovedPencils) {
     EXPECT_LT(rel(d[j].B, plus.B, minus.B, plus2.B, minus2.B), 1e-9) << ks[j];
   }
 }
+
+// The same on the long-wave pencil (the symmetric class on wall-row variant 1, the granular
+// problem's long_wave_variant(), the one every long-wave expansion and its exact derivatives are
+// taken on): class_pencil_derivatives(..., variant 1) against three things that do not share its
+// code path. (1) moved_class_pencil(..., h = 0, variant 1) is long_wave_pencil itself, and
+// differs from the variant-0 symmetric pencil in L0 (the variant took effect: the wall rows).
+// (2) Richardson on the moved pencils of variant 1, to 1e-9 as above. (3) Central differences
+// of long_wave_pencil at base states re-solved at p +- h (Newton, no tangent), h = 1e-4
+// relative: O(h^2) and the solves' tolerance over h, measured below 1e-7; asked 1e-6.
+TEST(LongWaveDerivative, LongWavePencilDerivativeAgainstMovedAndResolvedPencils) {
+  const Grid g = make_chebyshev_grid(24);
+  PencilCache cache(gc, g);
+  ASSERT_EQ(cache.long_wave_variant(), 1);
+  const auto p = granular_params(0.31, 40.65, 0.5);
+  const Pencil& P = cache.long_wave_pencil(p).pencil;
+  const Pencil& P0 = cache.class_pencil(p, Symmetry::Symmetric).pencil;
+  const Pencil same = cache.moved_class_pencil(p, Symmetry::Symmetric, kWidth, 0.0, 1).pencil;
+  EXPECT_EQ((same.L0 - P.L0).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((same.L2 - P.L2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((same.B - P.B).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT((P0.L0 - P.L0).cwiseAbs().maxCoeff(), 1e-3 * P.L0.cwiseAbs().maxCoeff());
+  const std::vector<int> ks = {kWidth, kEp, kEw, kNubar};
+  const std::vector<Pencil> d = cache.class_pencil_derivatives(p, Symmetry::Symmetric, ks, 1);
+  for (size_t j = 0; j < ks.size(); ++j) {
+    const double h = 2.5e-4 * std::max(1.0, std::abs(p[ks[j]]));
+    auto moved = [&](double hh) { return cache.moved_class_pencil(p, Symmetry::Symmetric, ks[j], hh, 1).pencil; };
+    const Pencil plus = moved(h), minus = moved(-h), plus2 = moved(h / 2), minus2 = moved(-h / 2);
+    auto rel = [&](const auto& exact, const auto& a, const auto& b, const auto& a2, const auto& b2) {
+      const auto fd = (4.0 * (a2 - b2) / h - (a - b) / (2 * h)) / 3.0;
+      return (fd - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff();
+    };
+    EXPECT_LT(rel(d[j].L0, plus.L0, minus.L0, plus2.L0, minus2.L0), 1e-9) << ks[j];
+    EXPECT_LT(rel(d[j].L1, plus.L1, minus.L1, plus2.L1, minus2.L1), 1e-9) << ks[j];
+    EXPECT_LT(rel(d[j].L2, plus.L2, minus.L2, plus2.L2, minus2.L2), 1e-9) << ks[j];
+    // Re-solved base states (a fresh cache each side, warm from p's state).
+    const double hr = 1e-4 * std::max(1.0, std::abs(p[ks[j]]));
+    auto resolved = [&](double hh) {
+      PencilCache c(gc, g);
+      c.insert(cache.at(p).state);
+      auto q = p;
+      q[ks[j]] += hh;
+      return c.long_wave_pencil(q).pencil;
+    };
+    const Pencil rp = resolved(hr), rm = resolved(-hr);
+    const double e0 = ((rp.L0 - rm.L0) / (2 * hr) - d[j].L0).cwiseAbs().maxCoeff() / d[j].L0.cwiseAbs().maxCoeff();
+    const double e2 = ((rp.L2 - rm.L2) / (2 * hr) - d[j].L2).cwiseAbs().maxCoeff() / d[j].L2.cwiseAbs().maxCoeff();
+    std::printf("[ long-wave pencil ] parameter %d: re-solved differences off by %.2e (L0), %.2e (L2)\n", ks[j], e0, e2);
+    EXPECT_LT(e0, 1e-6) << ks[j];
+    EXPECT_LT(e2, 1e-6) << ks[j];
+  }
+}
