@@ -5,12 +5,16 @@
 //   CASE fig6: e_w 0.5, e_p 0.95, nubar 0.295 -> 0.31 (TracerRobustness.ErrorEstimateAtASteepLongWaveSwitchRow)
 //   CASE ew1:  e_w 1, e_p 0.93, nubar 0.29 -> 0.307 (TracerRobustness.LongWaveBranchAtTheElasticWallStops...)
 //   CASE window: e_w 0.5, e_p 0.95, nubar 0.27 -> 0.33, width 8-60 (the sensitivity scene's window)
+// or, for the expansion at one point: long_wave_variant_convergence a2 NUBAR WIDTH E_W E_P N...
+// (every branch of L0's symmetric null space on variant 0, the mass mode on variant 1).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "base_fixture.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
+#include "neutral/stability/long_wave.hpp"
+#include "neutral/stability/pencil_cache.hpp"
 
 using namespace nc;
 using namespace nc::granular;
@@ -26,6 +30,21 @@ int main(int argc, char** argv) {
   const std::string which = argv[1];
   const GranularChannel v1;
   const Variant0 v0;
+  if (which == "a2") {
+    auto p = nc::testing::granular_params(std::atof(argv[2]), std::atof(argv[3]), std::atof(argv[4]));
+    p[kEp] = std::atof(argv[5]);
+    for (int a = 6; a < argc; ++a) {
+      const int N = std::atoi(argv[a]);
+      PencilCache cache(v1, make_chebyshev_grid(N));
+      for (int v = 0; v < 2; ++v) {
+        const Pencil& P = v ? cache.long_wave_pencil(p).pencil : cache.class_pencil(p, Symmetry::Symmetric).pencil;
+        for (const auto& e : long_wave_branches(P, 4))
+          std::printf("a2 N %d variant %d branch %d/%d: c1 %.10f a2 %.10f a4 %.6g\n", N, v, e.branch, e.null_dimension, e.c1, e.a2, e.a4);
+      }
+      std::fflush(stdout);
+    }
+    return 0;
+  }
   for (int a = 2; a < argc; ++a) {
     const int N = std::atoi(argv[a]);
     const Grid g = make_chebyshev_grid(N);
