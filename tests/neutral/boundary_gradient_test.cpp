@@ -262,7 +262,8 @@ TEST(BoundaryGradient, WideLongWavePointMatchesDifferences) {
 }
 
 // The steep long-wave row just past figure 6's A -> long-wave switch at N = 32 (nubar 0.31,
-// width 40.65; the branch falls 48.5 -> 40.7 over 0.003 in nubar). Session 6 found the
+// width 40.65 on variant 0, 40.6687 on the long-wave variant 1; the branch falls 48.5 -> 40.7
+// over 0.003 in nubar). Session 6 found the
 // gradient's dwidth/de_p = 610 there against 471 from differences of re-solved widths: the
 // gradient's a2 derivatives were Richardson differences with a fixed step of 2e-3 relative,
 // and a2 is far from linear over such steps there (at N = 40, h = 1e-3: da2/de_p 0.4% off,
@@ -273,7 +274,10 @@ TEST(BoundaryGradient, WideLongWavePointMatchesDifferences) {
 TEST(BoundaryGradient, SteepLongWaveRowAfterTheSwitchMatchesDifferences) {
   const std::vector<double> d = check_long_wave(0.31, 40.65, 32, 1e-5, 1e-4);
   ASSERT_EQ(d.size(), 5u);
-  EXPECT_NEAR(d[0], 471, 0.01 * 471);  // e_p: the differences' 471 (docs/validation.md), not 610
+  // e_p: the differences' 474.4976 (not the old gradient's 610). On variant 0 (before the
+  // long-wave variant) they read 471.2349 at its own root, width 40.65302734; on variant 1 the
+  // root is 40.66872620 and the gradient 474.4976176 against differences 474.4976165.
+  EXPECT_NEAR(d[0], 474.4976, 1e-6 * 474.5);
 }
 
 namespace {

@@ -103,9 +103,11 @@ TEST(LongWaveDerivative, PencilDerivativeAgainstMovedPencils) {
 // taken on): class_pencil_derivatives(..., variant 1) against three things that do not share its
 // code path. (1) moved_class_pencil(..., h = 0, variant 1) is long_wave_pencil itself, and
 // differs from the variant-0 symmetric pencil in L0 (the variant took effect: the wall rows).
-// (2) Richardson on the moved pencils of variant 1, to 1e-9 as above. (3) Central differences
-// of long_wave_pencil at base states re-solved at p +- h (Newton, no tangent), h = 1e-4
-// relative: O(h^2) and the solves' tolerance over h, measured below 1e-7; asked 1e-6.
+// (2) Richardson on the moved pencils of variant 1, to 1e-9 as above. (3) Richardson on central
+// differences of long_wave_pencil at base states re-solved at p +- h, p +- h/2 (Newton, no
+// tangent), h = 1e-4 relative. Measured: the central differences off by 1.8e-6 (h) and 4.4e-7
+// (h/2) in L0 for e_p (quadratic: their remainder), Richardson 6e-12; worst Richardson 3.9e-10
+// (L2, e_w); asked 1e-8.
 TEST(LongWaveDerivative, LongWavePencilDerivativeAgainstMovedAndResolvedPencils) {
   const Grid g = make_chebyshev_grid(24);
   PencilCache cache(gc, g);
@@ -140,11 +142,16 @@ TEST(LongWaveDerivative, LongWavePencilDerivativeAgainstMovedAndResolvedPencils)
       q[ks[j]] += hh;
       return c.long_wave_pencil(q).pencil;
     };
-    const Pencil rp = resolved(hr), rm = resolved(-hr);
+    const Pencil rp = resolved(hr), rm = resolved(-hr), rp2 = resolved(hr / 2), rm2 = resolved(-hr / 2);
     const double e0 = ((rp.L0 - rm.L0) / (2 * hr) - d[j].L0).cwiseAbs().maxCoeff() / d[j].L0.cwiseAbs().maxCoeff();
-    const double e2 = ((rp.L2 - rm.L2) / (2 * hr) - d[j].L2).cwiseAbs().maxCoeff() / d[j].L2.cwiseAbs().maxCoeff();
-    std::printf("[ long-wave pencil ] parameter %d: re-solved differences off by %.2e (L0), %.2e (L2)\n", ks[j], e0, e2);
-    EXPECT_LT(e0, 1e-6) << ks[j];
-    EXPECT_LT(e2, 1e-6) << ks[j];
+    const double e0h = ((rp2.L0 - rm2.L0) / hr - d[j].L0).cwiseAbs().maxCoeff() / d[j].L0.cwiseAbs().maxCoeff();
+    auto relr = [&](const auto& exact, const auto& a, const auto& b, const auto& a2, const auto& b2) {
+      const auto fd = (4.0 * (a2 - b2) / hr - (a - b) / (2 * hr)) / 3.0;
+      return (fd - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff();
+    };
+    const double r0 = relr(d[j].L0, rp.L0, rm.L0, rp2.L0, rm2.L0), r2 = relr(d[j].L2, rp.L2, rm.L2, rp2.L2, rm2.L2);
+    std::printf("[ long-wave pencil ] parameter %d: re-solved central differences off by %.2e (h), %.2e (h/2); Richardson %.2e (L0), %.2e (L2)\n", ks[j], e0, e0h, r0, r2);
+    EXPECT_LT(r0, 1e-8) << ks[j];
+    EXPECT_LT(r2, 1e-8) << ks[j];
   }
 }
