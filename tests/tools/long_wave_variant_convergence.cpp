@@ -15,6 +15,7 @@
 #include "neutral/neutral/neutral_curve.hpp"
 #include "neutral/stability/long_wave.hpp"
 #include "neutral/stability/pencil_cache.hpp"
+#include "neutral/stability/spectrum.hpp"
 
 using namespace nc;
 using namespace nc::granular;
@@ -30,6 +31,35 @@ int main(int argc, char** argv) {
   const std::string which = argv[1];
   const GranularChannel v1;
   const Variant0 v0;
+  if (which == "dense") {
+    // The expansion to order 6 against the dense eigenvalue nearest it at small K, both variants.
+    auto p = nc::testing::granular_params(std::atof(argv[2]), std::atof(argv[3]), std::atof(argv[4]));
+    p[kEp] = std::atof(argv[5]);
+    for (int a = 6; a < argc; ++a) {
+      const int N = std::atoi(argv[a]);
+      PencilCache cache(v1, make_chebyshev_grid(N));
+      for (int v = 0; v < 2; ++v) {
+        const Pencil& P = v ? cache.long_wave_pencil(p).pencil : cache.class_pencil(p, Symmetry::Symmetric).pencil;
+        for (const auto& e : long_wave_branches(P, 6)) {
+          if (e.c1 < 6) continue;  // the mass mode's branch
+          std::printf("dense N %d variant %d: c1 %.10f a2 %.6e a4 %.6e a6 %.6e\n", N, v, e.c1, e.a2, e.a4, e.w[6].real());
+          for (double K : {2.5e-4, 5e-4, 1e-3, 2e-3, 4e-3}) {
+            cd series = 0;
+            for (int k = 1; k <= 6; ++k) series += e.w[k] * std::pow(K, k);
+            const auto raw = generalized_eigen(P.L(K), P.B.cast<cd>(), false, false);
+            cd best = HUGE_VAL;
+            for (const auto& x : raw)
+              if (std::abs(x.omega - series) < std::abs(best - series)) best = x.omega;
+            Eigenpair near;
+            const bool ok = eigenpair_near(P.L(K), P.B.cast<cd>(), best, near, 1e-14, 30);
+            std::printf("   K %.1e: QZ Re/K^2 %.8e, shift-invert from it %.8e (%d), series Re/K^2 %.8e\n", K, best.real() / (K * K),
+                        near.omega.real() / (K * K), int(ok), series.real() / (K * K));
+          }
+        }
+      }
+    }
+    return 0;
+  }
   if (which == "a2") {
     auto p = nc::testing::granular_params(std::atof(argv[2]), std::atof(argv[3]), std::atof(argv[4]));
     p[kEp] = std::atof(argv[5]);
