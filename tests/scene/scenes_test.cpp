@@ -624,8 +624,12 @@ TEST(Scenes, SensitivityContinuesTheMostStablePoint) {
   // The largest row estimate of the window's trace (relative in width), at N = 32: a long-wave
   // row just past the switch, where the curve falls by 2500 per unit nubar and N = 32 does not
   // resolve it. It was 0.3479393824 with the expansion on variant 0 (the row at 0.30416, the
-  // switch at 0.30392), 0.3357957978 before the long-wave chord rule.
-  expect_digits(cell(rows[0], "error"), 0.3357958061, "its estimate");
+  // switch at 0.30392), 0.3357957978 before the long-wave chord rule. The row is where LOCA's
+  // step path puts it, and the estimate changes fast along the curve there: it is reproducible
+  // to about 1e-7 only (measured: 0.3357958061 before the closures by series in nu and LOCA's
+  // Jacobian by back-substitution, 0.3357957569 with the series alone, 0.3357957862 with both;
+  // the solved most stable point above unchanged to 1e-9), so 1e-6 relative.
+  EXPECT_NEAR(cell(rows[0], "error"), 0.3357957862, 1e-6 * 0.3357957862) << "its estimate";
   // With variant 0 the window's trace stopped at nubar 0.310181 (width 40.24, "the long-wave
   // branch (a2 = 0) has no neutral point"): there L0's second symmetric null vector, the
   // artefact, had the mass mode's speed (at (0.3102, 40.0), N = 32, both branches c1 3.57091,
