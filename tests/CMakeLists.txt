@@ -21,8 +21,3 @@ if(MPIEXEC_EXECUTABLE)
   add_dependencies(neutral_tests case_ranks_probe)
   target_compile_definitions(neutral_tests PRIVATE NEUTRAL_CASE_RANKS_PROBE="$<TARGET_FILE:case_ranks_probe>")
 endif()
-# Not a test: the A -> long-wave switch traced with the long-wave expansion on wall-row variant
-# 0 and 1 over N (docs/validation.md, "The second null vector of L0").
-add_executable(long_wave_variant_convergence tools/long_wave_variant_convergence.cpp)
-target_link_libraries(long_wave_variant_convergence PRIVATE neutral_problems neutral_engine)
-target_include_directories(long_wave_variant_convergence PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

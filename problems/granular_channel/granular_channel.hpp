@@ -92,11 +92,6 @@ class GranularChannel : public ProblemModel<GranularChannel> {
   // v = 0 at the wall replaces y-momentum (variant 0, continuity kept up to the wall) or
   // continuity (variant 1, y-momentum kept).
   std::vector<std::vector<int>> wall_row_variants() const override { return {{kU, kV, kT}, {kU, kNu, kT}}; }
-  // Variant 0 keeps continuity at both walls: at K = 0 its N + 1 rows act on the N - 1 free v
-  // alone, so they obey two relations, the mass and a grid-scale one, and L0 has two null
-  // vectors in the symmetric class; variant 1 has the mass alone (docs/validation.md, "The
-  // second null vector of L0"; tests/stability/null_vector_test.cpp).
-  int long_wave_variant() const override { return 1; }
   std::vector<std::string> base_fields() const override { return {"u", "nu"}; }
   std::vector<int> base_rows() const override { return {kU, kT}; }
   std::vector<BaseConstraint> base_constraints() const override { return {{kA, kNubar}}; }

@@ -182,9 +182,7 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
   out.parameters = parameters;
   const PdeProblem& problem = cache.problem();
   try {
-    // The mass mode's expansion is on the long-wave variant's pencil (pencil_cache.hpp).
-    const int variant = s == Symmetry::Symmetric ? cache.long_wave_variant() : 0;
-    const Pencil& P = variant ? cache.long_wave_pencil(p).pencil : cache.class_pencil(p, s).pencil;
+    const Pencil& P = cache.class_pencil(p, s).pencil;
     Eigen::VectorXcd guess = q0;
     int null_dimension = 0;
     if (guess.size() == 0) {
@@ -202,7 +200,7 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
     // pencils' derivatives, forward mode through the expansion with its one LU).
     std::vector<int> ks = {mu};
     ks.insert(ks.end(), parameters.begin(), parameters.end());
-    const std::vector<Pencil> dP = cache.class_pencil_derivatives(p, s, ks, variant);
+    const std::vector<Pencil> dP = cache.class_pencil_derivatives(p, s, ks);
     std::vector<double> da2;
     for (const Pencil& d : dP) da2.push_back(series.derivative(d).at(2).real());
     for (size_t j = 1; j < da2.size(); ++j) out.dmu_dp.push_back(-da2[j] / da2[0]);

@@ -26,7 +26,7 @@ LongWaveAdapter::Memo& LongWaveAdapter::expansion_at(const std::vector<double>& 
   m.da2.clear();
   LongWaveState s = state_;
   std::shared_ptr<const LongWaveSeries> series;
-  const bool ok = s.series_from(anchor_, cache_.long_wave_pencil(q).pencil, series);
+  const bool ok = s.series_from(anchor_, cache_.class_pencil(q, Symmetry::Symmetric).pencil, series);
   m.series = ok ? series : nullptr;
   m.state = s;
   m.q = q;
@@ -95,7 +95,7 @@ bool LongWaveAdapter::parameter_derivatives(const Eigen::VectorXd& x, const std:
     for (int k : ks)
       if (!m.da2.count(k)) missing.push_back(k);
     if (!missing.empty()) {
-      const std::vector<Pencil> dP = cache_.class_pencil_derivatives(q, Symmetry::Symmetric, missing, cache_.long_wave_variant());
+      const std::vector<Pencil> dP = cache_.class_pencil_derivatives(q, Symmetry::Symmetric, missing);
       for (size_t j = 0; j < missing.size(); ++j) m.da2[missing[j]] = m.series->derivative(dP[j], 2).at(2).real();
     }
     d.clear();

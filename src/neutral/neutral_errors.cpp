@@ -153,7 +153,7 @@ CheckedPoint NeutralPointChecker::long_wave(int branch, const std::vector<double
     } restore{q0, q0_before, out.converged};
     if (q0.size() == 0) {
       // The branch of the expansion with the row's kinematic wave speed.
-      const auto all = long_wave_branches(cache_->long_wave_pencil(q).pencil, 2);
+      const auto all = long_wave_branches(cache_->class_pencil(q, Symmetry::Symmetric).pencil, 2);
       double best = HUGE_VAL;
       for (const auto& e : all)
         if (std::abs(e.c1 - c1) < best) best = std::abs(e.c1 - c1), q0 = e.q[0];
@@ -164,11 +164,11 @@ CheckedPoint NeutralPointChecker::long_wave(int branch, const std::vector<double
     // leaves 5e-3 of the step, and the quadratic term 1e-12.
     for (int it = 0; it < 12; ++it) {
       q[k] = v;
-      const LongWaveExpansion e = long_wave_expansion(cache_->long_wave_pencil(q).pencil, 4, &q0);
+      const LongWaveExpansion e = long_wave_expansion(cache_->class_pencil(q, Symmetry::Symmetric).pencil, 4, &q0);
       q0 = e.q[0];
       const double h = 1e-7 * std::max(1.0, std::abs(v));
       const LongWaveExpansion eh =
-          long_wave_expansion(cache_->moved_class_pencil(q, Symmetry::Symmetric, k, h, cache_->long_wave_variant()).pencil, 2, &q0);
+          long_wave_expansion(cache_->moved_class_pencil(q, Symmetry::Symmetric, k, h).pencil, 2, &q0);
       const double d = (eh.a2 - e.a2) / h;
       last = e.a2;
       if (!(std::isfinite(d) && d != 0)) break;

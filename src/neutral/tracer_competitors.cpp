@@ -132,7 +132,7 @@ Competitor Tracer::long_wave_competitor(const std::vector<double>& p) {
   if (!nearest_eigenpair(pt.dispersion().pencil(Symmetry::Symmetric).pencil, K, mass->omega, e))
     throw SolveError("no mass mode at K = 0.001");
   c.lw.q0 = e.right;
-  c.value = c.lw.expand(cache_->long_wave_pencil(p).pencil).a2;
+  c.value = c.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a2;
   return c;
 }
 
@@ -178,7 +178,7 @@ bool Tracer::evaluate_once(Competitor& c, const std::vector<double>& p) {
     try {
       LongWaveExpansion e;
       LongWaveState s;
-      if (!s.expand_from(c.lw, cache_->long_wave_pencil(p).pencil, e) || !std::isfinite(e.a2)) return false;
+      if (!s.expand_from(c.lw, cp.pencil, e) || !std::isfinite(e.a2)) return false;
       c.lw = s;
       c.value = e.a2;
       c.p = p;

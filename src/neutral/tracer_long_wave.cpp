@@ -25,8 +25,7 @@ bool Tracer::trace_long_wave_to(double end) {
   double slope = long_wave_slope(along_, br_.z(2), &a2_mu);
   if (a2_mu < 0) {
     // a2 > 0 just below the row: long waves grow in narrower channels, so the row is no
-    // boundary (e_w = 1, e_p = 0.93, N = 40: at the A -> long-wave crossing 0.305014 / 51.68,
-    // 0.304959 / 51.66 with the expansion on wall-row variant 0,
+    // boundary (e_w = 1, e_p = 0.93, N = 40: at the A -> long-wave crossing 0.304959 / 51.66,
     // the brute force finds S modes near K = 0.03 growing at nubar 0.31 from width 36 to 50;
     // a2 = 0 folds there, and the boundary drops to its lower root, about 30 at 0.31).
     std::ostringstream m;

@@ -151,7 +151,7 @@ bool Tracer::switch_between(double a0, const Eigen::Vector3d& z0, double a1, con
 bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, const Eigen::Vector3d& z1) {
   auto a4_at = [&](double a, Eigen::Vector3d& z, std::string& why) {
     if (!neutral_point(br_, a, z, &why)) return static_cast<double>(NAN);
-    return br_.lw.expand(cache_->long_wave_pencil(at(a, z(2))).pencil).a4;
+    return br_.lw.expand(cache_->class_pencil(at(a, z(2)), Symmetry::Symmetric).pencil).a4;
   };
   std::string why;
   Eigen::Vector3d zl = z0, zh = z1;
@@ -191,7 +191,7 @@ bool Tracer::hump_leaves_zero(double a0, const Eigen::Vector3d& z0, double a1, c
   }
   const auto p1 = at(a1, z1n(2));
   const ClassPencil& cp = cache_->class_pencil(p1, Symmetry::Symmetric);
-  const LongWaveExpansion e = br_.lw.expand(cache_->long_wave_pencil(p1).pencil);
+  const LongWaveExpansion e = br_.lw.expand(cp.pencil);
   FollowedMode best;
   double top = -HUGE_VAL;
   for (double K : {0.02, 0.05, 0.1, 0.2, 0.4}) {

@@ -167,17 +167,6 @@ const ClassPencil& PencilCache::class_pencil(const std::vector<double>& p, Symme
   return *c;
 }
 
-const ClassPencil& PencilCache::long_wave_pencil(const std::vector<double>& p) {
-  const int variant = long_wave_variant();
-  if (variant == 0) return class_pencil(p, Symmetry::Symmetric);
-  Entry& e = at(p);
-  if (!e.long_wave) {
-    const NodeLinearization nodes = linearize_nodes(system_, e.state, variant, class_first_node(problem_, system_.grid().N));
-    e.long_wave = std::make_unique<ClassPencil>(build_class_pencil(nodes, problem_, system_.grid(), Symmetry::Symmetric));
-  }
-  return *e.long_wave;
-}
-
 Eigen::VectorXd PencilCache::tangent(const std::vector<double>& p, int k) {
   Entry& e = at(p);
   Derivatives& d = factored(system_, e.state, *e.derivatives);
@@ -185,8 +174,7 @@ Eigen::VectorXd PencilCache::tangent(const std::vector<double>& p, int k) {
   return d.lu.solve(-d.dfdp.col(k));
 }
 
-std::vector<Pencil> PencilCache::class_pencil_derivatives(const std::vector<double>& p, Symmetry s, const std::vector<int>& ks,
-                                                          int variant) {
+std::vector<Pencil> PencilCache::class_pencil_derivatives(const std::vector<double>& p, Symmetry s, const std::vector<int>& ks) {
   std::vector<Pencil> out;
   const int first = class_first_node(problem_, system_.grid().N);
   // At most kMaxTangents directions per pass over the nodes.
@@ -194,20 +182,20 @@ std::vector<Pencil> PencilCache::class_pencil_derivatives(const std::vector<doub
     const std::vector<int> part(ks.begin() + start, ks.begin() + std::min(ks.size(), start + kMaxTangents));
     std::vector<Eigen::VectorXd> dx;
     for (int k : part) dx.push_back(tangent(p, k));
-    const NodeTangents nodes = linearize_nodes_along(system_, at(p).state, dx, part, variant, first);
+    const NodeTangents nodes = linearize_nodes_along(system_, at(p).state, dx, part, 0, first);
     for (const NodeLinearization& d : nodes.along) out.push_back(build_class_pencil(d, problem_, system_.grid(), s).pencil);
   }
   return out;
 }
 
-ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h, int variant) {
+ClassPencil PencilCache::moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h) {
   const Eigen::VectorXd t = tangent(p, k);
   const BaseState& st = at(p).state;
   BaseState moved = st;
   moved.x = st.x + h * t;
   moved.p[k] += h;
   moved.p = system_.with_unknowns(moved.x, moved.p);
-  return build_class_pencil(linearize_nodes(system_, moved, variant, class_first_node(problem_, system_.grid().N)), problem_, system_.grid(), s);
+  return build_class_pencil(linearize_nodes(system_, moved, 0, class_first_node(problem_, system_.grid().N)), problem_, system_.grid(), s);
 }
 
 }  // namespace nc

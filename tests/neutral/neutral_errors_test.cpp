@@ -82,10 +82,7 @@ TEST(NeutralErrors, CriticalWidthFd4N80PointAWall097) {
 // The long-wave row where figure 6's A branch hands over to the long-wave branch (nubar
 // 0.3044402832, width 62.20158181 at N = 64, docs/validation.md): there the a2 = 0 curve is
 // steep in the width (it falls to 34.9 by nubar 0.3144), so the width at fixed nubar is
-// sensitive, and figure 6's largest estimate (2.9e-5) is this row's. Against N = 128. With the
-// long-wave expansion on wall-row variant 1 (this nubar is variant 0's switch, 6.2e-8 past
-// variant 1's): N = 64 62.2009088, 128 62.2024793, estimate 5.05e-5, true 2.52e-5 (variant 0:
-// 62.2015821, 62.2024793, 2.9e-5, 1.4e-5; docs/accuracy.md).
+// sensitive, and figure 6's largest estimate (2.9e-5) is this row's. Against N = 128.
 TEST(NeutralErrors, LongWaveRowAtTheSwitchBoundsItsTrueError) {
   const std::vector<double> p = nc::testing::granular_params(0.3044402832, 62.20158181, 0.5);
   const Grid g64 = make_chebyshev_grid(64);

@@ -61,7 +61,7 @@ const BranchSwitch* one_switch(const NeutralCurve& curve) {
 }  // namespace
 
 // Case 2 of the brief (e_w = 1, e_p = 0.93, N = 40), from nubar 0.29 to 0.35. After the
-// A -> long-wave switch at 0.304959 (width 51.6643 then, as in the trace from 0.05) the long-wave
+// A -> long-wave switch at 0.304959 (width 51.6643, as in the trace from 0.05) the long-wave
 // step to 0.314959 took a Newton step in ln(width) to width 8e-10, solved a base state there,
 // and every later warm start began from it. With its iterates held within half the guess's
 // width and on the branch of L0's null space it started on, the step shows what is there: a2
@@ -72,11 +72,7 @@ const BranchSwitch* one_switch(const NeutralCurve& curve) {
 // converged on L0's other null vector: kinematic speed 3.87 for the mass mode's 8.2, width
 // 48.99 at 0.30996). N = 40 is too coarse here: at N = 48 a2 rises with the width at the
 // switch (0.304355 / 51.303) and the long-wave branch falls steeply from it (38.66 at 0.30685),
-// traced to the end by the family test. The switch is the tracer's own with the long-wave
-// expansion on wall-row variant 1 (0.3050141, 51.6792); on variant 0 (before) it was 0.3049593,
-// 51.6643. The variants' switches converge together (tests/tools/long_wave_variant_convergence
-// ew1): 0.0149 apart in width at N = 40 (4% of N = 40's own error, 0.36 against N = 48), 1.2e-4
-// at N = 48 (51.303427 / 51.303302), the stop's reason (da2/dwidth -0.01936 / -0.01935) the same.
+// traced to the end by the family test.
 TEST(TracerRobustness, LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelowIt) {
   const Traced t = traced(40, 0.29, 0.35, 1.0, 0.93);
   const NeutralCurve& curve = t.curve;
@@ -86,8 +82,8 @@ TEST(TracerRobustness, LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelo
   const BranchSwitch& sw = curve.switches[0];
   EXPECT_EQ(sw.from_symmetry, Symmetry::Antisymmetric);
   EXPECT_TRUE(sw.long_wave_to);
-  EXPECT_NEAR(sw.along, 0.3050141, 2e-6);
-  EXPECT_NEAR(sw.mu, 51.6792, 1e-3);
+  EXPECT_NEAR(sw.along, 0.304959, 2e-6);
+  EXPECT_NEAR(sw.mu, 51.6643, 1e-3);
   EXPECT_LE(curve.points.back().along, sw.along + 1e-12);
   auto q = t.p;
   q[kNubar] = 0.31;
@@ -99,15 +95,10 @@ TEST(TracerRobustness, LongWaveBranchAtTheElasticWallStopsWhereLongWavesGrowBelo
 // row (0.303919, 59.7488): on the check grid N = 48 the long-wave curve at that nubar has no
 // root near it (a2 < 0 at every width from 55 to 90: the check grid's switch lies at larger
 // nubar, and the long-wave curve leaves it nearly vertically). The row's error is now taken at
-// its width (the check grid's root in nubar, times the row's slope). Traced from 0.295 to 0.31,
-// the estimates complete, and the switch's estimate is not smaller than its true error: against
-// figure 6's switch at N = 64 (0.3044402, 62.20156, docs/validation.md) N = 32's width is 4.0%
-// low. The switch is the tracer's own with the long-wave expansion on wall-row variant 1
-// (0.3035393, 59.6875); on variant 0 (before) it was 0.3039194, 59.7488. The two variants are
-// two discretizations of the same a2, and their switches converge together
-// (tests/tools/long_wave_variant_convergence fig6): width 59.74877 / 59.68751 at N = 32 (0.061
-// apart, 2.5% of N = 32's own error 2.5), 62.20595 / 62.20786 at N = 48 (1.9e-3), 62.201582 /
-// 62.201563 at N = 64 (1.9e-5).
+// its width (the check grid's root in nubar, times the row's slope). Traced from 0.295 to 0.31
+// (the same switch as from 0.05: 0.303919, 59.7488), the estimates complete, and the switch's
+// estimate is not smaller than its true error: against figure 6's switch at N = 64 (0.3044403,
+// 62.20158, docs/validation.md) N = 32's width is 3.9% low.
 TEST(TracerRobustness, ErrorEstimateAtASteepLongWaveSwitchRow) {
   const Traced t = traced(32, 0.295, 0.31, 0.5, 0.95);
   const NeutralCurve& curve = t.curve;
@@ -115,11 +106,11 @@ TEST(TracerRobustness, ErrorEstimateAtASteepLongWaveSwitchRow) {
   ASSERT_TRUE(s);
   const BranchSwitch& sw = *s;
   EXPECT_TRUE(sw.long_wave_to);
-  EXPECT_NEAR(sw.along, 0.3035393, 2e-6);
-  EXPECT_NEAR(sw.mu, 59.6875, 1e-3);
+  EXPECT_NEAR(sw.along, 0.303919, 2e-6);
+  EXPECT_NEAR(sw.mu, 59.7488, 1e-3);
   CurveErrors e;
   ASSERT_NO_THROW(e = estimate_curve_errors(problem, t.g, t.p, t.o, curve));
-  const double true_error = std::abs(sw.mu - 62.20156) / 62.20156;
+  const double true_error = std::abs(sw.mu - 62.20158) / 62.20158;
   std::cout << "N = 32 switch width " << sw.mu << ": estimate " << e.switches[0] << ", true " << true_error << "\n";
   for (size_t i = 0; i < curve.points.size(); ++i) EXPECT_TRUE(std::isfinite(e.rows[i])) << "row " << i;
   EXPECT_GE(e.switches[0], true_error);

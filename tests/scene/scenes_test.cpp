@@ -603,15 +603,9 @@ TEST(Scenes, SensitivityFamilies) {
 // sensitivity.yaml reduced as above but with the most stable point continued (sensitivity.steps
 // = 2 over e_p = 0.95 and 1; e_w's one value 0.5 is one point; near nubar 0.3 in windows of
 // -+0.03, mu_max 60, no gradient): at e_p = 0.95 (and e_w = 0.5, the same curve) the maximum
-// is the switch at nubar 0.3035392700, width 59.68750894 (estimate 0.336 at N = 32); at
-// e_p = 1 no boundary below width 60 (stable, largest growth there -1.12197e-3). Stored from
-// main at 8322e97, before the continuation became an engine call (most_stable.hpp), with the
-// long-wave expansion on wall-row variant 0; the long-wave variant (1) moved them: the A ->
-// long-wave switch at N = 32 from 0.3039193804 / 59.74877306 to 0.3035392700 / 59.68750894,
-// within N = 32's own error (2.5 in width against N = 64's 62.20156; the variants' switches
-// 0.061 apart at N = 32, 1.9e-3 at 48, 1.9e-5 at 64: TracerRobustness.ErrorEstimateAtASteep...),
-// and with it the e_p = 1 window (centred on the e_p = 0.95 maximum), whose three dominant
-// growths at width 60 gave -1.1215437e-3 before.
+// is the switch at nubar 0.3039193804, width 59.74877306 (estimate 0.336 at N = 32); at
+// e_p = 1 no boundary below width 60 (stable, largest growth there -1.1215e-3). Stored from
+// main at 8322e97, before the continuation became an engine call (most_stable.hpp).
 TEST(Scenes, SensitivityContinuesTheMostStablePoint) {
   const fs::path out = run_scene("sensitivity", "--set neutral.mu_max=60 --set sensitivity.steps=2 --set sensitivity.near=0.3 "
                                                 "--set sensitivity.window=0.03 --set sensitivity.gradient=false");
@@ -619,30 +613,29 @@ TEST(Scenes, SensitivityContinuesTheMostStablePoint) {
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].at("kind"), "switch");
   EXPECT_EQ(rows[2].at("parameter") + rows[2].at("kind") + rows[2].at("width"), "e_wswitch" + rows[0].at("width"));
-  expect_digits(cell(rows[0], "nubar"), 0.30353927, "most stable nubar at e_p = 0.95");
-  expect_digits(cell(rows[0], "width"), 59.68750894, "most stable width at e_p = 0.95");
-  // The largest row estimate of the window's trace (relative in width), at N = 32: a long-wave
-  // row just past the switch, where the curve falls by 2500 per unit nubar and N = 32 does not
-  // resolve it. It was 0.3479393824 with the expansion on variant 0 (the row at 0.30416, the
-  // switch at 0.30392), 0.3357957978 before the long-wave chord rule. The row is where LOCA's
-  // step path puts it, and the estimate changes fast along the curve there: it is reproducible
-  // to about 1e-7 only (measured: 0.3357958061 before the closures by series in nu and LOCA's
-  // Jacobian by back-substitution, 0.3357957569 with the series alone, 0.3357957862 with both;
-  // the solved most stable point above unchanged to 1e-9), so 1e-6 relative.
-  EXPECT_NEAR(cell(rows[0], "error"), 0.3357957862, 1e-6 * 0.3357957862) << "its estimate";
-  // With variant 0 the window's trace stopped at nubar 0.310181 (width 40.24, "the long-wave
-  // branch (a2 = 0) has no neutral point"): there L0's second symmetric null vector, the
-  // artefact, had the mass mode's speed (at (0.3102, 40.0), N = 32, both branches c1 3.57091,
-  // a2 -0.09266: a degenerate expansion). On variant 1 the mass mode is L0's only one (c1
-  // 3.57511 there, 3.57505 at N = 48) and the window is traced to its end (64 rows).
-  EXPECT_EQ(read_json(out / "summary.json")["most_stable"][0].value("stopped", ""), "");
+  expect_digits(cell(rows[0], "nubar"), 0.3039193804, "most stable nubar at e_p = 0.95");
+  expect_digits(cell(rows[0], "width"), 59.74877306, "most stable width at e_p = 0.95");
+  // The largest row estimate of the window's trace (relative in width), at N = 32: the long-wave
+  // row at nubar 0.30416 just past the switch, where the curve falls by 2500 per unit nubar and
+  // N = 32 does not resolve it (N = 48 and 64 give 2e-4 and 1e-7 there). It was 0.3357957978
+  // before the long-wave chord rule (tracer_long_wave.cpp) added rows off the switch. The row
+  // is where LOCA's step path puts it, and the estimate changes fast along the curve there: it
+  // is reproducible to about 1e-7 only (measured: 0.3479393824 before the closures by series in
+  // nu and LOCA's Jacobian by back-substitution, 0.3479393831 with both; on the long-wave
+  // variant, branch nullvec2, 0.3357958061 / 0.3357957569 / 0.3357957862 across the same two
+  // changes; the solved most stable point unchanged to 1e-9), so 1e-6 relative.
+  EXPECT_NEAR(cell(rows[0], "error"), 0.3479393831, 1e-6 * 0.3479393831) << "its estimate";
+  // At N = 32 the long-wave expansion degenerates near nubar 0.3102 (a4 not finite; at N = 48
+  // and 64 the curve is smooth there): the window's trace stops and says so, the most stable
+  // point, before it, is kept.
+  EXPECT_NE(read_json(out / "summary.json")["most_stable"][0].value("stopped", "").find("long-wave branch"), std::string::npos);
   EXPECT_EQ(rows[1].at("kind"), "stable");
   EXPECT_EQ(rows[1].at("width"), "");
   const nlohmann::json j = read_json(out / "summary.json");
   ASSERT_EQ(j["most_stable"].size(), 3u);
-  expect_digits(j["most_stable"][0]["width"].get<double>(), 59.6875089403987, "summary width at e_p = 0.95");
+  expect_digits(j["most_stable"][0]["width"].get<double>(), 59.748773059553876, "summary width at e_p = 0.95");
   EXPECT_TRUE(j["most_stable"][1]["stable_below_mu_max"].get<bool>());
-  expect_digits(j["most_stable"][1]["largest_growth_at_mu_max"].get<double>(), -0.0011219681437066014, "growth at e_p = 1");
+  expect_digits(j["most_stable"][1]["largest_growth_at_mu_max"].get<double>(), -0.0011215436910999347, "growth at e_p = 1");
 }
 
 TEST(Scenes, ToleranceChoosesNForSweepDispersionAndCriticalPoint) {

@@ -108,11 +108,6 @@ class PdeProblem {
   // different PDE row at the wall. The physical spectrum does not depend on that choice; a
   // mode that does is spurious (DispersionRelation compares them).
   virtual std::vector<std::vector<int>> wall_row_variants() const { return {wall_rows()}; }
-  // The variant whose K = 0 operator has only the continuous problem's null vectors, on which
-  // the long-wave expansion (long_wave.hpp) is taken. A placement can add conserved quantities
-  // of its own (more wall rows of a first-order equation than unknowns it acts on): each is a
-  // spurious null vector of L0 whose branch meets the physical one's where their speeds do.
-  virtual int long_wave_variant() const { return 0; }
   virtual void wall(int side, const double* p, const Jet<double>* q, double* r) const = 0;
   virtual void wall(int side, const Fad* p, const Jet<Fad>* q, Fad* r) const = 0;
   virtual void wall(int side, const TangentFad* p, const Jet<TangentFad>* q, TangentFad* r) const = 0;

@@ -32,8 +32,6 @@ class PencilCache {
     BaseState state;
     NodeLinearization nodes;  // the AD coefficients at nodes N/2..N: read through class_pencil
     std::unique_ptr<ClassPencil> classes[2];
-    // The long-wave pencil (long_wave_pencil) when the problem's long_wave_variant() is not 0.
-    std::unique_ptr<ClassPencil> long_wave;
     std::shared_ptr<Derivatives> derivatives;  // shared with the warm start while it is this state
   };
   // The base state and pencil at p; throws SolveError outside the parameters' ranges (at once,
@@ -44,20 +42,14 @@ class PencilCache {
   // state is solved warm from it.
   void insert(const BaseState& state);
   const ClassPencil& class_pencil(const std::vector<double>& p, Symmetry s);
-  // The symmetric class pencil with the wall rows of the problem's long_wave_variant(): the
-  // one the mass mode's long-wave expansion is taken on (the same as class_pencil(p, S) for
-  // variant 0). Spectra at finite K stay on class_pencil.
-  const ClassPencil& long_wave_pencil(const std::vector<double>& p);
-  int long_wave_variant() const { return problem_.long_wave_variant(); }
   // The class pencil of the base state moved along its tangent dx/dp_k = -F_x^-1 F_p_k
-  // (implicit function theorem: AD and one LU at p) by h in parameter k (wall-row variant as given).
-  ClassPencil moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h, int variant = 0);
+  // (implicit function theorem: AD and one LU at p) by h in parameter k.
+  ClassPencil moved_class_pencil(const std::vector<double>& p, Symmetry s, int k, double h);
   Eigen::VectorXd tangent(const std::vector<double>& p, int k);
   // The exact derivatives of class_pencil(p, s) along the base tangents in parameters ks (in
   // that order): d/dh class_pencil of (x + h dx/dp_k, p + h e_k) at h = 0, by second-order AD
   // (linearize_nodes_along), no difference step.
-  std::vector<Pencil> class_pencil_derivatives(const std::vector<double>& p, Symmetry s, const std::vector<int>& ks,
-                                               int variant = 0);
+  std::vector<Pencil> class_pencil_derivatives(const std::vector<double>& p, Symmetry s, const std::vector<int>& ks);
 
   const BaseSystem& system() const { return system_; }
   const PdeProblem& problem() const { return problem_; }
