@@ -26,7 +26,7 @@ enum Param { kA = 0, kWidth, kNubar, kEp, kPhi, kAlpha, kNuM, kEw, kNumParams };
 enum Field { kU = 0, kV, kNu, kT, kNumFields };
 
 // The dimensionless functions of table 1 at one point: T is a jet in (X, Y) (Jet<S>) or a
-// series in nu (Taylor<V>), C the scalar of the material parameters.
+// series in nu (Taylor<V>).
 template <class T>
 struct ClosureSet {
   T g0, f1, f2, f3, f4, f5, f6, f7, f8;
@@ -34,6 +34,8 @@ struct ClosureSet {
 template <class S>
 using Closures = ClosureSet<Jet<S>>;
 
+// Table 1 written once: nu of type T, the material parameters p of scalar type C (S for
+// jets, its value type V for series).
 template <class T, class C>
 ClosureSet<T> closure_functions(const C* p, const T& nu) {
   const C eta = (C(1) + p[kEp]) / C(2);
