@@ -17,6 +17,12 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(LAPACK REQUIRED)
+# Dense LU factorisations (Eigen's PartialPivLU, the largest cost of a trace) through LAPACKE
+# into OpenBLAS, about 2x Eigen's own kernels at the pencils' sizes (docs/performance.md). The
+# pthread variant, pinned by path: the serial one has no locks, and the tool calls LAPACK from
+# several threads at once; OpenBLAS's own threads are set to one (src/core/dense_kernels.cpp).
+find_library(OPENBLAS_LIBRARY openblas PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-pthread NO_DEFAULT_PATH REQUIRED)
+find_library(LAPACKE_LIBRARY lapacke REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)   # Debian builds Trilinos with Open MPI
 # SuiteSparse UMFPACK (libsuitesparse-dev) for the sparse shift-invert eigensolver.
 find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -30,11 +36,14 @@ add_compile_definitions("SACADO_INLINE_FUNCTION=inline __attribute__((always_inl
 
 # The engine: knows nothing of any particular physics.
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER ENGINE_SOURCES EXCLUDE REGEX "src/app/")
+list(FILTER ENGINE_SOURCES EXCLUDE REGEX "src/app/|src/core/dense_kernels.cpp")
 add_library(neutral_engine STATIC ${ENGINE_SOURCES})
+# Compiled into each program that links the engine (an initialiser a static library would drop).
+target_sources(neutral_engine INTERFACE ${CMAKE_SOURCE_DIR}/src/core/dense_kernels.cpp)
+target_compile_definitions(neutral_engine PUBLIC EIGEN_USE_LAPACKE_STRICT)
 target_include_directories(neutral_engine PUBLIC include)
 target_include_directories(neutral_engine SYSTEM PUBLIC ${NOX_INCLUDE_DIRS} ${UMFPACK_INCLUDE_DIR})
-target_link_libraries(neutral_engine PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+target_link_libraries(neutral_engine PUBLIC ${OPENBLAS_LIBRARY} ${LAPACKE_LIBRARY} Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   trilinos_localapack trilinos_loca trilinos_noxlapack trilinos_nox trilinos_teuchoscore
   trilinos_teuchosparameterlist MPI::MPI_CXX Threads::Threads ${UMFPACK_LIBRARY} ${LAPACK_LIBRARIES})
 target_compile_options(neutral_engine PRIVATE ${NEUTRAL_WARNINGS})

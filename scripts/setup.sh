@@ -10,6 +10,7 @@ PACKAGES=(
   libscotch-dev libptscotch-dev       # libraries NOX's CMake targets link against
   libopenmpi-dev openmpi-bin          # MPI (Trilinos is built with it); mpirun spreads a scene's cases
   libeigen3-dev                       # dense and sparse linear algebra
+  libopenblas-pthread-dev liblapacke-dev  # dense LU through LAPACKE into OpenBLAS (CMakeLists.txt)
   libsuitesparse-dev                  # sparse LU (UMFPACK)
   libyaml-cpp-dev                     # scene files
   nlohmann-json3-dev                  # summary.json

@@ -395,23 +395,45 @@ std::vector<std::string> OutputDir::written() const {
   return out;
 }
 
+// The signal's number, from its handler to the thread that stops the run.
+int signal_pipe[2] = {-1, -1};
+extern "C" void forward_signal(int sig) {
+  const int saved = errno;
+  const unsigned char b = static_cast<unsigned char>(sig);
+  if (::write(signal_pipe[1], &b, 1) < 0) {
+  }
+  errno = saved;
+}
+
 void install_signal_handlers() {
   static bool installed = false;
   if (installed) return;
   installed = true;
-  // A SIGTERM or SIGINT ignored by whoever started us (a shell's background job) is taken
-  // all the same; an ignored SIGHUP (nohup) stays ignored.
-  ::signal(SIGTERM, SIG_DFL);
-  ::signal(SIGINT, SIG_DFL);
-  sigset_t set;
-  sigemptyset(&set);
-  for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&set, s);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A handler, not a blocked mask and sigwait: threads that libraries start before main
+  // (OpenBLAS's) have the signals unblocked, and a SIGTERM delivered to one of them under the
+  // default action killed the run with nothing cleaned up. The handler runs on whichever thread
+  // the signal reaches and only writes its number to a pipe (async-signal-safe). A SIGTERM or
+  // SIGINT ignored by whoever started us (a shell's background job) is taken all the same; an
+  // ignored SIGHUP (nohup) stays ignored.
+  if (::pipe(signal_pipe) != 0) throw std::runtime_error(std::string("signal pipe: ") + std::strerror(errno));
+  ::fcntl(signal_pipe[0], F_SETFD, FD_CLOEXEC);
+  ::fcntl(signal_pipe[1], F_SETFD, FD_CLOEXEC);
+  struct sigaction sa {};
+  sa.sa_handler = forward_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  for (int s : {SIGTERM, SIGINT, SIGHUP}) {
+    struct sigaction old {};
+    ::sigaction(s, nullptr, &old);
+    if (s == SIGHUP && old.sa_handler == SIG_IGN) continue;
+    ::sigaction(s, &sa, nullptr);
+  }
   live();
-  std::thread([set] {
-    int sig = 0;
-    while (sigwait(&set, &sig) != 0) {
+  std::thread([] {
+    unsigned char b = 0;
+    while (::read(signal_pipe[0], &b, 1) != 1) {
     }
+    const int sig = b;
     Live& l = live();
     l.mutex.lock();  // kept: no write, plot or commit starts after this
     if (l.child > 0) {

@@ -5,14 +5,11 @@
 #include <cmath>
 #include <stdexcept>
 
-extern "C" void zgeev_(const char* jobvl, const char* jobvr, const int* n, std::complex<double>* a, const int* lda,
-                       std::complex<double>* w, std::complex<double>* vl, const int* ldvl, std::complex<double>* vr,
-                       const int* ldvr, std::complex<double>* work, const int* lwork, double* rwork, int* info, size_t,
-                       size_t);
-extern "C" void zggev_(const char* jobvl, const char* jobvr, const int* n, std::complex<double>* a, const int* lda,
-                       std::complex<double>* b, const int* ldb, std::complex<double>* alpha, std::complex<double>* beta,
-                       std::complex<double>* vl, const int* ldvl, std::complex<double>* vr, const int* ldvr,
-                       std::complex<double>* work, const int* lwork, double* rwork, int* info, size_t, size_t);
+// LAPACK through LAPACKE (Eigen's declarations, EIGEN_USE_LAPACKE_STRICT): it passes the
+// Fortran character lengths as the library was built to take them.
+namespace {
+lapack_complex_double* lc(std::complex<double>* z) { return reinterpret_cast<lapack_complex_double*>(z); }
+}  // namespace
 
 namespace nc {
 namespace {
@@ -63,10 +60,12 @@ bool reduced_eigenvalues(const Eigen::MatrixXcd& A, const Eigen::MatrixXcd& B, s
   Eigen::VectorXcd w(nd);
   cd wq, none;
   Eigen::VectorXd rwork(2 * nd);
-  zgeev_("N", "N", &nd, M.data(), &nd, w.data(), &none, &one, &none, &one, &wq, &lwork, rwork.data(), &info, 1, 1);
+  info = LAPACKE_zgeev_work(LAPACK_COL_MAJOR, 'N', 'N', nd, lc(M.data()), nd, lc(w.data()), lc(&none), one, lc(&none), one, lc(&wq),
+                            lwork, rwork.data());
   lwork = static_cast<int>(wq.real());
   Eigen::VectorXcd work(lwork);
-  zgeev_("N", "N", &nd, M.data(), &nd, w.data(), &none, &one, &none, &one, work.data(), &lwork, rwork.data(), &info, 1, 1);
+  info = LAPACKE_zgeev_work(LAPACK_COL_MAJOR, 'N', 'N', nd, lc(M.data()), nd, lc(w.data()), lc(&none), one, lc(&none), one,
+                            lc(work.data()), lwork, rwork.data());
   if (info != 0) return false;
   out.clear();
   for (int k = 0; k < nd; ++k) {
@@ -100,12 +99,12 @@ std::vector<Eigenpair> generalized_eigen(const Eigen::MatrixXcd& A0, const Eigen
   int info = 0, lwork = -1;
   std::complex<double> wq;
   Eigen::VectorXd rwork(8 * n);
-  zggev_(&jl, &jr, &n, A.data(), &n, B.data(), &n, alpha.data(), beta.data(), VL.data(), &ldvl, VR.data(), &ldvr, &wq,
-         &lwork, rwork.data(), &info, 1, 1);
+  info = LAPACKE_zggev_work(LAPACK_COL_MAJOR, jl, jr, n, lc(A.data()), n, lc(B.data()), n, lc(alpha.data()), lc(beta.data()),
+                            lc(VL.data()), ldvl, lc(VR.data()), ldvr, lc(&wq), lwork, rwork.data());
   lwork = static_cast<int>(wq.real());
   Eigen::VectorXcd work(lwork);
-  zggev_(&jl, &jr, &n, A.data(), &n, B.data(), &n, alpha.data(), beta.data(), VL.data(), &ldvl, VR.data(), &ldvr,
-         work.data(), &lwork, rwork.data(), &info, 1, 1);
+  info = LAPACKE_zggev_work(LAPACK_COL_MAJOR, jl, jr, n, lc(A.data()), n, lc(B.data()), n, lc(alpha.data()), lc(beta.data()),
+                            lc(VL.data()), ldvl, lc(VR.data()), ldvr, lc(work.data()), lwork, rwork.data());
   if (info != 0) throw std::runtime_error("zggev failed, info = " + std::to_string(info));
   std::vector<Eigenpair> out;
   for (int k = 0; k < n; ++k) {

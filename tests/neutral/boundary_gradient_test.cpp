@@ -195,7 +195,9 @@ double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, con
 // differences of a2 = 0 widths re-solved at p +- h; measured dwidth/de_p = 216.7497,
 // dwidth/de_w = -2.56994, the differences agreeing to 3e-8.
 // Checks the long-wave gradient at (nubar, width guess) against the differences; returns it.
-std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3, double tolerance = 1e-5) {
+// phi_step: the differences' step in phi' (times fd_step): the width feels phi' least.
+std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3, double tolerance = 1e-5,
+                                    double phi_step = 1) {
   const Grid g = make_chebyshev_grid(N);
   PencilCache cache(problem, g);
   auto p = granular_params(nubar, width, 0.5);
@@ -220,7 +222,7 @@ std::vector<double> check_long_wave(double nubar, double width, int N, double fd
   const auto info = problem.parameters();
   for (size_t j = 0; j < params.size(); ++j) {
     const int k = params[j];
-    const double h = fd_step * std::max(1.0, std::abs(p[k]));
+    const double h = fd_step * std::max(1.0, std::abs(p[k])) * (k == kPhi ? phi_step : 1.0);
     auto width_at = [&](double v) {
       auto q = p;
       q[k] = v;
@@ -251,7 +253,7 @@ TEST(BoundaryGradient, LongWavePointMatchesDifferences) {
 // taken at moves by 1e-9 (the secant's wander). With a secant that stopped on its step alone
 // (not on its best |a2|), the differences were 1.5e-5 off in phi'.
 TEST(BoundaryGradient, WideLongWavePointMatchesDifferences) {
-  const std::vector<double> d = check_long_wave(0.3144402832, 34.85, 64, 2e-3);
+  const std::vector<double> d = check_long_wave(0.3144402832, 34.85, 64, 2e-3, 1e-5, 10);
   ASSERT_EQ(d.size(), 5u);
   EXPECT_NEAR(d[0], 401.75, 1e-5 * 401.75);  // e_p
 }

@@ -89,13 +89,18 @@ TEST(ErrorEstimates, BaseStateAtTheCornersBoundsTheTrueErrorWithinFactor100) {
     auto p = granular_params(0.15, 33.3, 0.5);
     p[c.param] = c.value;
     const Grid g = make_chebyshev_grid(c.N);
-    const BaseSystem s(problem, g), check(problem, check_grid(g)), ref(problem, make_chebyshev_grid(c.N == 48 ? 160 : 256));
+    const Grid rg = make_chebyshev_grid(c.N == 48 ? 160 : 256);
+    const BaseSystem s(problem, g), check(problem, check_grid(g)), ref(problem, rg);
     const BaseState st = solve_base_state(s, p), truth = solve_base_state(ref, p);
     const auto est = summary_errors(s, st, check);
     const auto a = summarize(s, st), b = summarize(ref, truth);
     double worst_ratio = 0, best_ratio = HUGE_VAL, worst_est = 0, worst_true = 0;
     for (size_t k = 0; k < a.size(); ++k) {
-      const double t = std::max(std::abs(a[k].second - b[k].second) / std::abs(b[k].second), base_state_floor(g));
+      // A difference inside the reference's own round-off (1e-15 N^2: 2.6e-11 at N = 160) is
+      // the reference's, not an error of N = 48: at nubar 0.01 N = 48 is at its floor (2.3e-12),
+      // and the difference read 2.3e-12 with Eigen's LU kernels, 8.7e-12 with OpenBLAS's.
+      const double diff = std::abs(a[k].second - b[k].second) / std::abs(b[k].second);
+      const double t = std::max(diff > base_state_floor(rg) ? diff : 0.0, base_state_floor(g));
       EXPECT_GE(est[k], t) << c.name << " " << a[k].first;
       EXPECT_LE(est[k], 100 * t) << c.name << " " << a[k].first;
       worst_ratio = std::max(worst_ratio, est[k] / t);
