@@ -8,6 +8,7 @@
 // output instead of returning a silently wrong number.
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace nc {
 
@@ -22,7 +23,17 @@ struct Jet {
 
   Jet() = default;
   Jet(const S& value) : v(value) {}  // NOLINT: a constant is a jet with zero derivatives
-  Jet(S v_, S x_, S y_, S xx_, S xy_, S yy_) : v(v_), x(x_), y(y_), xx(xx_), xy(xy_), yy(yy_) {}
+  // Each part evaluated straight into its member: on Sacado's expression templates a jet
+  // operation then builds no temporary AD scalar to copy (copies of 28-direction Fads were a
+  // fifth of a linearisation). The same operations in the same order as through temporaries.
+  template <class A, class B, class C, class D, class E, class F>
+  inline __attribute__((always_inline)) Jet(A&& v_, B&& x_, C&& y_, D&& xx_, E&& xy_, F&& yy_)
+      : v(std::forward<A>(v_)),
+        x(std::forward<B>(x_)),
+        y(std::forward<C>(y_)),
+        xx(std::forward<D>(xx_)),
+        xy(std::forward<E>(xy_)),
+        yy(std::forward<F>(yy_)) {}
 
   Jet& operator+=(const Jet& o) { v += o.v; x += o.x; y += o.y; xx += o.xx; xy += o.xy; yy += o.yy; return *this; }
   Jet& operator-=(const Jet& o) { v -= o.v; x -= o.x; y -= o.y; xx -= o.xx; xy -= o.xy; yy -= o.yy; return *this; }
@@ -33,8 +44,12 @@ template <class S> S jet_nan() { return S(std::numeric_limits<double>::quiet_NaN
 template <class S> Jet<S> dX(const Jet<S>& a) { return {a.x, a.xx, a.xy, jet_nan<S>(), jet_nan<S>(), jet_nan<S>()}; }
 template <class S> Jet<S> dY(const Jet<S>& a) { return {a.y, a.xy, a.yy, jet_nan<S>(), jet_nan<S>(), jet_nan<S>()}; }
 
-template <class S> Jet<S> operator+(Jet<S> a, const Jet<S>& b) { return a += b; }
-template <class S> Jet<S> operator-(Jet<S> a, const Jet<S>& b) { return a -= b; }
+template <class S> Jet<S> operator+(const Jet<S>& a, const Jet<S>& b) {
+  return {a.v + b.v, a.x + b.x, a.y + b.y, a.xx + b.xx, a.xy + b.xy, a.yy + b.yy};
+}
+template <class S> Jet<S> operator-(const Jet<S>& a, const Jet<S>& b) {
+  return {a.v - b.v, a.x - b.x, a.y - b.y, a.xx - b.xx, a.xy - b.xy, a.yy - b.yy};
+}
 template <class S> Jet<S> operator-(const Jet<S>& a) { return {-a.v, -a.x, -a.y, -a.xx, -a.xy, -a.yy}; }
 
 template <class S> Jet<S> operator*(const Jet<S>& a, const Jet<S>& b) {
@@ -47,10 +62,10 @@ template <class S> Jet<S> operator*(const Jet<S>& a, const Jet<S>& b) {
 }
 template <class S> Jet<S> operator*(const Jet<S>& a, const Scalar<S>& c) { return {a.v * c, a.x * c, a.y * c, a.xx * c, a.xy * c, a.yy * c}; }
 template <class S> Jet<S> operator*(const Scalar<S>& c, const Jet<S>& a) { return a * c; }
-template <class S> Jet<S> operator+(const Jet<S>& a, const Scalar<S>& c) { Jet<S> r = a; r.v += c; return r; }
+template <class S> Jet<S> operator+(const Jet<S>& a, const Scalar<S>& c) { return {a.v + c, a.x, a.y, a.xx, a.xy, a.yy}; }
 template <class S> Jet<S> operator+(const Scalar<S>& c, const Jet<S>& a) { return a + c; }
-template <class S> Jet<S> operator-(const Jet<S>& a, const Scalar<S>& c) { Jet<S> r = a; r.v -= c; return r; }
-template <class S> Jet<S> operator-(const Scalar<S>& c, const Jet<S>& a) { Jet<S> r = -a; r.v += c; return r; }
+template <class S> Jet<S> operator-(const Jet<S>& a, const Scalar<S>& c) { return {a.v - c, a.x, a.y, a.xx, a.xy, a.yy}; }
+template <class S> Jet<S> operator-(const Scalar<S>& c, const Jet<S>& a) { return {c - a.v, -a.x, -a.y, -a.xx, -a.xy, -a.yy}; }
 
 // f(a) for a scalar function with first and second derivatives d1 = f'(a.v), d2 = f''(a.v).
 template <class S> Jet<S> compose(const Jet<S>& a, const Scalar<S>& f, const Scalar<S>& d1, const Scalar<S>& d2) {
