@@ -77,7 +77,7 @@ NeutralEvaluation NeutralSystem::evaluate_at(const Pencil& P, double omega, doub
   e.g = b.g;
   e.omega_K = b.omega_K;
   e.psi_B_phi = b.psi_B_phi;
-  e.lu = std::make_shared<Eigen::PartialPivLU<Eigen::MatrixXcd>>(std::move(b.lu));
+  e.lu = std::make_shared<DenseLU>(std::move(b.lu));
   e.F << e.g.real(), e.g.imag(), e.omega_K.real();
   return e;
 }

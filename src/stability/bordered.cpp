@@ -4,13 +4,6 @@
 
 namespace nc {
 
-Eigen::VectorXcd adjoint_solve(const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu, const Eigen::VectorXcd& rhs) {
-  // A = P^-1 L U, so A^H = U^H L^H P: Eigen's own _solve_impl_transposed<true>, step by step.
-  Eigen::VectorXcd x = lu.matrixLU().triangularView<Eigen::Upper>().adjoint().solve(rhs);
-  lu.matrixLU().triangularView<Eigen::UnitLower>().adjoint().solveInPlace(x);
-  return lu.permutationP().transpose() * x;
-}
-
 BorderedSolve bordered_solve(const Pencil& P, cd Omega, double K, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c) {
   const int m = P.size();
   Eigen::MatrixXcd A(m + 1, m + 1);
@@ -21,7 +14,7 @@ BorderedSolve bordered_solve(const Pencil& P, cd Omega, double K, const Eigen::V
   A(m, m) = 0.0;
   BorderedSolve s;
   ++work_counters().bordered_lus;
-  s.lu.compute(A);
+  s.lu.compute(std::move(A));
   Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(m + 1);
   rhs(m) = 1.0;
   const Eigen::VectorXcd x = s.lu.solve(rhs);

@@ -1,4 +1,5 @@
 #include "neutral/stability/long_wave.hpp"
+#include "neutral/stability/dense_lu.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +48,8 @@ Eigen::MatrixXcd generic_vectors(int m, int r) {
 
 // min |U_ii| / max |U_ii| of an LU with partial pivoting: an O(m) indicator of singularity
 // (LAPACK-style rcond estimates cost several solves, 4 ms at m = 131, more than the LU).
-double pivot_ratio(const Eigen::PartialPivLU<Eigen::MatrixXcd>& lu) {
+template <class LU>
+double pivot_ratio(const LU& lu) {
   const Eigen::VectorXd d = lu.matrixLU().diagonal().cwiseAbs();
   return d.minCoeff() / d.maxCoeff();
 }
@@ -68,7 +70,7 @@ struct Setup {
   Eigen::MatrixXcd V, PhiG, Rinv, ZT, sol1;
   bool border_moves = true;  // the border column is B V (false: V itself, where B V = 0)
   Eigen::VectorXcd lambda;
-  Eigen::PartialPivLU<Eigen::MatrixXcd> lu;
+  DenseLU lu;
   double s = 1, null_residual = 0, pivot_null = 0, semisimple = 0;
 
   // L0 x - B Q y = rhs (columns) with V^H x = 0, by the one LU of M: M [x~; y~] = [rhs; 0] gives

@@ -10,6 +10,7 @@
 // the eigenvalue's sensitivity is Omega_K = psi^H L_K phi / psi^H B phi.
 #include <Eigen/Dense>
 
+#include "neutral/stability/dense_lu.hpp"
 #include "neutral/stability/pencil.hpp"
 
 namespace nc {
@@ -18,7 +19,7 @@ struct BorderedSolve {
   cd g, omega_K;                 // omega_K: psi^H L_K phi / psi^H B phi (exact at g = 0)
   cd psi_B_phi;                  // psi^H B phi
   Eigen::VectorXcd phi, psi;     // right and left (near-)null vectors
-  Eigen::PartialPivLU<Eigen::MatrixXcd> lu;  // of the bordered matrix, for further solves
+  DenseLU lu;                    // of the bordered matrix, for further solves
 };
 
 BorderedSolve bordered_solve(const Pencil& P, cd Omega, double K, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c);
