@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <sstream>
 #include <thread>
 
@@ -227,41 +228,47 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
   out.rows.assign(n, 0.0);
   out.rows_K.assign(n, 0.0);
   std::vector<std::string> failed(n);
+  std::vector<std::exception_ptr> thrown(n);  // a throw on a strand's thread, rethrown here
   // The rows are independent but for their warm starts: strand j checks rows j, j + 2, ...,
   // each warm from its own last row (the gradients' rule, boundary_gradient.cpp), so a row's
   // estimate is the same on any number of threads. Each strand stops at its first failure; the
   // first in curve order is reported, as a serial run would.
-  const size_t strands = std::min<size_t>(2, std::max<size_t>(n, 1));
+  const size_t strands = std::min<size_t>(2, n);
   auto strand = [&](size_t first) {
-    NeutralPointChecker ch(problem, grid, p, plane.mu);
-    for (size_t i = first; i < n; i += strands) {
-      const CurvePoint& r = curve.points[i];
-      std::vector<double> q = p;
-      q[plane.along] = r.along;
-      q[plane.mu] = r.mu;
-      CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
-      if (!c.converged && r.long_wave) {
-        // A long-wave branch leaves an A -> long-wave switch nearly vertically (60 -> 43 over
-        // 0.005 in nubar, figure 6): on the check grid the switch moves in `along`, and at the
-        // row's `along` its long-wave curve may have no root near the row at all (figure 6 at
-        // N = 32, the row at 0.3039, check N = 48: a2 < 0 at every width from 55 to 90). Its
-        // root at the row's mu exists: the curve shifted by d_along there, by -slope d_along in
-        // mu at fixed `along` (slope from the neighbouring row, below).
-        const CheckedPoint at_mu = ch.long_wave(r.branch, q, r.speed, plane.along);
-        if (at_mu.converged) c = at_mu, c.mu = r.mu, shift[i] = at_mu.along - r.along;
+    size_t i = first;
+    try {
+      NeutralPointChecker ch(problem, grid, p, plane.mu);
+      for (; i < n; i += strands) {
+        const CurvePoint& r = curve.points[i];
+        std::vector<double> q = p;
+        q[plane.along] = r.along;
+        q[plane.mu] = r.mu;
+        CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
+        if (!c.converged && r.long_wave) {
+          // A long-wave branch leaves an A -> long-wave switch nearly vertically (60 -> 43 over
+          // 0.005 in nubar, figure 6): on the check grid the switch moves in `along`, and at the
+          // row's `along` its long-wave curve may have no root near the row at all (figure 6 at
+          // N = 32, the row at 0.3039, check N = 48: a2 < 0 at every width from 55 to 90). Its
+          // root at the row's mu exists: the curve shifted by d_along there, by -slope d_along in
+          // mu at fixed `along` (slope from the neighbouring row, below).
+          const CheckedPoint at_mu = ch.long_wave(r.branch, q, r.speed, plane.along);
+          if (at_mu.converged) c = at_mu, c.mu = r.mu, shift[i] = at_mu.along - r.along;
+        }
+        if (!c.converged) {
+          std::ostringstream m;
+          m << "error estimate of the row at " << o.along << " = " << r.along << ", " << o.solve_for
+            << " = " << r.mu << " (" << (r.long_wave ? "long-wave" : "finite K") << ", class " << symmetry_code(r.symmetry)
+            << ") on the check grid " << ch.check_grid().describe() << ": " << c.message;
+          failed[i] = m.str();
+          return;
+        }
+        delta[i] = c.mu - r.mu;
+        a4[i] = c.a4;
+        out.rows[i] = check_error(grid, r.mu, c.mu);
+        out.rows_K[i] = r.long_wave ? 0.0 : check_error(grid, r.K, c.K);
       }
-      if (!c.converged) {
-        std::ostringstream m;
-        m << "error estimate of the row at " << o.along << " = " << r.along << ", " << o.solve_for
-          << " = " << r.mu << " (" << (r.long_wave ? "long-wave" : "finite K") << ", class " << symmetry_code(r.symmetry)
-          << ") on the check grid " << ch.check_grid().describe() << ": " << c.message;
-        failed[i] = m.str();
-        return;
-      }
-      delta[i] = c.mu - r.mu;
-      a4[i] = c.a4;
-      out.rows[i] = check_error(grid, r.mu, c.mu);
-      out.rows_K[i] = r.long_wave ? 0.0 : check_error(grid, r.K, c.K);
+    } catch (...) {
+      if (i < n) thrown[i] = std::current_exception();
     }
   };
   if (case_threads() > 1 && strands > 1) {
@@ -273,6 +280,7 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
   }
   out.check_N = nc::check_grid(grid).N;
   for (size_t i = 0; i < n; ++i) {
+    if (thrown[i]) std::rethrow_exception(thrown[i]);
     if (!failed[i].empty()) throw SolveError(failed[i]);
     out.largest = std::max(out.largest, out.rows[i]);
   }
