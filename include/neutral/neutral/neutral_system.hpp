@@ -39,7 +39,7 @@ struct NeutralEvaluation {
   Eigen::VectorXcd phi, psi;  // in the class, on the half grid
   // The bordered matrix's LU at this evaluation: the Jacobian's exact omega and K columns are
   // back-substitutions with it.
-  std::shared_ptr<DenseLU> lu;  // non-const: Eigen solves adjoint systems only with it
+  std::shared_ptr<DenseLU> lu;
 };
 
 struct NeutralPoint {
