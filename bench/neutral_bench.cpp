@@ -49,6 +49,18 @@ void DenseSpectrumOneClass(benchmark::State& state) {
 }
 BENCHMARK(DenseSpectrumOneClass)->Arg(32)->Arg(48)->Arg(64)->Unit(benchmark::kMillisecond);
 
+// One class of a tracer's audit: the least stable resolved mode at each of 40 K from 0.01
+// to 8 (log-spaced), screening spectra at N = 48 with the 1.5 N check (figure 6's audit grid).
+void AuditScanOneClass(benchmark::State& state) {
+  const StabilityPoint pt(problem, make_chebyshev_grid(48), kPointA, true, true);
+  for (auto _ : state)
+    for (int k = 0; k < 40; ++k) {
+      Mode unresolved;
+      benchmark::DoNotOptimize(pt.dispersion().modes(0.01 * std::pow(800.0, k / 39.0), Symmetry::Symmetric, 1, false, &unresolved));
+    }
+}
+BENCHMARK(AuditScanOneClass)->Unit(benchmark::kMillisecond);
+
 void PhysicalModesWithCheck(benchmark::State& state) {
   const StabilityPoint pt(problem, make_chebyshev_grid(48), kPointA);
   for (auto _ : state) benchmark::DoNotOptimize(pt.dispersion().modes(0.68, Symmetry::Symmetric, 3));
@@ -307,6 +319,14 @@ struct LongWaveRow {
   const Pencil& P = cache.class_pencil(p, Symmetry::Symmetric).pencil;
   Eigen::VectorXcd q0 = long_wave_branches(P, 2).at(0).q[0];
 };
+
+// One long-wave expansion to order 4 at a traced row (what each Newton iterate of the
+// long-wave branch and each of its error-estimate and gradient rows builds).
+void LongWaveSeriesBuild(benchmark::State& state) {
+  LongWaveRow r;
+  for (auto _ : state) benchmark::DoNotOptimize(LongWaveSeries(r.P, 4, &r.q0, 2).expansion().a2);
+}
+BENCHMARK(LongWaveSeriesBuild)->Unit(benchmark::kMillisecond);
 
 void LongWaveA2DerivativeExact(benchmark::State& state) {
   LongWaveRow r;

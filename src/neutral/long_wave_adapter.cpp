@@ -27,6 +27,7 @@ LongWaveAdapter::Memo& LongWaveAdapter::expansion_at(const std::vector<double>& 
   LongWaveState s = state_;
   std::shared_ptr<const LongWaveSeries> series;
   const bool ok = s.series_from(anchor_, cache_.class_pencil(q, Symmetry::Symmetric).pencil, series);
+  if (ok) s.where = q;
   m.series = ok ? series : nullptr;
   m.state = s;
   m.q = q;
@@ -61,7 +62,10 @@ bool LongWaveAdapter::jacobian(const Eigen::VectorXd& x, const std::vector<doubl
     // At the first iterate the last solved point's slope (F is scaled by it: +-1), then the
     // secant through the last two residuals.
     double slope = state_.a2_lnmu / scale_;
-    if (x(0) == last_.x && std::isfinite(before_.x) && before_.x != last_.x) {
+    // A secant through two residuals that differ by little more than a2's round-off (F about
+    // 1e-10 here) is noise: figure 6's rows took it as the next row's first slope and started
+    // one digit better instead of three. Such a pair keeps the slope it has.
+    if (x(0) == last_.x && std::isfinite(before_.x) && before_.x != last_.x && std::abs(last_.f - before_.f) > kSecantFloor) {
       const double s = (last_.f - before_.f) / (last_.x - before_.x);
       if (std::isfinite(s) && s != 0) slope = s;
     }

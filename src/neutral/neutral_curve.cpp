@@ -59,7 +59,8 @@ bool Tracer::accept_row(double a, const Eigen::Vector3d& z) {
     // a4 > 0 on the long-wave branch: Re Omega = a4 K^4 > 0 at a2 = 0, a finite-K hump has
     // left K = 0 and is unstable first.
     try {
-      if (br_.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a4 > 0) stop = true, crossing_ = kHumpLeavesZero;
+      const double a4 = br_.lw.where == p ? br_.lw.a4 : br_.lw.expand(cache_->class_pencil(p, Symmetry::Symmetric).pencil).a4;
+      if (a4 > 0) stop = true, crossing_ = kHumpLeavesZero;
     } catch (const std::exception&) {
       // the expansion at the accepted point was just computed; a failure here is caught there
     }

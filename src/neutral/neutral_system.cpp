@@ -271,7 +271,7 @@ NeutralPoint solve_on_eigenpair(const PdeProblem& problem, const Grid& grid, con
 std::pair<Eigen::VectorXcd, Eigen::VectorXcd> eigenvectors_near(const Pencil& P, double K, cd omega) {
   const Eigen::MatrixXcd B = P.B.cast<cd>();
   const cd sigma = omega + 1e-10 * std::max(std::abs(omega), 1.0);
-  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(P.L(K) - sigma * B);
+  const DenseLU lu(P.L(K) - sigma * B);
   Eigen::VectorXcd right = Eigen::VectorXcd::Ones(P.size()), left = right;
   for (int step = 0; step < 2; ++step) {
     right = lu.solve(B * right);

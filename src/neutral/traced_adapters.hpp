@@ -113,9 +113,16 @@ struct LongWaveState {
   // da2/d(ln mu) at the last point solved (exact, or the last secant): the next solve's first
   // Newton slope, so that a row costs expansions only (LongWaveAdapter, secant mode).
   double a2_lnmu = NAN;
+  // The step in `along` the traced branch took last (NaN: none yet): the next stretch starts
+  // with it instead of half the step bound (Tracer::trace_long_wave_to).
+  double step = NAN;
+  // The parameters of the pencil c1 and a4 are from, where the caller knows them (empty: not
+  // known): a row's a4 test reads the a4 its Newton left instead of expanding again.
+  std::vector<double> where;
   LongWaveExpansion expand(const Pencil& P) { return series(P)->expansion(); }
   // The same, kept with its LU for derivatives.
   std::shared_ptr<const LongWaveSeries> series(const Pencil& P) {
+    where.clear();
     auto s = std::make_shared<const LongWaveSeries>(P, 4, q0.size() ? &q0 : nullptr, null_dimension);
     const LongWaveExpansion& e = s->expansion();
     q0 = e.q[0];
@@ -193,6 +200,9 @@ class LongWaveAdapter : public TracedAdapter {
     bool valid = false;
   };
   Memo& expansion_at(const std::vector<double>& q) const;
+  // Residual differences below this (F is a2 scaled to unit slope in ln mu) do not make a
+  // secant: a2's round-off is about 1e-10 of F.
+  static constexpr double kSecantFloor = 1e-7;
   // The last two distinct residual evaluations (x, F), for the secant slope.
   struct Sample {
     double x = NAN, f = NAN;

@@ -17,7 +17,11 @@ namespace nc::tracing {
 bool Tracer::trace_long_wave_to(double end) {
   crossing_ = -1;
   const double dir = end > along_ ? 1.0 : -1.0;
-  double h = std::min(o_.max_step, std::abs(end - along_)) / 2;
+  // The step the branch took last, across chunk ends and audits: half the step bound at each
+  // chunk's start took figure 6 from nubar 0.3059 to 0.3159 at once where the width falls from
+  // 52.8 to about 31, and 36 Newton iterations failed there before the step was halved.
+  const double left = std::abs(end - along_);
+  double h = std::isfinite(br_.lw.step) ? std::min(br_.lw.step, left) : std::min(o_.max_step, left) / 2;
   // d ln mu / d along over the last step; at the start the tangent -a2_along / a2_(ln mu): a
   // long-wave branch can leave a switch nearly vertically (e_w = 1, N = 64: width 51.7 at
   // nubar 0.305, 30.5 at 0.31), where a start at the old width is outside its Newton's reach.
@@ -73,6 +77,7 @@ bool Tracer::trace_long_wave_to(double end) {
     slope = s_new;
     if (accept_row(an, z)) return false;
     h = std::min(o_.max_step, step * std::min(1.5, chord > 0 ? 0.9 * std::sqrt(o_.row_tolerance / chord) : 1.5));
+    br_.lw.step = h;
   }
   return true;
 }

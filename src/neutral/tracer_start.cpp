@@ -29,7 +29,10 @@ bool Tracer::neutral_point(Branch& b, double along, Eigen::Vector3d& z, std::str
     // cache then warm-started every later state from the base state solved there.
     lw.set_trust(along, z(2), 0);
     Eigen::VectorXd x = lw.reduced(z);
-    const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-10, 1e-8, 30});
+    // |F| <= 1e-9: F is a2 scaled to unit slope in ln mu, so mu is within 1e-9 relative of the
+    // a2 = 0 root (the contract is 1e-8). a2's round-off is 1e-10 to 5e-10 of F on figure 6's
+    // rows: at 1e-10 the last one or two iterations of a row only bounced in that noise.
+    const NewtonResult r = solve_newton(lw, x, at(along, z(2)), NewtonOptions{1e-9, 1e-8, 30});
     if (r.converged) {
       z = lw.full(x);
       return true;
@@ -47,6 +50,7 @@ Branch Tracer::promote(const Competitor& c, double along, const Eigen::Vector3d&
   b.symmetry = c.mode.symmetry;
   if (c.kind == Kind::LongWave) {
     b.lw = c.lw;
+    b.lw.step = NAN;  // a new stretch of this branch
     b.z = Eigen::Vector3d(0, 0, guess(2));
     return b;
   }

@@ -1,4 +1,5 @@
 #include "neutral/stability/dispersion.hpp"
+#include "neutral/stability/dense_lu.hpp"
 #include "neutral/stability/inverse_iteration.hpp"
 #include "neutral/stability/sparse_dispersion.hpp"
 
@@ -61,7 +62,7 @@ namespace {
 // (one LU, a few solves). Cheaper than a second full QZ. HUGE_VAL if the iteration breaks down.
 cd nearest_eigenvalue(const Pencil& P, double K, cd sigma, double tol, int iterations = 6) {
   const Eigen::MatrixXcd B = P.B.cast<cd>();
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(P.L(K) - sigma * B);
+  const DenseLU lu(P.L(K) - sigma * B);  // no rcond() wanted: without PartialPivLU's L1 norm
   return inverse_iteration(lu, B, sigma, tol, iterations);
 }
 

@@ -33,8 +33,10 @@ namespace nc {
 
 // Forward-mode AD with static storage: derivative arrays live on the stack, no allocation per
 // operation (DFad spent half of a Jacobian in malloc). kMaxDirections bounds the directions
-// one node seeds (derivative slots per field times fields, plus parameters).
-inline constexpr int kMaxDirections = 64;
+// one node seeds (derivative slots per field times fields, plus parameters): 7 per field for a
+// linearisation, 28 for the four fields of the problems here. Every Fad carries the whole
+// array, used or not: at 64 a jet of them was 3 KB and a linearisation 10% slower.
+inline constexpr int kMaxDirections = 32;
 using Fad = Sacado::Fad::SLFad<double, kMaxDirections>;
 // Second derivatives along a few directions of the base state (its tangents in parameters):
 // each value and each derivative of a Fad carries its own derivatives in those directions, so
