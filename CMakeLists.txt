@@ -9,6 +9,11 @@ endif()
 
 option(NEUTRAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NEUTRAL_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+# The instructions of the machine that builds (AVX2 / AVX-512 where it has them): the AD's
+# fixed-length derivative loops and Eigen's kernels vectorise, figure 6 about 12% faster, the
+# second-order AD of the long-wave gradients 2-3 times (docs/performance.md, session 11). OFF
+# for a binary that must run on other x86-64 machines (a cluster's older nodes).
+option(NEUTRAL_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
 
 find_package(NOX REQUIRED)          # Trilinos: NOX, LOCA, Sacado, Teuchos (trilinos-all-dev)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -29,6 +34,21 @@ find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 
 set(NEUTRAL_WARNINGS -Wall -Wextra -Wpedantic)
+if(NEUTRAL_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native NEUTRAL_HAS_MARCH_NATIVE)
+  if(NEUTRAL_HAS_MARCH_NATIVE)
+    # Without fusing a * b + c into one rounding: with FMA available GCC would fuse where its
+    # optimiser happens to see the pattern, and two assemblies of one matrix that make "the
+    # same products and sums" (tests/stability/pencil_test.cpp) would differ in the last bit.
+    add_compile_options(-march=native -ffp-contract=off)
+    # GCC 12's own AVX-512 headers trip its -Wmaybe-uninitialized (GCC bug 105593, the
+    # `__Y = __Y` idiom) in every file that includes Eigen: hundreds of false warnings.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      list(APPEND NEUTRAL_WARNINGS -Wno-maybe-uninitialized)
+    endif()
+  endif()
+endif()
 # Sacado marks its expression-template members only `inline`, and GCC leaves the larger ones
 # (a product's dx(i)) as calls per derivative component: forced, the AD of a residual node
 # runs about twice as fast, with the same operations in the same order (no result changes).

@@ -328,6 +328,30 @@ void LongWaveSeriesBuild(benchmark::State& state) {
 }
 BENCHMARK(LongWaveSeriesBuild)->Unit(benchmark::kMillisecond);
 
+// One long-wave row of a curve's gradient (figure 6's scene: nubar and the five material and
+// wall parameters), from the cached base state and pencil: the row's expansion, the class
+// pencil's derivatives along seven base tangents (second-order AD) and the expansion's forward
+// mode along each.
+void LongWaveRowGradient(benchmark::State& state) {
+  LongWaveRow r;
+  std::vector<int> ks = {kNubar};
+  for (int k : gradient_parameters(problem)) ks.push_back(k);
+  for (auto _ : state) {
+    Eigen::VectorXcd q0 = r.q0;
+    benchmark::DoNotOptimize(long_wave_gradient(r.cache, r.p, kWidth, Symmetry::Symmetric, ks, q0));
+  }
+}
+BENCHMARK(LongWaveRowGradient)->Unit(benchmark::kMillisecond);
+
+// The class pencil's derivatives alone, along the seven tangents of LongWaveRowGradient.
+void ClassPencilDerivatives(benchmark::State& state) {
+  LongWaveRow r;
+  std::vector<int> ks = {kWidth, kNubar};
+  for (int k : gradient_parameters(problem)) ks.push_back(k);
+  for (auto _ : state) benchmark::DoNotOptimize(r.cache.class_pencil_derivatives(r.p, Symmetry::Symmetric, ks));
+}
+BENCHMARK(ClassPencilDerivatives)->Unit(benchmark::kMillisecond);
+
 void LongWaveA2DerivativeExact(benchmark::State& state) {
   LongWaveRow r;
   for (auto _ : state) {

@@ -222,45 +222,38 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
   return out;
 }
 
-namespace {
-
-// The rows first, first + stride, ... of a curve, each warm from the last of them (the first
-// from `seed`, the base state of the curve's first row): one cache, and per branch the borders
-// (finite K) or the mass mode (long wave) of its last row. A row that throws ends these rows
-// (its exception is kept in `failed`, the rows after it left empty).
-void gradient_rows(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p, int along, int mu,
-                   const NeutralCurve& curve, const std::vector<int>& parameters, const BaseState& seed, size_t first,
-                   size_t stride, std::vector<BoundaryGradient>& out, std::vector<std::exception_ptr>& failed) {
-  auto cache = std::make_shared<PencilCache>(problem, grid);
-  cache->insert(seed);
-  std::map<int, std::unique_ptr<NeutralSystem>> systems;  // finite-K branches: warm borders
-  std::map<int, Eigen::VectorXcd> mass_modes;             // long-wave branches: the last q0
-  for (size_t i = first; i < curve.points.size(); i += stride) {
-    const CurvePoint& row = curve.points[i];
-    try {
-      std::vector<double> q = p;
-      q[along] = row.along;
-      q[mu] = row.mu;
-      if (row.long_wave) {
-        out[i] = long_wave_gradient(*cache, q, mu, row.symmetry, parameters, mass_modes[row.branch]);
-      } else {
-        auto& ns = systems[row.branch];
-        if (!ns) {
-          // The branch's first row: borders from the eigenpair of its pencil at the row's Omega.
-          ns = std::make_unique<NeutralSystem>(cache, q, mu, row.symmetry);
-          set_borders_from_spectrum(*ns, row.omega, row.K, row.mu);
-        }
-        ns->set_parameter(along, row.along);
-        out[i] = finite_k_gradient(*ns, Eigen::Vector3d(row.omega, row.K, row.mu), parameters);
-      }
-    } catch (...) {
-      failed[i] = std::current_exception();
-      return;
-    }
-  }
+GradientStrand::GradientStrand(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int along, int mu,
+                               std::vector<int> parameters, const BaseState& seed)
+    : cache_(std::make_shared<PencilCache>(problem, grid, kStrandStates)),
+      p_(std::move(p)),
+      along_(along),
+      mu_(mu),
+      parameters_(std::move(parameters)) {
+  cache_->insert(seed);
 }
 
-}  // namespace
+BoundaryGradient GradientStrand::row(const CurvePoint& r) {
+  std::vector<double> q = p_;
+  q[along_] = r.along;
+  q[mu_] = r.mu;
+  if (r.long_wave) return long_wave_gradient(*cache_, q, mu_, r.symmetry, parameters_, mass_modes_[r.branch]);
+  auto& ns = systems_[r.branch];
+  if (!ns) {
+    // The branch's first row: borders from the eigenpair of its pencil at the row's Omega.
+    ns = std::make_unique<NeutralSystem>(cache_, q, mu_, r.symmetry);
+    set_borders_from_spectrum(*ns, r.omega, r.K, r.mu);
+  }
+  ns->set_parameter(along_, r.along);
+  return finite_k_gradient(*ns, Eigen::Vector3d(r.omega, r.K, r.mu), parameters_);
+}
+
+BaseState gradient_seed(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int along, int mu,
+                        const CurvePoint& first) {
+  p[along] = first.along;
+  p[mu] = first.mu;
+  check_admissible(problem, p);
+  return solve_base_state(BaseSystem(problem, grid), p);
+}
 
 // The rows are independent but for their warm starts, so they are taken in kStrands strands,
 // strand j the rows j, j + kStrands, ..., each warm from its own last row: the strands share
@@ -281,16 +274,18 @@ std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const G
   std::vector<std::exception_ptr> failed(n);
   if (n == 0) return out;
   // The first row's base state, solved cold once: every strand starts warm from it.
-  BaseState seed;
-  {
-    std::vector<double> q = p;
-    q[along] = curve.points[0].along;
-    q[mu] = curve.points[0].mu;
-    check_admissible(problem, q);
-    seed = solve_base_state(BaseSystem(problem, grid), q);  // as PencilCache::at solves a first state
-  }
+  const BaseState seed = gradient_seed(problem, grid, p, along, mu, curve.points[0]);
+  // Each strand stops at its first failure (the rows after it left empty).
   auto strand = [&](size_t j) {
-    gradient_rows(problem, grid, p, along, mu, curve, parameters, seed, j, strands, out, failed);
+    GradientStrand g(problem, grid, p, along, mu, parameters, seed);
+    for (size_t i = j; i < n; i += strands) {
+      try {
+        out[i] = g.row(curve.points[i]);
+      } catch (...) {
+        failed[i] = std::current_exception();
+        return;
+      }
+    }
   };
   if (case_threads() > 1 && strands > 1) {
     std::vector<std::thread> others;

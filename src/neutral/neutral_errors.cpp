@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "neutral/core/parallel_cases.hpp"
@@ -22,7 +23,7 @@ double PointErrors::largest() const { return std::max({mu, K, omega, speed}); }
 NeutralPointChecker::NeutralPointChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int mu_index,
                                          bool on_grid)
     : problem_(problem),
-      cache_(std::make_shared<PencilCache>(problem, on_grid ? grid : nc::check_grid(grid))),
+      cache_(std::make_shared<PencilCache>(problem, on_grid ? grid : nc::check_grid(grid), kStrandStates)),
       p_(std::move(p)),
       mu_(mu_index) {}
 
@@ -217,79 +218,64 @@ int row_at(const NeutralCurve& c, int b, double a) {
 
 }  // namespace
 
-CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
-                                  const TraceOptions& o, const NeutralCurve& curve) {
-  const auto t0 = std::chrono::steady_clock::now();
+RowChecker::RowChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& o)
+    : grid_(grid),
+      p_(std::move(p)),
+      along_name_(o.along),
+      mu_name_(o.solve_for),
+      along_(trace_plane(problem, o).along),
+      mu_(trace_plane(problem, o).mu),
+      checker_(problem, grid, p_, mu_) {}
+
+RowCheck RowChecker::row(const CurvePoint& r) {
+  std::vector<double> q = p_;
+  q[along_] = r.along;
+  q[mu_] = r.mu;
+  CheckedPoint c = r.long_wave ? checker_.long_wave(r.branch, q, r.speed) : checker_.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
+  RowCheck out;
+  if (!c.converged && r.long_wave) {
+    // A long-wave branch leaves an A -> long-wave switch nearly vertically (60 -> 43 over
+    // 0.005 in nubar, figure 6): on the check grid the switch moves in `along`, and at the
+    // row's `along` its long-wave curve may have no root near the row at all (figure 6 at
+    // N = 32, the row at 0.3039, check N = 48: a2 < 0 at every width from 55 to 90). Its
+    // root at the row's mu exists: the curve shifted by d_along there, by -slope d_along in
+    // mu at fixed `along` (slope from the neighbouring row, curve_errors).
+    const CheckedPoint at_mu = checker_.long_wave(r.branch, q, r.speed, along_);
+    if (at_mu.converged) c = at_mu, c.mu = r.mu, out.shift = at_mu.along - r.along;
+  }
+  if (!c.converged) {
+    std::ostringstream m;
+    m << "error estimate of the row at " << along_name_ << " = " << r.along << ", " << mu_name_ << " = " << r.mu << " ("
+      << (r.long_wave ? "long-wave" : "finite K") << ", class " << symmetry_code(r.symmetry) << ") on the check grid "
+      << checker_.check_grid().describe() << ": " << c.message;
+    throw SolveError(m.str());
+  }
+  out.delta = c.mu - r.mu;
+  out.a4 = c.a4;
+  out.error = check_error(grid_, r.mu, c.mu);
+  out.error_K = r.long_wave ? 0.0 : check_error(grid_, r.K, c.K);
+  return out;
+}
+
+CurveErrors curve_errors(const Grid& grid, const TraceOptions& o, const NeutralCurve& curve, const std::vector<RowCheck>& rows) {
   CurveErrors out;
-  const TracePlane plane = trace_plane(problem, o);
-  const auto params = problem.parameters();
   const size_t n = curve.points.size();
-  std::vector<double> delta(n), slope(n, 0), a4(n, 0), shift(n, NAN);
-  out.rows.assign(n, 0.0);
-  out.rows_K.assign(n, 0.0);
-  std::vector<std::string> failed(n);
-  std::vector<std::exception_ptr> thrown(n);  // a throw on a strand's thread, rethrown here
-  // The rows are independent but for their warm starts: strand j checks rows j, j + 2, ...,
-  // each warm from its own last row (the gradients' rule, boundary_gradient.cpp), so a row's
-  // estimate is the same on any number of threads. Each strand stops at its first failure; the
-  // first in curve order is reported, as a serial run would.
-  const size_t strands = std::min<size_t>(2, n);
-  auto strand = [&](size_t first) {
-    size_t i = first;
-    try {
-      NeutralPointChecker ch(problem, grid, p, plane.mu);
-      for (; i < n; i += strands) {
-        const CurvePoint& r = curve.points[i];
-        std::vector<double> q = p;
-        q[plane.along] = r.along;
-        q[plane.mu] = r.mu;
-        CheckedPoint c = r.long_wave ? ch.long_wave(r.branch, q, r.speed) : ch.finite_k(r.branch, r.symmetry, q, r.omega, r.K);
-        if (!c.converged && r.long_wave) {
-          // A long-wave branch leaves an A -> long-wave switch nearly vertically (60 -> 43 over
-          // 0.005 in nubar, figure 6): on the check grid the switch moves in `along`, and at the
-          // row's `along` its long-wave curve may have no root near the row at all (figure 6 at
-          // N = 32, the row at 0.3039, check N = 48: a2 < 0 at every width from 55 to 90). Its
-          // root at the row's mu exists: the curve shifted by d_along there, by -slope d_along in
-          // mu at fixed `along` (slope from the neighbouring row, below).
-          const CheckedPoint at_mu = ch.long_wave(r.branch, q, r.speed, plane.along);
-          if (at_mu.converged) c = at_mu, c.mu = r.mu, shift[i] = at_mu.along - r.along;
-        }
-        if (!c.converged) {
-          std::ostringstream m;
-          m << "error estimate of the row at " << o.along << " = " << r.along << ", " << o.solve_for
-            << " = " << r.mu << " (" << (r.long_wave ? "long-wave" : "finite K") << ", class " << symmetry_code(r.symmetry)
-            << ") on the check grid " << ch.check_grid().describe() << ": " << c.message;
-          failed[i] = m.str();
-          return;
-        }
-        delta[i] = c.mu - r.mu;
-        a4[i] = c.a4;
-        out.rows[i] = check_error(grid, r.mu, c.mu);
-        out.rows_K[i] = r.long_wave ? 0.0 : check_error(grid, r.K, c.K);
-      }
-    } catch (...) {
-      if (i < n) thrown[i] = std::current_exception();
-    }
-  };
-  if (case_threads() > 1 && strands > 1) {
-    std::thread other(strand, 1);
-    strand(0);
-    other.join();
-  } else {
-    for (size_t j = 0; j < strands; ++j) strand(j);
+  if (rows.size() != n) throw std::invalid_argument("curve_errors: one check per row");
+  std::vector<double> delta(n), slope(n, 0), a4(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    delta[i] = rows[i].delta;
+    a4[i] = rows[i].a4;
+    out.rows.push_back(rows[i].error);
+    out.rows_K.push_back(rows[i].error_K);
+    out.largest = std::max(out.largest, out.rows[i]);
   }
   out.check_N = nc::check_grid(grid).N;
   for (size_t i = 0; i < n; ++i) {
-    if (thrown[i]) std::rethrow_exception(thrown[i]);
-    if (!failed[i].empty()) throw SolveError(failed[i]);
-    out.largest = std::max(out.largest, out.rows[i]);
-  }
-  for (size_t i = 0; i < n; ++i) {
     const int j = neighbour(curve, static_cast<int>(i));
     if (j >= 0) slope[i] = (curve.points[j].mu - curve.points[i].mu) / (curve.points[j].along - curve.points[i].along);
-    if (std::isfinite(shift[i])) {
+    if (std::isfinite(rows[i].shift)) {
       const CurvePoint& r = curve.points[i];
-      delta[i] = -slope[i] * shift[i];
+      delta[i] = -slope[i] * rows[i].shift;
       out.rows[i] = check_error(grid, r.mu, r.mu + delta[i]);
       out.largest = std::max(out.largest, out.rows[i]);
     }
@@ -319,6 +305,39 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
     out.switches_along.push_back(std::max(f * std::abs(d_along) / std::max(std::abs(s.along), 1e-300), floor));
     out.largest = std::max({out.largest, out.switches.back(), out.switches_along.back()});
   }
+  return out;
+}
+
+CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,
+                                  const TraceOptions& o, const NeutralCurve& curve) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const size_t n = curve.points.size();
+  std::vector<RowCheck> rows(n);
+  std::vector<std::exception_ptr> failed(n);  // a throw on a strand's thread, rethrown here
+  // The rows are independent but for their warm starts: strand j checks rows j, j + 2, ...,
+  // each warm from its own last row (the gradients' rule, boundary_gradient.cpp), so a row's
+  // estimate is the same on any number of threads. Each strand stops at its first failure; the
+  // first in curve order is reported, as a serial run would.
+  const size_t strands = std::min<size_t>(2, n);
+  auto strand = [&](size_t first) {
+    size_t i = first;
+    try {
+      RowChecker ch(problem, grid, p, o);
+      for (; i < n; i += strands) rows[i] = ch.row(curve.points[i]);
+    } catch (...) {
+      if (i < n) failed[i] = std::current_exception();
+    }
+  };
+  if (case_threads() > 1 && strands > 1) {
+    std::thread other(strand, 1);
+    strand(0);
+    other.join();
+  } else {
+    for (size_t j = 0; j < strands; ++j) strand(j);
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (failed[i]) std::rethrow_exception(failed[i]);
+  CurveErrors out = curve_errors(grid, o, curve, rows);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -2,7 +2,9 @@
 // branch switches (figure 6 of Wang, Jackson & Sundaresan 1997).
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iomanip>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -17,6 +19,7 @@
 #include "neutral/neutral/boundary_gradient.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 #include "neutral/neutral/neutral_errors.hpp"
+#include "neutral/neutral/row_estimator.hpp"
 
 namespace nc {
 namespace {
@@ -92,7 +95,8 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     band.header = h.str() + "\n";
   }
   double largest_error = 0;
-  double trace_seconds = 0, gradient_seconds = 0;
+  double trace_seconds = 0, gradient_seconds = 0, after_seconds = 0;
+  bool tolerance_run = false;  // discretization.tolerance: wall times, the gradients after the trace
   for (const auto& c : in.cases) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string where = c.varying.empty() ? "" : " at " + c.label();
@@ -100,14 +104,26 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     // meet it (traced_boundary.hpp), published when it does; without one, published as it goes.
     const bool to_tolerance = read_tolerance(in) > 0;
     TracedBoundary traced;
+    // Without a tolerance the rows' gradients and estimates are computed beside the trace, on
+    // the core it leaves idle (row_estimator.hpp).
+    std::unique_ptr<RowEstimator> estimator;
+    double beside_cpu = 0;
+    const std::clock_t cpu0 = std::clock();
     if (to_tolerance) {
       traced = trace_to_tolerance(in, c.p, o, c.varying.empty() ? "" : c.label(), log, true);
     } else {
       traced.grid = in.grid.make();
-      o.on_update = recorder.recorder(c);
+      estimator = std::make_unique<RowEstimator>(*in.problem, traced.grid, c.p, o, gparams);
+      auto record = recorder.recorder(c);
+      o.on_update = [&record, &estimator](const NeutralCurve& cv, TraceEvent e) {
+        record(cv, e);
+        estimator->update(cv, e);
+      };
       traced.curve = trace_neutral_curve(*in.problem, traced.grid, c.p, o);
       o.on_update = nullptr;
+      beside_cpu = estimator->cpu_so_far();
     }
+    const double trace_cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC - beside_cpu;
     const Grid& grid = traced.grid;
     const NeutralCurve& curve = traced.curve;
     if (!curve.complete) {
@@ -117,9 +133,11 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
         recorder.publish_failure(c, curve, nullptr, nullptr);
       } else {
         try {
-          const auto grads = curve_gradients(*in.problem, grid, c.p, plane.along, plane.mu, curve, gparams);
-          const CurveErrors err = estimate_curve_errors(*in.problem, grid, c.p, o, curve);
-          recorder.publish_failure(c, curve, &err, &grads);
+          const RowEstimator::Result r =
+              estimator ? estimator->finish(curve)
+                        : RowEstimator::Result{curve_gradients(*in.problem, grid, c.p, plane.along, plane.mu, curve, gparams),
+                                               estimate_curve_errors(*in.problem, grid, c.p, o, curve)};
+          recorder.publish_failure(c, curve, &r.errors, &r.gradients);
         } catch (const std::exception& e) {
           log << "  the traced part without its estimates: " << e.what() << "\n";
           recorder.publish_failure(c, curve, nullptr, nullptr, e.what());
@@ -130,12 +148,25 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     log << "  traced: " << curve.points.size() << " rows, " << curve.switches.size()
         << " switches; their gradients and error estimates next" << std::endl;
     const auto t1 = std::chrono::steady_clock::now();
-    const std::vector<BoundaryGradient> grads = curve_gradients(*in.problem, grid, c.p, plane.along, plane.mu, curve, gparams);
-    const auto t2 = std::chrono::steady_clock::now();
-    trace_seconds += std::chrono::duration<double>(t1 - t0).count() - (to_tolerance ? traced.errors.seconds : 0.0);
-    gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
+    std::vector<BoundaryGradient> grads;
     // Every row and switch re-converged on the check grid (issue 10): relative errors of mu.
-    const CurveErrors err = to_tolerance ? traced.errors : estimate_curve_errors(*in.problem, grid, c.p, o, curve);
+    CurveErrors err;
+    if (estimator) {
+      RowEstimator::Result r = estimator->finish(curve);
+      grads = std::move(r.gradients);
+      err = std::move(r.errors);
+      // CPU against CPU: the gradients ran beside the trace, so their wall time says nothing.
+      trace_seconds += trace_cpu;
+      gradient_seconds += r.gradient_cpu;
+      after_seconds += r.wait;
+    } else {
+      grads = curve_gradients(*in.problem, grid, c.p, plane.along, plane.mu, curve, gparams);
+      const auto t2 = std::chrono::steady_clock::now();
+      trace_seconds += std::chrono::duration<double>(t1 - t0).count() - traced.errors.seconds;
+      gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
+      err = traced.errors;
+      tolerance_run = true;
+    }
     if (band.parameter > 0)
       for (size_t i = 0; i < curve.points.size(); ++i) {
         const CurvePoint& pt = curve.points[i];
@@ -180,8 +211,13 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
         << " in " << std::setprecision(3) << err.seconds << " s)\n";
   }
   const WorkCounters& w = work_counters();
-  log << "boundary gradient in " << gparams.size() - 1 << " parameters: " << std::setprecision(3) << gradient_seconds
-      << " s on top of " << trace_seconds << " s of tracing (" << 100 * gradient_seconds / trace_seconds << "%)\n";
+  if (tolerance_run)
+    log << "boundary gradient in " << gparams.size() - 1 << " parameters: " << std::setprecision(3) << gradient_seconds
+        << " s on top of " << trace_seconds << " s of tracing (" << 100 * gradient_seconds / trace_seconds << "%)\n";
+  else
+    log << "boundary gradient in " << gparams.size() - 1 << " parameters: " << std::setprecision(3) << gradient_seconds
+        << " s of CPU beside " << trace_seconds << " s of the trace's own (" << 100 * gradient_seconds / trace_seconds
+        << "%); gradients and error estimates finished " << after_seconds << " s after the trace\n";
   nlohmann::json summary = recorder.summary("complete");
   summary["work"] = {{"base_solves", w.base_solves.load()}, {"base_jacobians", w.base_jacobians.load()},
                      {"linearizations", w.linearizations.load()}, {"bordered_lus", w.bordered_lus.load()},

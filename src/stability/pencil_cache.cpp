@@ -7,7 +7,8 @@
 
 namespace nc {
 
-PencilCache::PencilCache(const PdeProblem& problem, const Grid& grid) : problem_(problem), system_(problem, grid) {}
+PencilCache::PencilCache(const PdeProblem& problem, const Grid& grid, size_t capacity)
+    : problem_(problem), system_(problem, grid), capacity_(std::max<size_t>(capacity, 1)) {}
 
 std::vector<double> PencilCache::key(const std::vector<double>& p) const {
   std::vector<double> k = p;
@@ -60,7 +61,7 @@ void PencilCache::insert(const BaseState& state) {
 }
 
 PencilCache::Entry& PencilCache::store(const std::vector<double>& kp, BaseState st) {
-  if (order_.size() >= 12) {
+  if (order_.size() >= capacity_) {
     entries_.erase(order_.front());
     order_.erase(order_.begin());
   }

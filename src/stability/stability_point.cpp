@@ -212,15 +212,19 @@ MaximumErrors maximum_errors(const DispersionRelation& d, const Mode& m) {
   e.growth = e.growth_absolute / std::max(std::abs(m.growth()), 1e-300);
   // A frequency not resolved from zero (a stationary mode: Rayleigh-Benard's is zero by
   // symmetry, to round-off) has no relative error of its own: there it is relative to |Omega|,
-  // the scale its absolute error is measured on (before: 1e283, relative to 1e-300).
+  // the scale its absolute error is measured on (before: 1e283, relative to 1e-300). Not
+  // resolved: not above its error estimate, nor above the eigenvalue's round-off floor (a
+  // round-off frequency of 3.4e-12 whose check-grid value happened to agree to 1e-13 read as
+  // resolved, relative error 0.029, Rayleigh-Benard at N = 32 built with AVX-512).
   e.frequency_absolute = std::max(factor * std::abs((fine[1] - check).imag()), m.error * std::abs(m.omega));
   const double f = std::abs(m.frequency());
-  e.frequency = e.frequency_absolute / (f > e.frequency_absolute ? f : std::max(std::abs(m.omega), 1e-300));
+  const bool resolved = f > std::max(e.frequency_absolute, floor);
+  e.frequency = e.frequency_absolute / (resolved ? f : std::max(std::abs(m.omega), 1e-300));
   // speed = -Im(Omega)/K at the optimum: its own change, and the change from K's error.
   const double dspeed_dK = (-fine[2].imag() / Ks[2] + fine[0].imag() / Ks[0]) / (2 * h);
   const double speed_abs = factor * std::abs((fine[1] - check).imag()) / m.K + std::abs(dspeed_dK) * e.K * m.K;
   const double c = std::abs(m.speed());
-  e.speed = std::max(speed_abs / (c > speed_abs ? c : std::max(std::abs(m.omega) / m.K, 1e-300)), floor);
+  e.speed = std::max(speed_abs / (c > std::max(speed_abs, floor / m.K) ? c : std::max(std::abs(m.omega) / m.K, 1e-300)), floor);
   return e;
 }
 

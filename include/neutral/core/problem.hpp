@@ -42,8 +42,11 @@ using Fad = Sacado::Fad::SLFad<double, kMaxDirections>;
 // each value and each derivative of a Fad carries its own derivatives in those directions, so
 // the linearisation's coefficients come with their exact derivatives along the tangents
 // (linearize_nodes_along). kMaxTangents bounds the directions of one pass.
+// Fixed length (SFad): every operation runs over all eight slots, used or not, in loops the
+// compiler unrolls and vectorises; the runtime-length SLFad's per-operation length tests made
+// the second-order pass of a long-wave gradient row (seven tangents) 2-3 times slower.
 inline constexpr int kMaxTangents = 8;
-using TangentScalar = Sacado::Fad::SLFad<double, kMaxTangents>;
+using TangentScalar = Sacado::Fad::SFad<double, kMaxTangents>;
 using TangentFad = Sacado::Fad::SLFad<TangentScalar, kMaxDirections>;
 // Throws if a problem needs more AD directions per node than Fad holds.
 inline void require_directions(int nd, const std::string& what) {

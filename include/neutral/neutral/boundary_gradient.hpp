@@ -26,6 +26,8 @@
 //
 // Contract: the point is at the grid and parameters of the cache; the result is finite or
 // `converged` is false with a message naming the point and the last residual.
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -67,6 +69,30 @@ BoundaryGradient critical_point_gradient(const PdeProblem& problem, const Grid& 
 // replaced by this point's q0 (the next row's guess).
 BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double>& p, int mu, Symmetry s,
                                     const std::vector<int>& parameters, Eigen::VectorXcd& q0);
+
+// One strand of a curve's gradient rows: each row re-solved warm on `grid` from the strand's
+// last row, on one cache that starts warm from `seed`; per branch the borders (finite K) or the
+// mass mode (long wave) of its last row (a branch's first row takes its borders from the
+// eigenpair nearest its i omega). row() throws where the row's gradient does.
+class GradientStrand {
+ public:
+  GradientStrand(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int along, int mu,
+                 std::vector<int> parameters, const BaseState& seed);
+  BoundaryGradient row(const CurvePoint& r);
+
+ private:
+  std::shared_ptr<PencilCache> cache_;
+  std::vector<double> p_;
+  int along_, mu_;
+  std::vector<int> parameters_;
+  std::map<int, std::unique_ptr<NeutralSystem>> systems_;  // finite-K branches: warm borders
+  std::map<int, Eigen::VectorXcd> mass_modes_;             // long-wave branches: the last q0
+};
+
+// The base state every strand of a curve's gradients starts warm from: its first row's, solved
+// cold (as PencilCache::at solves a first state). Throws if the row is not admissible.
+BaseState gradient_seed(const PdeProblem& problem, const Grid& grid, std::vector<double> p, int along, int mu,
+                        const CurvePoint& first);
 
 // Every row of a traced curve: d mu_c / d p_k for the rows in order, in two fixed strands (the
 // even and the odd rows, on two threads unless case_threads() is 1; the same numbers either

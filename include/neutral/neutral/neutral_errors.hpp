@@ -83,6 +83,36 @@ struct CurveErrors {
   double seconds = 0;                    // wall time of the estimates
 };
 
+// One row of a traced curve re-converged on the check grid.
+struct RowCheck {
+  double delta = 0;    // mu on the check grid minus the row's
+  double a4 = 0;       // long-wave rows: a4 on the check grid
+  double shift = NAN;  // long-wave rows whose root at the row's `along` was not found: the
+                       // `along` shift of the one at the row's mu (delta then from the slope)
+  double error = 0, error_K = 0;  // relative, of mu and of K (0 on long-wave rows)
+};
+
+// One strand of a curve's error estimates: its rows re-converged on the check grid one after
+// another, each warm from the last (NeutralPointChecker). row() throws SolveError naming the
+// row (along, mu), the check grid and the last residual where the re-convergence fails.
+class RowChecker {
+ public:
+  RowChecker(const PdeProblem& problem, const Grid& grid, std::vector<double> p, const TraceOptions& options);
+  RowCheck row(const CurvePoint& r);
+
+ private:
+  const Grid& grid_;
+  std::vector<double> p_;
+  std::string along_name_, mu_name_;
+  int along_, mu_;
+  NeutralPointChecker checker_;
+};
+
+// A curve's estimates from its rows' checks (one per row, in order): the switches' from the
+// rows' changes and slopes (above); seconds left 0.
+CurveErrors curve_errors(const Grid& grid, const TraceOptions& options, const NeutralCurve& curve,
+                         const std::vector<RowCheck>& rows);
+
 // Every row and switch of a traced curve. Throws SolveError naming the row (along, mu), the
 // check grid and the last residual where a re-convergence fails.
 CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, const std::vector<double>& p,

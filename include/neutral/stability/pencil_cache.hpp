@@ -16,9 +16,17 @@ namespace nc {
 // the problem's joint rules (check_parameters).
 void check_admissible(const PdeProblem& problem, const std::vector<double>& p);
 
+// The states a cache that walks a curve's rows keeps (GradientStrand, NeutralPointChecker): the
+// last row's, the warm start of the next, and the Newton iterates between.
+inline constexpr size_t kStrandStates = 4;
+
 class PencilCache {
  public:
-  PencilCache(const PdeProblem& problem, const Grid& grid);
+  // capacity: the states kept (the oldest evicted). Twelve serve a trace (its branch, its
+  // competitors and the Newton iterates between rows); a cache that walks a curve's rows one by
+  // one (the rows' gradients and error estimates) needs a few: at N = 96 a state with its class
+  // pencils is about 4 MB.
+  PencilCache(const PdeProblem& problem, const Grid& grid, size_t capacity = 12);
 
   // The base Jacobian's LU and the columns of F_p (AD) asked for so far at one state: a
   // tangent costs one solve, and a column only the AD of its own direction (a trace moves one
@@ -66,6 +74,7 @@ class PencilCache {
   void warm_from_nearest(const std::vector<double>& p);  // warm_: the cached state nearest p
   std::map<std::vector<double>, Entry> entries_;
   std::vector<std::vector<double>> order_;  // keys, oldest first: the oldest is evicted
+  size_t capacity_;
   BaseState warm_;  // the last state solved and its derivatives: the next predictor and chord
   std::shared_ptr<Derivatives> warm_derivatives_;
 };
