@@ -6,6 +6,8 @@
 #include <chrono>
 #include <ctime>
 
+#include <sys/resource.h>
+
 #include "base_fixture.hpp"
 #include "neutral/core/memory.hpp"
 #include "neutral/core/parallel_cases.hpp"
@@ -14,6 +16,7 @@
 #include "neutral/neutral/brute_force.hpp"
 #include "neutral/neutral/neutral_curve.hpp"
 #include "neutral/neutral/neutral_errors.hpp"
+#include "neutral/neutral/row_estimator.hpp"
 #include "plane_poiseuille/plane_poiseuille.hpp"
 #include "neutral/neutral/neutral_system.hpp"
 #include "neutral/stability/long_wave.hpp"
@@ -211,6 +214,46 @@ void Figure6Boundary(benchmark::State& state) {
   work.report(state);
 }
 BENCHMARK(Figure6Boundary)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The figure 6 scene's computation without its files: the boundary traced with every row's
+// gradient (nubar and the five material and wall parameters) and error estimate computed beside
+// it (RowEstimator, two strands on their own threads), then finished. Counters: the trace's
+// wall, the wall finish() adds after it, the process's peak resident memory (run it alone,
+// --benchmark_filter=Figure6BoundaryWithEstimates: the peak is the process's).
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+void Figure6BoundaryWithEstimates(benchmark::State& state) {
+  const Grid g = make_chebyshev_grid(64);
+  const auto p = nc::testing::granular_params(0.05, 33.3, 0.5);
+  std::vector<int> params = {kNubar};
+  for (int k : gradient_parameters(problem)) params.push_back(k);
+  for (auto _ : state) {
+    TraceOptions o = figure6_options();
+    RowEstimator e(problem, g, p, o, params);
+    o.on_update = [&e](const NeutralCurve& c, TraceEvent ev) { e.update(c, ev); };
+    const auto w0 = std::chrono::steady_clock::now();
+    const NeutralCurve c = trace_neutral_curve(problem, g, p, o);
+    const auto w1 = std::chrono::steady_clock::now();
+    if (!c.complete) {
+      state.SkipWithError(c.message.c_str());
+      break;
+    }
+    const RowEstimator::Result r = e.finish(c);
+    const auto w2 = std::chrono::steady_clock::now();
+    state.counters["points"] = static_cast<double>(c.points.size());
+    state.counters["trace_wall_s"] = std::chrono::duration<double>(w1 - w0).count();
+    state.counters["after_wall_s"] = std::chrono::duration<double>(w2 - w1).count();
+    state.counters["gradient_cpu_s"] = r.gradient_cpu;
+    state.counters["errors_cpu_s"] = r.errors.seconds;
+    state.counters["largest_error"] = r.errors.largest;
+  }
+  state.counters["peak_rss_mb"] = peak_rss_mb();
+}
+BENCHMARK(Figure6BoundaryWithEstimates)->Iterations(1)->Unit(benchmark::kSecond);
 
 // The cost of the error estimates of that boundary (every row and switch re-converged on the
 // check grid N = 96, neutral_errors.hpp) against the trace itself: wall and CPU seconds of
