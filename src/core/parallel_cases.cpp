@@ -154,6 +154,17 @@ int share_from_root(int value) {
 void set_case_threads(int n) { threads_ = std::max(1, n); }
 int case_threads() { return threads_; }
 
+void run_strands(std::size_t count, const std::function<void(std::size_t)>& fn) {
+  if (case_threads() > 1 && count > 1) {
+    std::vector<std::thread> others;
+    for (std::size_t j = 1; j < count; ++j) others.emplace_back(fn, j);
+    fn(0);
+    for (auto& t : others) t.join();
+  } else {
+    for (std::size_t j = 0; j < count; ++j) fn(j);
+  }
+}
+
 std::vector<std::string> run_cases(std::size_t n, const std::function<std::string(std::size_t)>& compute,
                                    const CaseOptions& options) {
   const bool spread = mpi_started && ranks_ > 1 && !workers_released;

@@ -6,7 +6,6 @@
 #include <map>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 #include "neutral/core/parallel_cases.hpp"
 #include "neutral/stability/dispersion.hpp"
@@ -287,14 +286,7 @@ std::vector<BoundaryGradient> curve_gradients(const PdeProblem& problem, const G
       }
     }
   };
-  if (case_threads() > 1 && strands > 1) {
-    std::vector<std::thread> others;
-    for (size_t j = 1; j < strands; ++j) others.emplace_back(strand, j);
-    strand(0);
-    for (auto& t : others) t.join();
-  } else {
-    for (size_t j = 0; j < strands; ++j) strand(j);
-  }
+  run_strands(strands, strand);
   // The first row in curve order that failed, as a serial run would report it.
   for (size_t i = 0; i < n; ++i) {
     if (failed[i]) std::rethrow_exception(failed[i]);

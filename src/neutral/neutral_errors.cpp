@@ -5,7 +5,6 @@
 #include <exception>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "neutral/core/parallel_cases.hpp"
 #include "neutral/core/presentation.hpp"
@@ -328,13 +327,7 @@ CurveErrors estimate_curve_errors(const PdeProblem& problem, const Grid& grid, c
       if (i < n) failed[i] = std::current_exception();
     }
   };
-  if (case_threads() > 1 && strands > 1) {
-    std::thread other(strand, 1);
-    strand(0);
-    other.join();
-  } else {
-    for (size_t j = 0; j < strands; ++j) strand(j);
-  }
+  run_strands(strands, strand);
   for (size_t i = 0; i < n; ++i)
     if (failed[i]) std::rethrow_exception(failed[i]);
   CurveErrors out = curve_errors(grid, o, curve, rows);

@@ -1,6 +1,5 @@
 #include "tracer.hpp"
 
-#include <thread>
 
 #include "neutral/core/parallel_cases.hpp"
 #include "neutral/core/work_counters.hpp"
@@ -33,14 +32,7 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
     }
   };
   // --threads 1 (case_threads): one thread, e.g. one rank per core under mpirun.
-  if (case_threads() > 1) {
-    std::thread other(scan, 1);
-    scan(0);
-    other.join();
-  } else {
-    scan(0);
-    scan(1);
-  }
+  run_strands(2, [&](size_t c) { scan(static_cast<int>(c)); });
   std::vector<std::pair<Symmetry, Mode>> found;
   Mode unresolved;
   unresolved.omega = cd(-HUGE_VAL, 0);

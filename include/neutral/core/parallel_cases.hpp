@@ -36,6 +36,12 @@ int share_from_root(int value);
 void set_case_threads(int n);
 int case_threads();
 
+// fn(0), ..., fn(count - 1): the fixed strands of one computation whose numbers must not depend
+// on the threads (each strand its own work in its own order): each on its own thread, or one
+// after the other where case_threads() is 1. fn must not throw: a strand keeps its failure for
+// the caller to report in its own order.
+void run_strands(std::size_t count, const std::function<void(std::size_t)>& fn);
+
 // Thrown on ranks other than 0 once the queue is empty: the rank's part of the run is done.
 struct CasesServed {};
 
