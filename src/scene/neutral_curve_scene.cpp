@@ -96,7 +96,6 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
   }
   double largest_error = 0;
   double trace_seconds = 0, gradient_seconds = 0, after_seconds = 0;
-  bool tolerance_run = false;  // discretization.tolerance: wall times, the gradients after the trace
   for (const auto& c : in.cases) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string where = c.varying.empty() ? "" : " at " + c.label();
@@ -165,7 +164,6 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
       trace_seconds += std::chrono::duration<double>(t1 - t0).count() - traced.errors.seconds;
       gradient_seconds += std::chrono::duration<double>(t2 - t1).count();
       err = traced.errors;
-      tolerance_run = true;
     }
     if (band.parameter > 0)
       for (size_t i = 0; i < curve.points.size(); ++i) {
@@ -211,7 +209,8 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
         << " in " << std::setprecision(3) << err.seconds << " s)\n";
   }
   const WorkCounters& w = work_counters();
-  if (tolerance_run)
+  // discretization.tolerance: no estimator, wall times, the gradients after the trace.
+  if (read_tolerance(in) > 0)
     log << "boundary gradient in " << gparams.size() - 1 << " parameters: " << std::setprecision(3) << gradient_seconds
         << " s on top of " << trace_seconds << " s of tracing (" << 100 * gradient_seconds / trace_seconds << "%)\n";
   else
