@@ -182,17 +182,9 @@ BoundaryGradient long_wave_gradient(PencilCache& cache, const std::vector<double
   const PdeProblem& problem = cache.problem();
   try {
     const Pencil& P = cache.class_pencil(p, s).pencil;
-    Eigen::VectorXcd guess = q0;
-    int null_dimension = 0;
-    if (guess.size() == 0) {
-      const auto branches = long_wave_branches(P, 2);
-      const LongWaveExpansion* best = nullptr;
-      for (const auto& b : branches)
-        if (!best || std::abs(b.a2) < std::abs(best->a2)) best = &b;
-      guess = best->q[0];
-      null_dimension = best->null_dimension;
-    }
-    const LongWaveSeries series(P, 2, &guess, null_dimension);
+    // p is a neutral point of its branch: the branch whose a2 vanishes there, not the one
+    // nearest q0 from an earlier row (wrong where two branches' w1 cross, LongWaveBranch).
+    const LongWaveSeries series(P, 2, q0.size() ? &q0 : nullptr, 0, LongWaveBranch::Neutral);
     q0 = series.expansion().q[0];
     out.residual = std::abs(series.expansion().a2);
     // da2 along the base tangent in mu and in every parameter: exact (second-order AD for the

@@ -341,7 +341,8 @@ struct LongWaveSeries::Impl {
   int branch = 0, order = 0;
 };
 
-LongWaveSeries::LongWaveSeries(const Pencil& P, int order, const Eigen::VectorXcd* q0_guess, int null_dimension) {
+LongWaveSeries::LongWaveSeries(const Pencil& P, int order, const Eigen::VectorXcd* q0_guess, int null_dimension,
+                               LongWaveBranch choice) {
   if (order < 1) throw std::invalid_argument("long_wave_expansion: order must be at least 1");
   if (q0_guess && q0_guess->size() != P.size()) throw std::invalid_argument("long_wave_expansion: q0_guess has the wrong size");
   auto impl = std::make_shared<Impl>();
@@ -349,6 +350,19 @@ LongWaveSeries::LongWaveSeries(const Pencil& P, int order, const Eigen::VectorXc
   const Setup& S = impl->S;
   int best = 0;
   double overlap = 1;
+  if (choice == LongWaveBranch::Neutral && S.r > 1) {
+    double smallest = HUGE_VAL;
+    for (int j = 0; j < S.r; ++j) {
+      LongWaveExpansion e = expand_branch(S, P, j, order);
+      if (std::abs(e.a2) < smallest) smallest = std::abs(e.a2), best = j, e_ = std::move(e);
+    }
+    if (q0_guess) e_.overlap = std::abs(q0_guess->dot(e_.q[0])) / (q0_guess->norm() * e_.q[0].norm());
+    impl->P = P;
+    impl->branch = best;
+    impl->order = order;
+    impl_ = std::move(impl);
+    return;
+  }
   if (q0_guess) {
     overlap = -1;
     const double gn = q0_guess->norm();
@@ -385,8 +399,9 @@ std::vector<cd> LongWaveSeries::derivative(const Pencil& dP, int order) const {
   return dw;
 }
 
-LongWaveExpansion long_wave_expansion(const Pencil& P, int order, const Eigen::VectorXcd* q0_guess, int null_dimension) {
-  return LongWaveSeries(P, order, q0_guess, null_dimension).expansion();
+LongWaveExpansion long_wave_expansion(const Pencil& P, int order, const Eigen::VectorXcd* q0_guess, int null_dimension,
+                                      LongWaveBranch choice) {
+  return LongWaveSeries(P, order, q0_guess, null_dimension, choice).expansion();
 }
 
 std::vector<LongWaveExpansion> long_wave_branches(const Pencil& P, int order, int null_dimension) {

@@ -196,8 +196,10 @@ double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, con
 // dwidth/de_w = -2.56994, the differences agreeing to 3e-8.
 // Checks the long-wave gradient at (nubar, width guess) against the differences; returns it.
 // phi_step: the differences' step in phi' (times fd_step): the width feels phi' least.
+// strand_q0: the gradient's q0 guess, as a gradient strand passes its last row's (default: the
+// branch nearest a2 = 0 at the guess).
 std::vector<double> check_long_wave(double nubar, double width, int N, double fd_step = 1e-3, double tolerance = 1e-5,
-                                    double phi_step = 1) {
+                                    double phi_step = 1, const Eigen::VectorXcd* strand_q0 = nullptr) {
   const Grid g = make_chebyshev_grid(N);
   PencilCache cache(problem, g);
   auto p = granular_params(nubar, width, 0.5);
@@ -213,7 +215,7 @@ std::vector<double> check_long_wave(double nubar, double width, int N, double fd
   }
   p[kWidth] = long_wave_width(cache, p, width, q0);
   const std::vector<int> params = gradient_parameters(problem);
-  Eigen::VectorXcd guess = q0;
+  Eigen::VectorXcd guess = strand_q0 ? *strand_q0 : q0;
   const BoundaryGradient grad = long_wave_gradient(cache, p, kWidth, Symmetry::Symmetric, params, guess);
   EXPECT_TRUE(grad.converged) << grad.message;
   if (!grad.converged) return {};
@@ -271,6 +273,30 @@ TEST(BoundaryGradient, SteepLongWaveRowAfterTheSwitchMatchesDifferences) {
   const std::vector<double> d = check_long_wave(0.31, 40.65, 32, 1e-5, 1e-4);
   ASSERT_EQ(d.size(), 5u);
   EXPECT_NEAR(d[0], 471, 0.01 * 471);  // e_p: the differences' 471 (docs/validation.md), not 610
+}
+
+// Figure 6's long-wave row at nubar 0.3102895721 (N = 64, width 40.14979376): L0 has two null
+// vectors, the mass mode's (c1 = 3.5919, a2 = 0 there) and the grid's sawtooth (c1 = 3.5949, a2
+// = -0.045), whose w1 cross there. A gradient strand takes every other row, so its q0 came from
+// the row at 0.3096696032, and by overlap it picked the sawtooth's branch: the row read
+// dwidth/de_p = 287 and dwidth/dnubar = +1662 between neighbours' 475 / 461 and -1843 / -1645
+// (found by the audit of issue 13, session 12). The row is neutral on its branch, so the
+// gradient takes the branch whose a2 vanishes (LongWaveBranch::Neutral). Measured: e_p 467.644,
+// the differences 467.6437 (4e-7). Near the crossing the width is smooth in the parameters only
+// over small steps (degenerate perturbation theory: a2 carries the two branches' coupling over
+// their w1 gap, here 0.003): differences with steps 1e-4 read e_p 551, with 1e-5 they agree,
+// but carry the secant's wander (1e-9 in width) over the step, 3.4e-4 of dwidth/dphi' = 0.42
+// and 7e-5 of alpha and e_w: the tolerance 5e-4, and e_p, the one this row had wrong, to 1e-5.
+TEST(BoundaryGradient, LongWaveRowWhereTwoNullBranchesCrossMatchesDifferences) {
+  const Grid g = make_chebyshev_grid(64);
+  PencilCache cache(problem, g);
+  const auto before = granular_params(0.3096696032, 41.29194949, 0.5);
+  Eigen::VectorXcd q0;  // the strand's q0 after the row two before
+  const BoundaryGradient first = long_wave_gradient(cache, before, kWidth, Symmetry::Symmetric, gradient_parameters(problem), q0);
+  ASSERT_TRUE(first.converged) << first.message;
+  const std::vector<double> d = check_long_wave(0.3102895721, 40.14979376, 64, 1e-5, 5e-4, 1, &q0);
+  ASSERT_EQ(d.size(), 5u);
+  EXPECT_NEAR(d[0], 467.644, 1e-5 * 467.644);  // e_p
 }
 
 namespace {

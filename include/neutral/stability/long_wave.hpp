@@ -72,6 +72,15 @@ struct LongWaveExpansion {
   double semisimple = 0;
 };
 
+// How the branch is chosen where L0 has more than one null vector (the mass mode's and, on the
+// symmetric class with wall-row variant 0, a grid sawtooth's):
+// Overlap: the q0 nearest q0_guess (along a curve, from its last point).
+// Neutral: the branch with the smallest |a2|, for a point known to be a long-wave neutral point
+// of its branch (a2 = 0 to its tolerance there). Where the two branches' w1 cross (figure 6, N =
+// 64, nubar 0.3103: c1 3.5919 and 3.5949) a q0 from two rows back overlaps more with the other
+// branch (a2 = -0.045 there), and the row's gradient was that branch's.
+enum class LongWaveBranch { Overlap, Neutral };
+
 // The expansion to order `order` (>= 1) of the mode with Omega(0) = 0. q0_guess chooses the
 // branch when L0 has more than one null vector: any vector with a clear overlap with the wanted
 // q0 (the last q0 along a curve, or the mode's eigenvector at a small K, q0 + O(K)). Throws
@@ -79,7 +88,7 @@ struct LongWaveExpansion {
 // semisimple zero whose branches do not split at first order, or r > 1 and no guess.
 // null_dimension > 0: L0 has that many null vectors (one LU instead of one per count tried).
 LongWaveExpansion long_wave_expansion(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr,
-                                      int null_dimension = 0);
+                                      int null_dimension = 0, LongWaveBranch choice = LongWaveBranch::Overlap);
 // The same expansion, kept with its LU so that its derivatives cost solves, not LUs:
 // derivative(dP) is d w_k / ds (k = 0..order, [0] = 0) for the pencil P + s dP at s = 0 (to
 // `order` if given and lower: da2 needs order 2), by
@@ -90,7 +99,8 @@ LongWaveExpansion long_wave_expansion(const Pencil& P, int order = 4, const Eige
 // Exact up to round-off: no step. The branch is the one chosen at P.
 class LongWaveSeries {
  public:
-  explicit LongWaveSeries(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr, int null_dimension = 0);
+  explicit LongWaveSeries(const Pencil& P, int order = 4, const Eigen::VectorXcd* q0_guess = nullptr, int null_dimension = 0,
+                          LongWaveBranch choice = LongWaveBranch::Overlap);
   const LongWaveExpansion& expansion() const { return e_; }
   std::vector<cd> derivative(const Pencil& dP, int order = 0) const;
 
