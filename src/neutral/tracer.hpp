@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "neutral/neutral/neutral_curve.hpp"
@@ -208,6 +209,7 @@ class Tracer {
   const TracePlane plane_;
   std::shared_ptr<PencilCache> cache_;
   Grid audit_grid_;
+  std::pair<std::vector<double>, std::vector<FollowedMode>> last_scan_;  // humps(p): its p and humps
   std::vector<std::string> names_ = [&] {
     std::vector<std::string> n;
     for (const auto& i : problem_.parameters()) n.push_back(i.name);

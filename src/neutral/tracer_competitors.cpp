@@ -6,6 +6,18 @@
 
 namespace nc::tracing {
 
+namespace {
+// Whether the least stable modes found at two scanned K may be two different modes: a mode on
+// one side only, or phase speeds -Im(Omega) / K more than 2% apart. Conservative: a mode whose
+// speed changes faster than that also has the K between them scanned.
+bool speed_jumps(const Mode& a, double ga, const Mode& b, double gb) {
+  if (std::isfinite(ga) != std::isfinite(gb)) return true;
+  if (!std::isfinite(ga)) return false;
+  const double ca = a.speed(), cb = b.speed();
+  return std::abs(ca - cb) > 0.02 * std::max(std::abs(ca), std::abs(cb));
+}
+}  // namespace
+
 std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<double>& p, bool* any_mode) {
   // Screening spectra: every hump found is refined on the fine grid's pencil below.
   const StabilityPoint pt(problem_, g, p, true, true);
@@ -17,6 +29,7 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
   struct ClassScan {
     std::vector<Mode> best;
     std::vector<double> gr;
+    std::vector<size_t> scanned;  // the K indices computed, ascending
     Mode unresolved;
   };
   ClassScan scans[2];
@@ -26,10 +39,34 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
     sc.best.resize(n);
     sc.gr.assign(n, -HUGE_VAL);
     sc.unresolved.omega = cd(-HUGE_VAL, 0);
-    for (size_t k = 0; k < n; ++k) {
+    std::vector<bool> done(n, false);
+    auto at = [&](size_t k) {
+      if (done[k]) return;
+      done[k] = true;
       const auto m = d.modes(Ks[k], s, 1, false, &sc.unresolved);
       if (!m.empty()) sc.best[k] = m[0], sc.gr[k] = m[0].growth();
+    };
+    // Every other K first, then both neighbours of each local maximum among those (a hump
+    // that spans four grid K is then found at the same K as by the whole grid), and the K
+    // between two where the least stable mode may change (speed_jumps). Figure 6's audits:
+    // the same humps as the whole grid at every audit, from 21 to 33 of its 40 K a class.
+    std::vector<size_t> coarse;
+    for (size_t k = 0; k < n; k += 2) coarse.push_back(k);
+    if (coarse.back() != n - 1) coarse.push_back(n - 1);
+    for (size_t k : coarse) at(k);
+    for (size_t j = 1; j < coarse.size(); ++j) {
+      const size_t k = coarse[j], h = coarse[j - 1];
+      const bool last = j + 1 == coarse.size();
+      if (sc.gr[k] >= sc.gr[h] && (last || sc.gr[k] >= sc.gr[coarse[j + 1]])) {
+        if (k > 0) at(k - 1);
+        if (k + 1 < n) at(k + 1);
+      }
+      // The least stable mode changes between two scanned K (its speed jumps, or a mode
+      // appears): the envelope may have a maximum between them however narrow.
+      if (k == h + 2 && !done[h + 1] && speed_jumps(sc.best[h], sc.gr[h], sc.best[k], sc.gr[k])) at(h + 1);
     }
+    for (size_t k = 0; k < n; ++k)
+      if (done[k]) sc.scanned.push_back(k);
   };
   // --threads 1 (case_threads): one thread, e.g. one rank per core under mpirun.
   run_strands(2, [&](size_t c) { scan(static_cast<int>(c)); });
@@ -44,10 +81,14 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
     if (scans[c].unresolved.growth() > unresolved.growth()) unresolved = scans[c].unresolved;
     for (size_t k = 0; k < n; ++k) top = std::max(top, gr[k]);
     if (any_mode && top > -HUGE_VAL) *any_mode = true;
-    for (size_t k = 0; k < n; ++k) {
+    // Maxima among the K scanned, in order (the others were never computed).
+    const auto& e = scans[c].scanned;
+    const size_t m = e.size();
+    for (size_t j = 0; j < m; ++j) {
+      const size_t k = e[j];
       if (!std::isfinite(gr[k])) continue;
-      const bool interior = k > 0 && k + 1 < n && gr[k] >= gr[k - 1] && gr[k] >= gr[k + 1];
-      const bool high_end = k + 1 == n && n > 1 && gr[k] > gr[k - 1];
+      const bool interior = j > 0 && j + 1 < m && gr[k] >= gr[e[j - 1]] && gr[k] >= gr[e[j + 1]];
+      const bool high_end = j + 1 == m && m > 1 && gr[k] > gr[e[j - 1]];
       if (interior || high_end) found.push_back({s, scans[c].best[k]});
     }
   }
@@ -83,16 +124,23 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
 }
 
 std::vector<FollowedMode> Tracer::humps(const std::vector<double>& p) {
+  // The first row's audit scans where the first point's last scan did (just below it): the
+  // same spectra, so the same humps.
+  if (p == last_scan_.first) return last_scan_.second;
   const PhaseClock clock(curve_.scan_cpu);
-  try {
-    bool any_mode = false;
-    auto h = humps_on(audit_grid_, p, &any_mode);
-    if (!h.empty() || any_mode) return h;
-    // nothing resolved at the coarse resolution (a wide channel): the fine grid decides
-  } catch (const SolveError&) {
-    // unresolved at the coarse resolution: the fine grid decides
-  }
-  return humps_on(grid_, p);
+  auto scanned = [&] {
+    try {
+      bool any_mode = false;
+      auto h = humps_on(audit_grid_, p, &any_mode);
+      if (!h.empty() || any_mode) return h;
+      // nothing resolved at the coarse resolution (a wide channel): the fine grid decides
+    } catch (const SolveError&) {
+      // unresolved at the coarse resolution: the fine grid decides
+    }
+    return humps_on(grid_, p);
+  };
+  last_scan_ = {p, scanned()};
+  return last_scan_.second;
 }
 
 std::vector<Competitor> Tracer::competitors(const std::vector<FollowedMode>& found, const std::vector<double>& p) {
