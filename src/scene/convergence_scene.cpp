@@ -21,7 +21,8 @@ std::vector<KeySpec> convergence_keys(const PdeProblem& problem) {
   cheb.list_only = true;
   cheb.min = 8;
   cheb.max = 400;
-  cheb.help = "Chebyshev resolutions, ascending";
+  cheb.help = "Chebyshev resolutions, ascending (to 400: each is a dense bordered Newton with its estimate on the check "
+              "grid 1.5 N, complex LUs of about 1200 unknowns at N = 400, seconds each)";
   KeySpec fd{"convergence.fd_N", KeyType::Integer};
   fd.list_only = true;
   fd.min = 8;
