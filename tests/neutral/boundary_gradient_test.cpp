@@ -188,6 +188,28 @@ double long_wave_width(PencilCache& cache, std::vector<double> p, double w0, con
   EXPECT_LT(f_best, 1e-8) << "secant on a2 did not settle";
   return best;
 }
+
+// The q0 of the long-wave branch neutral at p: of L0's null vectors (the mass mode's, and where
+// the grid has one the sawtooth's, whose a2 is of another size), the one whose a2 is nearest 0.
+Eigen::VectorXcd neutral_branch_q0(PencilCache& cache, const std::vector<double>& p) {
+  const auto branches = long_wave_branches(cache.class_pencil(p, Symmetry::Symmetric).pencil, 2);
+  const LongWaveExpansion* best = &branches[0];
+  for (const auto& b : branches)
+    if (std::abs(b.a2) < std::abs(best->a2)) best = &b;
+  return best->q[0];
+}
+
+// d width / d p_k of the long-wave boundary through p (a2 = 0 near p[kWidth]) by differences
+// (fd_derivative, step h) of a2 = 0 widths re-solved at p_k +- h on q0's branch, each from
+// p[kWidth].
+double long_wave_difference(PencilCache& cache, const std::vector<double>& p, int k, double h, const Eigen::VectorXcd& q0) {
+  auto width_at = [&](double v) {
+    auto q = p;
+    q[k] = v;
+    return long_wave_width(cache, q, p[kWidth], q0);
+  };
+  return fd_derivative(width_at, p[k], h);
+}
 }  // namespace
 
 // A long-wave row: nubar = 0.40 (point B's nubar; figure 6 has the long-wave onset a2 = 0 at
@@ -203,16 +225,8 @@ std::vector<double> check_long_wave(double nubar, double width, int N, double fd
   const Grid g = make_chebyshev_grid(N);
   PencilCache cache(problem, g);
   auto p = granular_params(nubar, width, 0.5);
-  Eigen::VectorXcd q0;
-  // The mass mode's branch: the one with a2 near 0 at the guess (the grid's sawtooth null
-  // vector has a2 of another size).
-  {
-    const auto branches = long_wave_branches(cache.class_pencil(p, Symmetry::Symmetric).pencil, 2);
-    const LongWaveExpansion* best = &branches[0];
-    for (const auto& b : branches)
-      if (std::abs(b.a2) < std::abs(best->a2)) best = &b;
-    q0 = best->q[0];
-  }
+  // The mass mode's branch: the one with a2 near 0 at the guess.
+  const Eigen::VectorXcd q0 = neutral_branch_q0(cache, p);
   p[kWidth] = long_wave_width(cache, p, width, q0);
   const std::vector<int> params = gradient_parameters(problem);
   Eigen::VectorXcd guess = strand_q0 ? *strand_q0 : q0;
@@ -225,12 +239,7 @@ std::vector<double> check_long_wave(double nubar, double width, int N, double fd
   for (size_t j = 0; j < params.size(); ++j) {
     const int k = params[j];
     const double h = fd_step * std::max(1.0, std::abs(p[k])) * (k == kPhi ? phi_step : 1.0);
-    auto width_at = [&](double v) {
-      auto q = p;
-      q[k] = v;
-      return long_wave_width(cache, q, p[kWidth], q0);
-    };
-    const double fd = fd_derivative(width_at, p[k], h);
+    const double fd = long_wave_difference(cache, p, k, h, q0);
     const double rel = std::abs(grad.dmu_dp[j] - fd) / std::abs(fd);
     std::cout << "  dwidth/d" << info[k].name << " = " << std::setprecision(10) << grad.dmu_dp[j] << "  (differences "
               << fd << ", relative " << std::setprecision(2) << rel << ")\n";
@@ -301,9 +310,11 @@ TEST(BoundaryGradient, LongWaveRowWhereTwoNullBranchesCrossMatchesDifferences) {
 
 namespace {
 // Traces (from, to) at N = 32 from p, takes curve_gradients in nubar and every material and
-// wall parameter, and checks each finite-K row against differences of the row's critical
-// point re-solved at p +- h (h = 1e-3 of the value), to 1e-5 relative. Returns the curve and
-// prints the worst difference.
+// wall parameter, and checks every row against central differences (h = 1e-3 of the value) to
+// 1e-5 relative: a finite-K row against its critical point re-solved at p +- h (critical_mu),
+// a long-wave row against its a2 = 0 width re-solved at p +- h (long_wave_difference, on the
+// branch neutral at the row: neutral_branch_q0). Returns the curve and prints the rows of each
+// kind and the worst difference per parameter.
 NeutralCurve check_trace_rows(const TraceOptions& o, const std::vector<double>& p) {
   const Grid g = make_chebyshev_grid(32);
   const NeutralCurve curve = trace_neutral_curve(problem, g, p, o);
@@ -314,32 +325,46 @@ NeutralCurve check_trace_rows(const TraceOptions& o, const std::vector<double>& 
   EXPECT_EQ(grads.size(), curve.points.size());
   if (grads.size() != curve.points.size()) return curve;
   auto cache = std::make_shared<PencilCache>(problem, g);
-  double worst = 0;
+  std::vector<double> worst(params.size(), 0.0), worst_at(params.size(), NAN), worst_value(params.size(), NAN);
+  int long_wave_rows = 0;
   for (size_t i = 0; i < curve.points.size(); ++i) {
     const CurvePoint& row = curve.points[i];
-    EXPECT_FALSE(row.long_wave) << "row " << i << ": a long-wave row, which these differences do not check";
-    if (row.long_wave) continue;
     auto q = p;
     q[kNubar] = row.along;
     q[kWidth] = row.mu;
-    NeutralSystem ns(cache, q, kWidth, row.symmetry);
-    const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
-    const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
-    const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
-    ns.set_borders(e.right, e.left);
-    const Eigen::Vector3d z(row.omega, row.K, row.mu);
+    // The row's differences in parameter k with step h.
+    std::function<double(int, double)> difference;
+    if (row.long_wave) {
+      ++long_wave_rows;
+      const Eigen::VectorXcd q0 = neutral_branch_q0(*cache, q);
+      difference = [&, q0](int k, double h) { return long_wave_difference(*cache, q, k, h, q0); };
+    } else {
+      auto ns = std::make_shared<NeutralSystem>(cache, q, kWidth, row.symmetry);
+      const Pencil& P = cache->class_pencil(q, row.symmetry).pencil;
+      const auto raw = generalized_eigen(P.L(row.K), P.B.cast<cd>(), true, true);
+      const Eigenpair& e = nearest_eigenpair(raw, cd(0, row.omega));
+      ns->set_borders(e.right, e.left);
+      const Eigen::Vector3d z(row.omega, row.K, row.mu);
+      difference = [&, ns, z](int k, double h) {
+        return fd_derivative([&](double v) { return critical_mu(*ns, z, k, v); }, q[k], h);
+      };
+    }
     for (size_t j = 0; j < params.size(); ++j) {
       const int k = params[j];
-      const double h = 1e-3 * std::abs(q[k]);
-      const double fd = fd_derivative([&](double v) { return critical_mu(ns, z, k, v); }, q[k], h);
+      const double fd = difference(k, 1e-3 * std::abs(q[k]));
       const double rel = std::abs(grads[i].dmu_dp[j] - fd) / std::abs(fd);
-      worst = std::max(worst, rel);
-      EXPECT_LT(rel, 1e-5) << "row " << i << " nubar " << row.along << ", " << problem.parameters()[k].name << ": "
-                           << grads[i].dmu_dp[j] << " against " << fd;
+      if (rel > worst[j]) worst[j] = rel, worst_at[j] = row.along, worst_value[j] = grads[i].dmu_dp[j];
+      EXPECT_LT(rel, 1e-5) << "row " << i << (row.long_wave ? " (long wave)" : "") << " nubar " << row.along << ", "
+                           << problem.parameters()[k].name << ": " << grads[i].dmu_dp[j] << " against " << fd;
     }
   }
-  std::cout << curve.points.size() << " rows x " << params.size() << " parameters: worst relative difference " << worst
-            << "\n";
+  std::cout << curve.points.size() << " rows (" << curve.points.size() - long_wave_rows << " finite K, " << long_wave_rows
+            << " long wave) x " << params.size() << " parameters; worst relative difference:";
+  for (size_t j = 0; j < params.size(); ++j)
+    std::cout << "\n  " << problem.parameters()[params[j]].name << " " << std::setprecision(2) << worst[j] << " (nubar "
+              << std::setprecision(6) << worst_at[j] << ", dwidth/d" << problem.parameters()[params[j]].name << " "
+              << worst_value[j] << ")";
+  std::cout << std::endl;
   return curve;
 }
 }  // namespace
@@ -361,8 +386,9 @@ TEST(BoundaryGradient, EveryRowOfATraceMatchesDifferences) {
 // branch): nubar 0.27 -> 0.30 at N = 32, where the A hump at K = 5.0 meets the one at K = 2.0
 // at nubar 0.2910, width 57.95 (measured; figure 6 at N = 64 has its A -> long-wave switch at
 // 0.3044, which N = 32 puts at 0.3039), as above. Measured: 7 rows on 2 branches, worst 4.4e-8
-// relative (4.6e-8 with the rows in one strand). (The long-wave rows just past 0.3039 disagree with their a2 = 0 differences by up
-// to 0.4 relative: docs/validation.md, not yet resolved.)
+// relative (4.6e-8 with the rows in one strand). (The long-wave rows past 0.3039: the steep one in
+// SteepLongWaveRowAfterTheSwitchMatchesDifferences, a trace of them from 0.315 in
+// EveryLongWaveRowOfATraceMatchesDifferences.)
 TEST(BoundaryGradient, EveryRowThroughASwitchMatchesDifferences) {
   const NeutralCurve curve =
       check_trace_rows(nc::testing::nubar_trace(0.27, 0.30, 30, 60, 0.04, 0.02, 20), granular_params(0.27, 45, 0.5));
@@ -408,4 +434,39 @@ TEST(BoundaryGradient, SwitchMovesWhereBothBranchesStayEqual) {
   EXPECT_NEAR(s.dmu_dp[0], 1.15, 1e-13);
   // The other branch's plane gives the same width there.
   EXPECT_NEAR(to.dmu_dp[1] + to.dmu_dp[0] * s.dalong_dp[0], s.dmu_dp[0], 1e-13);
+}
+
+// Every row of a test trace of figure 6's long-wave branch (nubar 0.315 -> 0.6, N = 32, e_w
+// 0.5, rows within 1e-3 of the curve): each row's curve_gradients against differences of its
+// a2 = 0 width re-solved at p +- h (h = 1e-3 of the value) on the branch neutral at the row,
+// for nubar and every parameter, to the 1e-5. A row of figure 6's long-wave branch at
+// N = 64 (nubar 0.3103) had a wrong gradient that no test saw, since check_trace_rows skipped
+// long-wave rows (LongWaveRowWhereTwoNullBranchesCrossMatchesDifferences). Measured: 35 rows,
+// all long wave, width 34.34 -> 12.23, c1 2.63 -> -2.73 (through 0 near nubar 0.39); L0 has
+// two null vectors at every row, the mass mode's and the grid sawtooth's (a2 -0.049 -> -0.008
+// there, c1 3.02 -> 0.41, above the mass mode's at every row: no crossing). Worst relative
+// difference: nubar 4.5e-8, e_p 2e-8, phi' 1.7e-6, alpha 1.3e-8, nu_m 9.9e-9 (all at the wide
+// end, nubar 0.315), e_w 6.1e-8 (nubar 0.484). phi' is the worst, as at N = 64: dwidth/dphi' =
+// 0.1373 at 0.315, the derivative the width feels least (d ln width / d ln phi' = 0.0024), and
+// its differences carry the re-solved widths' round-off (|a2| 3.5e-12 there, about 1e-10 in
+// width) over 2h = 1.2e-3. Measured at that row (check_long_wave, steps 2.4e-3 ... 1.5e-4 in
+// phi'): 1.9e-7, 1.5e-7, 1.4e-6 (h = 6e-4, this test's), 2.3e-6, 2.3e-6, from h = 6e-4 down
+// 2.3e-10, 1.9e-10, 0.9e-10 in width over 2h (round-off, not the step's remainder), while e_p
+// goes 8.3e-7, 5.2e-8, 3.2e-9 (the O(h^4) remainder, 16x per halving), 1.7e-10.
+// At 0.33 -> 0.6 the worst is 1.1e-7 (phi', width 23.3). Why 0.315: at N = 32 the A -> long-wave
+// switch is at 0.3039, and between nubar 0.3102 and 0.3106 at least the two null branches' w1
+// coalesce into a complex pair (Re w1 = +-0.009, c1 3.597 on both): a trace from 0.295 stops
+// at 0.310581 ("long-wave neutral point (a2 = 0): line search failed"), after rows there whose
+// a2 is -0.01 to -0.1 on both branches; from 0.3115 the trace's first row is at 0.3134, where
+// the branches are apart again (c1 2.89, 3.17). 6.8 s (0.33 -> 0.45 alone at the default row
+// tolerance 1e-4 is 40 rows, 9.4 s).
+TEST(BoundaryGradient, EveryLongWaveRowOfATraceMatchesDifferences) {
+  auto o = nc::testing::nubar_trace(0.315, 0.6, 8, 45, 0.04, 0.02, 20);
+  o.row_tolerance = 1e-3;
+  const NeutralCurve curve = check_trace_rows(o, granular_params(0.315, 34, 0.5));
+  EXPECT_TRUE(curve.switches.empty());
+  size_t long_wave = 0;
+  for (const auto& row : curve.points) long_wave += row.long_wave;
+  EXPECT_EQ(long_wave, curve.points.size());
+  EXPECT_GE(long_wave, 30u);
 }
