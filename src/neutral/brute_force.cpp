@@ -56,7 +56,7 @@ DominantGrowth dominant_growth(const PdeProblem& problem, const Grid& grid, cons
     }
   }
   if (!std::isfinite(top)) throw SolveError("no resolved mode on the K grid");
-  // A growing physical mode the grid resolves only to 1e-2 and that grows faster than the
+  // A growing physical mode that no check proves spurious and that grows faster than the
   // dominant resolved one would change the answer: the point is unresolved, not stable (seen at
   // width 80, nubar 0.31, e_p 0.94, N = 64: the A mode at K = 4.5 with growth 1.47 moves
   // 1.06e-4 against N = 96, and the resolved modes said -0.28).

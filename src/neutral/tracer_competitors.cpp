@@ -92,7 +92,7 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
       if (interior || high_end) found.push_back({s, scans[c].best[k]});
     }
   }
-  // A growing physical mode the grid resolves only to 1e-2 and that grows faster than every
+  // A growing physical mode that no check proves spurious and that grows faster than every
   // resolved one would change the answer: the point is unresolved on this grid, not stable.
   if (unresolved.growth() > 0 && unresolved.growth() > top)
     throw SolveError("unresolved: at K = " + std::to_string(unresolved.K) + " a growing " +

@@ -123,11 +123,13 @@ bool judge_mode(cd omega, Symmetry s, double K, double worst, double tol, bool k
                 bool first, Mode* unresolved, Mode& m) {
   const bool confirmed = worst <= tol;
   if (!confirmed && (!keep_unconfirmed || worst > kSpuriousDistance)) {
-    // A growing mode above every accepted one that every other computation reproduces, but
-    // only to within 1e-2: a physical mode the grid does not resolve to the tolerance (the
-    // base state too coarse, e.g. a near-packed core), not a spurious one (those move at
-    // O(1) with the wall row). The caller decides whether it matters.
-    if (unresolved && first && omega.real() > 0 && worst <= 1e-2 && omega.real() > unresolved->growth()) {
+    // A growing mode above every accepted one that no check proves spurious (every other
+    // computation reproduces it to within kSpuriousDistance, not to the tolerance): a
+    // physical mode the grid does not resolve (the base state too coarse, e.g. a near-packed
+    // core), not a spurious one (those move at O(1) with the wall row). The caller decides
+    // whether it matters. (To 1e-2 only until session 12: one between 1e-2 and 0.1 was
+    // dropped without a word, issue 10.)
+    if (unresolved && first && omega.real() > 0 && worst <= kSpuriousDistance && omega.real() > unresolved->growth()) {
       unresolved->omega = omega;
       unresolved->symmetry = s;
       unresolved->K = K;

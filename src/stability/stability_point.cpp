@@ -20,16 +20,25 @@ StabilityPoint::StabilityPoint(const PdeProblem& problem, const Grid& grid, cons
       relation_(std::make_unique<DispersionRelation>(fine_, fine_state_, check_, check_state_, 1e-4, keep_unconfirmed, screening)) {}
 
 Mode least_stable(const DispersionRelation& d, double K, const Symmetry* only, bool vectors) {
-  Mode best;
+  Mode best, unresolved;
+  unresolved.omega = cd(-HUGE_VAL, 0);
   bool found = false;
   for (Symmetry s : {Symmetry::Symmetric, Symmetry::Antisymmetric}) {
     if (only && *only != s) continue;
-    const auto m = d.modes(K, s, 1, vectors);
+    const auto m = d.modes(K, s, 1, vectors, &unresolved);
     if (!m.empty() && (!found || m[0].growth() > best.growth())) {
       best = m[0];
       found = true;
     }
   }
+  // The least stable mode is not the least stable resolved one when a growing mode that no
+  // check proves spurious grows faster (a dispersion relation that drops unconfirmed modes):
+  // the answer would rest on a mode the grid dropped (issue 10).
+  if (unresolved.growth() > 0 && (!found || unresolved.growth() > best.growth()))
+    throw SolveError("unresolved: at K = " + std::to_string(K) + " a growing " + std::string(1, symmetry_code(unresolved.symmetry)) +
+                     " mode (Re Omega = " + std::to_string(unresolved.growth()) +
+                     ") is not resolved to the spurious-mode tolerance on " + d.base().grid().describe() +
+                     " and grows faster than every resolved mode; increase discretization.N");
   if (!found) throw std::runtime_error("no physical mode at K = " + std::to_string(K));
   return best;
 }

@@ -54,11 +54,14 @@ TEST(ModeFollower, SecondDerivativeInKMatchesQZ) {
 // compared with QZ's at the followed K, to 1e-9: at Brent's K it differs by dOmega/dK (the
 // speed, about 5) times the maximisers' distance, which round-off alone moves by 1e-6 where the
 // growth is this flat (the closures by series in nu moved it so: omega 4.5e-6 apart).
+// N = 64: at N = 48 point C's antisymmetric mode (growth 1.82 at K = 3.97) is not resolved to
+// the check's 1e-4 (docs/accuracy.md), so Brent on the resolved modes maximised the next mode
+// down without a word; since session 12 the spectra refuse (issue 10: no mode lost silently).
 TEST(ModeFollower, MaximumOverKMatchesBrentOnSpectra) {
   struct Case { double width, K_start; Symmetry s; double a, b, c; };
   for (const Case& cs : {Case{33.3, 0.9, Symmetry::Symmetric, 0.4, 0.68, 1.0},
                          Case{66.0, 3.0, Symmetry::Antisymmetric, 3.2, 4.0, 4.8}}) {
-    const StabilityPoint pt(problem, make_chebyshev_grid(48), granular_params(0.15, cs.width, 0.5));
+    const StabilityPoint pt(problem, make_chebyshev_grid(64), granular_params(0.15, cs.width, 0.5));
     const DispersionRelation& d = pt.dispersion();
     const Maximum brent = maximise_growth(d, cs.s, cs.a, cs.b, cs.c, 1e-8);
     FollowedMode m = from_dense(d, cs.K_start, cs.s);
