@@ -9,6 +9,19 @@ namespace tracing {
 void Tracer::row(double along, const Eigen::Vector3d& z) {
   curve_.points.push_back({along, z(2), z(1), z(0), br_.symmetry, branch_id_, br_.long_wave(),
                            br_.long_wave() ? br_.lw.c1 : -z(0) / z(1)});
+  // A long-wave row where the mass mode grows at first order (Re w1 beyond round-off): kept,
+  // as the trace goes on past such a stretch, but said, once per stretch.
+  const bool first_order = br_.long_wave() && std::abs(br_.lw.re_w1) > kFirstOrderGrowth;
+  if (first_order && !first_order_stretch_) {
+    std::ostringstream m;
+    m << "from " << along_name() << " = " << along << " (" << mu_name() << " = " << z(2)
+      << "): long-wave rows where the discrete mass mode grows at first order in K (Re w1 = " << br_.lw.re_w1
+      << "): two of L0's null branches have coalesced (a wall-row artefact of the grid, docs/validation.md), so a2 = 0 "
+         "is not a neutral point there; increase discretization.N";
+    curve_.warnings.push_back(m.str());
+    say("  warning: " + m.str());
+  }
+  first_order_stretch_ = first_order;
   curve_.last_residual = NAN;
   tell(TraceEvent::Row);
 }

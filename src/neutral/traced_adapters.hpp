@@ -110,6 +110,11 @@ struct LongWaveState {
   Eigen::VectorXcd q0;
   int null_dimension = 0;
   double c1 = 0, a4 = 0;
+  // Re w1 of the last expansion: round-off (below 1e-9 on figure 6 at N = 48, 64, and at e_w
+  // 0.97, 1, e_p 0.9) unless two of L0's null branches have coalesced into a complex pair, where
+  // the mode grows at first order in K and a2 = 0 is no neutral point (figure 6 at N = 32 near
+  // nubar 0.3104: 9e-3, the mass mode and the grid sawtooth of wall-row variant 0).
+  double re_w1 = 0;
   // da2/d(ln mu) at the last point solved (exact, or the last secant): the next solve's first
   // Newton slope, so that a row costs expansions only (LongWaveAdapter, secant mode).
   double a2_lnmu = NAN;
@@ -129,6 +134,7 @@ struct LongWaveState {
     null_dimension = e.null_dimension;
     c1 = e.c1;
     a4 = e.a4;
+    re_w1 = e.w[1].real();
     return s;
   }
   // The expansion at P on the branch of `from` (its q0), into *this; false where that branch is

@@ -24,6 +24,8 @@ constexpr int kAuditHere = -3;
 // crossing_: the traced branch turned back in `along` after the last row (a fold): the
 // boundary cannot follow it, so another mode must be unstable there, which an audit finds.
 constexpr int kFold = -4;
+// |Re w1| above which a long-wave row's mass mode grows at first order in K (LongWaveState::re_w1).
+constexpr double kFirstOrderGrowth = 1e-6;
 
 
 // A branch that is not traced: followed at every traced point by its own small Newton.
@@ -209,6 +211,7 @@ class Tracer {
   const TracePlane plane_;
   std::shared_ptr<PencilCache> cache_;
   Grid audit_grid_;
+  bool first_order_stretch_ = false;  // the last row was long-wave with Re w1 beyond round-off
   std::pair<std::vector<double>, std::vector<FollowedMode>> last_scan_;  // humps(p): its p and humps
   std::vector<std::string> names_ = [&] {
     std::vector<std::string> n;

@@ -184,6 +184,8 @@ int trace_and_write(const SceneInput& in, const OutputDir& out, std::ostream& lo
     j["safety_checks"] = curve.safety_checks;
     if (!o.at.empty()) j["at"] = at_rows(o, a, m, presentation_of(*in.problem).wavenumber, curve);
     if (!curve.note.empty()) j["note"] = curve.note;
+    if (!curve.warnings.empty()) j["warnings"] = curve.warnings;
+    for (const auto& w : curve.warnings) log << "warning: " << w << "\n";
     const std::string name = c.varying.empty() ? std::string("neutral curve") : c.label();
     if (curve.points.empty()) {
       // Stable in the whole window: a result, not a failure.

@@ -172,6 +172,7 @@ void TraceRecorder::render(const Case& c, const NeutralCurve& curve, const Curve
   j["switches"] = curve.switches.size();
   j["estimated"] = err != nullptr;  // error and gradient cells filled
   if (!curve.note.empty()) j["note"] = curve.note;
+  if (!curve.warnings.empty()) j["warnings"] = curve.warnings;
   summary["cases"].push_back(j);
   if (!c.varying.empty()) summary["case"] = c.label();
   if (curve.points.empty()) {

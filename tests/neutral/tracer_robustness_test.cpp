@@ -137,3 +137,23 @@ TEST(TracerRobustness, StartInTheMiddleFindsTheSwitchOfTheWholeTrace) {
   // unresolved, as in the family test).
   expect_on_brute_force_boundary(make_chebyshev_grid(64), t.p, sw.along, sw.mu, t.o.K_grid);
 }
+
+// Figure 6 at N = 32 past its A -> long-wave switch (0.3039): near nubar 0.3102 the mass mode's
+// and the grid sawtooth's null branches of L0 coalesce into a complex pair (Re w1 = -3.4e-5 at
+// the first such row, 9e-3 a little further; docs/validation.md), so the discrete mass mode
+// grows at first order in K and a2 = 0 is no neutral point there. The rows the trace keeps there
+// say so (NeutralCurve::warnings, summary.json's "warnings"); at N = 48 no row of the stretch
+// has |Re w1| above 1e-9 and none is warned about. Measured (session 12): the N = 32 trace warns
+// from nubar 0.310208 and stops at 0.310212 (a4's sign test fails); figure 6's whole range at N
+// = 48 and 64, e_w 0.6, 0.8, 0.97, 1 and e_p 0.9 warn nowhere.
+TEST(TracerRobustness, LongWaveRowsWhereTheMassModeGrowsAtFirstOrderAreWarnedAbout) {
+  const TraceOptions o = nubar_trace(0.295, 0.33, 8, 60, 0.1, 0.02, 40);
+  const auto p = granular_params(0.295, 40, 0.5);
+  const NeutralCurve coarse = trace_neutral_curve(problem, make_chebyshev_grid(32), p, o);
+  ASSERT_EQ(coarse.warnings.size(), 1u) << coarse.message;
+  EXPECT_NE(coarse.warnings[0].find("grows at first order in K"), std::string::npos) << coarse.warnings[0];
+  EXPECT_NE(coarse.warnings[0].find("nubar = 0.3102"), std::string::npos) << coarse.warnings[0];
+  const NeutralCurve fine = trace_neutral_curve(problem, make_chebyshev_grid(48), p, o);
+  EXPECT_TRUE(fine.complete) << fine.message;
+  EXPECT_TRUE(fine.warnings.empty()) << fine.warnings.front();
+}

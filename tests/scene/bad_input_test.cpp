@@ -78,7 +78,10 @@ TEST(BadInput, MalformedYaml) { expect_error("malformed", "wall:\n  e_w: 0.5", "
 TEST(BadInput, ListWhereOneValueBelongs) { expect_error("list", "N: 24", "N: [24, 32]", {"list.yaml:6:", "takes one value"}); }
 TEST(BadInput, SetOverrideIsCheckedToo) {
   try {
-    read_scene(write_scene("good", kGood), {"wall.e_w=1.5"});
+    // A file of its own: ctest runs GoodSceneReads in another process at the same time, and a
+    // file one test truncates to rewrite read empty in the other (seen: "a scene file is a YAML
+    // mapping", once in session 12's seven runs of the suite).
+    read_scene(write_scene("good_with_override", kGood), {"wall.e_w=1.5"});
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--set wall.e_w=1.5"), std::string::npos) << e.what();

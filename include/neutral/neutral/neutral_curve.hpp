@@ -80,6 +80,9 @@ struct NeutralCurve {
   bool complete = false;
   std::string message;
   std::string note;                 // where the boundary is outside the window (stable below mu_max)
+  // Rows the trace kept that are not the neutral points they look like (one line per stretch):
+  // long-wave rows where the discrete mass mode grows at first order in K (Tracer::row).
+  std::vector<std::string> warnings;
   double last_residual = NAN;       // of the last solve that failed since the last row (NaN: none)
   int safety_checks = 0;            // full-spectrum scans and audits
   int competitor_solves = 0;        // LU factorisations spent following competitors
