@@ -60,11 +60,7 @@ DominantGrowth dominant_growth(const PdeProblem& problem, const Grid& grid, cons
   // dominant resolved one would change the answer: the point is unresolved, not stable (seen at
   // width 80, nubar 0.31, e_p 0.94, N = 64: the A mode at K = 4.5 with growth 1.47 moves
   // 1.06e-4 against N = 96, and the resolved modes said -0.28).
-  if (unresolved.growth() > top)
-    throw SolveError("unresolved: at K = " + std::to_string(unresolved.K) + " a growing " +
-                     std::string(1, symmetry_code(unresolved.symmetry)) + " mode (Re Omega = " +
-                     std::to_string(unresolved.growth()) + ") is not resolved to the spurious-mode tolerance and grows faster "
-                     "than every resolved mode (" + std::to_string(top) + "); increase discretization.N");
+  if (unresolved.growth() > top) throw unresolved_mode_error(unresolved, grid, top);
   return out;
 }
 

@@ -94,12 +94,7 @@ std::vector<FollowedMode> Tracer::humps_on(const Grid& g, const std::vector<doub
   }
   // A growing physical mode that no check proves spurious and that grows faster than every
   // resolved one would change the answer: the point is unresolved on this grid, not stable.
-  if (unresolved.growth() > 0 && unresolved.growth() > top)
-    throw SolveError("unresolved: at K = " + std::to_string(unresolved.K) + " a growing " +
-                     std::string(1, symmetry_code(unresolved.symmetry)) + " mode (Re Omega = " +
-                     std::to_string(unresolved.growth()) + ") is not resolved to the spurious-mode tolerance on " +
-                     g.describe() + " and grows faster than every resolved mode (" + std::to_string(top) +
-                     "); increase discretization.N");
+  if (unresolved.growth() > 0 && unresolved.growth() > top) throw unresolved_mode_error(unresolved, g, top);
   ++curve_.safety_checks;
   // Each hump on the fine grid: the eigenpair nearest the scan's, then its maximum over K.
   std::vector<FollowedMode> out;

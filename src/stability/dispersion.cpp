@@ -144,6 +144,14 @@ bool judge_mode(cd omega, Symmetry s, double K, double worst, double tol, bool k
   return true;
 }
 
+SolveError unresolved_mode_error(const Mode& unresolved, const Grid& grid, double top) {
+  return SolveError("unresolved: at K = " + std::to_string(unresolved.K) + " a growing " +
+                    std::string(1, symmetry_code(unresolved.symmetry)) + " mode (Re Omega = " +
+                    std::to_string(unresolved.growth()) + ") is not resolved to the spurious-mode tolerance on " +
+                    grid.describe() + " and grows faster than every resolved mode (" +
+                    (std::isfinite(top) ? std::to_string(top) : std::string("none resolved")) + "); increase discretization.N");
+}
+
 std::vector<Mode> DispersionRelation::modes(double K, Symmetry s, int n, bool vectors, Mode* unresolved) const {
   if (sparse_) return sparse_->modes(K, s, n, vectors, unresolved);
   const auto fine = raw(K, s, vectors);

@@ -35,10 +35,7 @@ Mode least_stable(const DispersionRelation& d, double K, const Symmetry* only, b
   // check proves spurious grows faster (a dispersion relation that drops unconfirmed modes):
   // the answer would rest on a mode the grid dropped (issue 10).
   if (unresolved.growth() > 0 && (!found || unresolved.growth() > best.growth()))
-    throw SolveError("unresolved: at K = " + std::to_string(K) + " a growing " + std::string(1, symmetry_code(unresolved.symmetry)) +
-                     " mode (Re Omega = " + std::to_string(unresolved.growth()) +
-                     ") is not resolved to the spurious-mode tolerance on " + d.base().grid().describe() +
-                     " and grows faster than every resolved mode; increase discretization.N");
+    throw unresolved_mode_error(unresolved, d.base().grid(), found ? best.growth() : -HUGE_VAL);
   if (!found) throw std::runtime_error("no physical mode at K = " + std::to_string(K));
   return best;
 }

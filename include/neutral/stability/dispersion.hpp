@@ -47,9 +47,10 @@ class DispersionRelation {
                      double match_tolerance = 1e-4, bool keep_unconfirmed = false, bool screening = false);
 
   // The n least stable physical modes of a class at K, by decreasing growth. If `unresolved`
-  // is given, a growing mode above every accepted one that the checks reproduce only to 1e-2
-  // (physical, but not resolved to the tolerance) is stored there when it grows faster than
-  // the one already stored (initialise its omega to -inf).
+  // is given, a growing mode above every accepted one that no check proves spurious (the
+  // checks reproduce it to within kSpuriousDistance, not to the tolerance) and that the
+  // relation drops is stored there when it grows faster than the one already stored
+  // (initialise its omega to -inf); unresolved_mode_error is the caller's refusal.
   // Spurious modes are always dropped; unconfirmed ones unless keep_unconfirmed.
   std::vector<Mode> modes(double K, Symmetry s, int n, bool vectors = false, Mode* unresolved = nullptr) const;
   // The eigenvalue nearest sigma of class s at K on the check grid (1.5 N), by shift-invert.
@@ -85,10 +86,15 @@ class DispersionRelation {
 
 // The verdict on an eigenvalue omega of class s at K from its largest relative distance `worst`
 // to the checks (the three verdicts above): true and the mode in *out if it is kept; a rejected
-// growing mode that the checks reproduce to 1e-2 goes to *unresolved as modes() describes
-// (first: no mode kept yet at this K).
+// growing mode that no check proves spurious goes to *unresolved as modes() describes (first:
+// no mode kept yet at this K).
 bool judge_mode(cd omega, Symmetry s, double K, double worst, double match_tolerance, bool keep_unconfirmed,
                 const Grid& grid, bool first, Mode* unresolved, Mode& out);
+
+// The refusal where the growing mode judge_mode put in `unresolved` grows faster than every
+// resolved one (top, their largest growth; -inf: none): an answer would rest on a mode the
+// grid dropped. Names the mode and the grid, and asks for a larger N.
+SolveError unresolved_mode_error(const Mode& unresolved, const Grid& grid, double top);
 
 // The eigenpair of `pairs` whose eigenvalue is nearest `target`; throws if there is none.
 const Eigenpair& nearest_eigenpair(const std::vector<Eigenpair>& pairs, cd target);
