@@ -350,20 +350,15 @@ LongWaveSeries::LongWaveSeries(const Pencil& P, int order, const Eigen::VectorXc
   const Setup& S = impl->S;
   int best = 0;
   double overlap = 1;
-  if (choice == LongWaveBranch::Neutral && S.r > 1) {
+  const bool neutral = choice == LongWaveBranch::Neutral && S.r > 1;
+  if (neutral) {
     double smallest = HUGE_VAL;
     for (int j = 0; j < S.r; ++j) {
       LongWaveExpansion e = expand_branch(S, P, j, order);
       if (std::abs(e.a2) < smallest) smallest = std::abs(e.a2), best = j, e_ = std::move(e);
     }
-    if (q0_guess) e_.overlap = std::abs(q0_guess->dot(e_.q[0])) / (q0_guess->norm() * e_.q[0].norm());
-    impl->P = P;
-    impl->branch = best;
-    impl->order = order;
-    impl_ = std::move(impl);
-    return;
-  }
-  if (q0_guess) {
+    if (q0_guess) overlap = std::abs(q0_guess->dot(e_.q[0])) / (q0_guess->norm() * e_.q[0].norm());
+  } else if (q0_guess) {
     overlap = -1;
     const double gn = q0_guess->norm();
     for (int j = 0; j < S.r; ++j) {
@@ -381,7 +376,7 @@ LongWaveSeries::LongWaveSeries(const Pencil& P, int order, const Eigen::VectorXc
     throw std::runtime_error("long_wave_expansion: L0 has " + std::to_string(S.r) + " null vectors (w1 = " + w1s +
                              "); pass q0_guess to choose the branch");
   }
-  e_ = expand_branch(S, P, best, order);
+  if (!neutral) e_ = expand_branch(S, P, best, order);
   e_.overlap = overlap;
   impl->P = P;
   impl->branch = best;
