@@ -62,6 +62,8 @@ nlohmann::json sensitivity_movement(const SceneInput& in, const std::vector<doub
                     {"error", traced.errors.largest}};
   j["movement"] = nlohmann::json::array();
   j["error"] = traced.errors.largest;
+  if (!c.warnings.empty()) j["reference"]["warnings"] = c.warnings;
+  for (const auto& w : c.warnings) log << "warning: " << w << "\n";
   if (c.points.empty()) {
     j["reference"]["note"] = c.note;
     log << "  no boundary in the window: " << c.note << "\n";

@@ -213,6 +213,8 @@ int run_sensitivity(const SceneInput& in, const OutputDir& out, std::ostream& lo
     const Extreme e = most_stable(c);
     j["points"] = c.points.size();
     j["switches"] = c.switches.size();
+    if (!c.warnings.empty()) j["warnings"] = c.warnings;
+    for (const auto& w : c.warnings) log << "warning: " << w << "\n";
     j["most_stable"] = {{a, e.along}, {m, e.mu}, {"kind", e.kind}};
     r["entries"].push_back(j);
     return r;
