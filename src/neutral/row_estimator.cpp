@@ -84,6 +84,12 @@ RowEstimator::Done RowEstimator::work(Strand& s, size_t index, const CurvePoint&
   return d;
 }
 
+const RowEstimator::Done& RowEstimator::record(Strand& s, Done d) {
+  cpu_ += d.gradient_cpu + d.check_cpu;
+  s.done.push_back(std::move(d));
+  return s.done.back();
+}
+
 void RowEstimator::run(Strand& s) {
   for (;;) {
     std::pair<size_t, CurvePoint> job;
@@ -95,9 +101,8 @@ void RowEstimator::run(Strand& s) {
     }
     Done d = work(s, job.first, job.second);
     const std::lock_guard<std::mutex> lock(mutex_);
-    cpu_ += d.gradient_cpu + d.check_cpu;
     s.queue.pop_front();
-    s.done.push_back(std::move(d));
+    record(s, std::move(d));
   }
 }
 
@@ -116,8 +121,7 @@ void RowEstimator::update(const NeutralCurve& curve, TraceEvent event) {
   }
   Strand& s = strands_[i % 2];
   if (!threaded_) {
-    s.done.push_back(work(s, i, curve.points[i]));
-    cpu_ += s.done.back().gradient_cpu + s.done.back().check_cpu;
+    record(s, work(s, i, curve.points[i]));
     return;
   }
   {
@@ -141,7 +145,6 @@ RowEstimator::Result RowEstimator::finish(const NeutralCurve& curve) {
   stop();  // the strands finish what they were given
   // Per row the strand's last work on it, if that was this row; the others done now, in order.
   std::vector<const Done*> at(n, nullptr);
-  std::vector<Done> late[2];
   for (size_t i = 0; i < n; ++i) {
     Strand& s = strands_[i % 2];
     for (auto d = s.done.rbegin(); d != s.done.rend(); ++d)
@@ -151,13 +154,9 @@ RowEstimator::Result RowEstimator::finish(const NeutralCurve& curve) {
       }
   }
   for (size_t i = 0; i < n; ++i)
-    if (!at[i]) late[i % 2].push_back(work(strands_[i % 2], i, curve.points[i]));
-  for (auto& l : late)
-    for (const Done& d : l) at[d.index] = &d;
+    if (!at[i]) at[i] = &record(strands_[i % 2], work(strands_[i % 2], i, curve.points[i]));
   for (const Strand& s : strands_)
     for (const Done& d : s.done) out.gradient_cpu += d.gradient_cpu, out.errors.seconds += d.check_cpu;
-  for (const auto& l : late)
-    for (const Done& d : l) out.gradient_cpu += d.gradient_cpu, out.errors.seconds += d.check_cpu;
   // As curve_gradients, then estimate_curve_errors, would throw.
   for (size_t i = 0; i < n; ++i) {
     if (at[i]->gradient_failed) std::rethrow_exception(at[i]->gradient_failed);

@@ -64,11 +64,13 @@ class RowEstimator {
     std::unique_ptr<GradientStrand> gradients;
     std::unique_ptr<RowChecker> checks;
     std::deque<std::pair<size_t, CurvePoint>> queue;
-    std::vector<Done> done;
+    std::deque<Done> done;  // a deque: finish() keeps pointers into it while it appends
     std::thread thread;
   };
   void start(const CurvePoint& first);
   Done work(Strand& s, size_t index, const CurvePoint& row);
+  // Appends d to s.done and counts its CPU (under mutex_ where threaded).
+  const Done& record(Strand& s, Done d);
   void run(Strand& s);
   void stop();
 
